@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.22)
+project(spinstrike VERSION 0.1.0 LANGUAGES CXX)
+
+# Build options. Everything comes from Debian packages; nothing is downloaded.
+option(SPINSTRIKE_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SPINSTRIKE_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(SPINSTRIKE_WERROR "Treat warnings as errors (CI turns this on)" OFF)
+option(SPINSTRIKE_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Warnings for our targets only (third-party headers are SYSTEM includes).
+add_library(spinstrike_warnings INTERFACE)
+target_compile_options(spinstrike_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+  -Wnon-virtual-dtor -Wcast-align -Woverloaded-virtual -Wno-deprecated-enum-enum-conversion)
+if(SPINSTRIKE_WERROR)
+  target_compile_options(spinstrike_warnings INTERFACE -Werror)
+endif()
+if(SPINSTRIKE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d videoio)
+find_package(CLI11 REQUIRED)
+
+add_subdirectory(lib)
+add_subdirectory(apps)
+
+if(SPINSTRIKE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SPINSTRIKE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

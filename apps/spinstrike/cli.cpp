@@ -1,0 +1,51 @@
+#include "cli.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+
+namespace spinstrike::cli {
+namespace {
+std::string g_command_line;
+}
+
+void AddCommonOptions(CLI::App& sub, CommonOptions& common) {
+  sub.add_flag("-q,--quiet", common.quiet, "No progress output on stderr");
+}
+
+int Fail(const std::string& command, const Error& error) {
+  std::cerr << "spinstrike " << command << ": error: " << error.message << std::endl;
+  return kExitBadInput;
+}
+
+Progress::Progress(std::string label, bool quiet) : label_(std::move(label)), enabled_(!quiet && isatty(2) != 0) {}
+
+Progress::~Progress() { Done(); }
+
+void Progress::Update(long long done, long long total) {
+  if (!enabled_ || total <= 0) return;
+  const int percent = static_cast<int>(100 * done / total);
+  if (percent == last_percent_) return;
+  last_percent_ = percent;
+  std::fprintf(stderr, "\r%s %3d%% (%lld/%lld)", label_.c_str(), percent, done, total);
+  std::fflush(stderr);
+}
+
+void Progress::Done() {
+  if (enabled_ && last_percent_ >= 0) std::fprintf(stderr, "\n");
+  last_percent_ = -1;
+  enabled_ = false;
+}
+
+void SetCommandLine(int argc, char** argv) {
+  g_command_line.clear();
+  for (int i = 0; i < argc; ++i) {
+    if (i) g_command_line += ' ';
+    g_command_line += i == 0 ? std::string("spinstrike") : std::string(argv[i]);
+  }
+}
+
+std::string CommandLine() { return g_command_line; }
+
+}  // namespace spinstrike::cli

@@ -1,0 +1,50 @@
+// Shared plumbing of the spinstrike subcommands: registration, exit codes (INTERFACES.md:
+// 0 success, 1 bad input, 2 bad usage) and progress output.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+
+#include "spinstrike/base.hpp"
+
+namespace spinstrike::cli {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitBadInput = 1;
+inline constexpr int kExitBadUsage = 2;
+
+// Set by the chosen subcommand's callback; main() runs it after parsing.
+using Runner = std::function<int()>;
+
+// Options every subcommand has.
+struct CommonOptions {
+  bool quiet = false;
+};
+void AddCommonOptions(CLI::App& sub, CommonOptions& common);
+
+// Prints "spinstrike <command>: error: <message>" on stderr and returns kExitBadInput.
+int Fail(const std::string& command, const Error& error);
+
+// Progress on stderr: shown only when stderr is a terminal and not --quiet.
+class Progress {
+ public:
+  Progress(std::string label, bool quiet);
+  ~Progress();
+  void Update(long long done, long long total);
+  void Done();
+
+ private:
+  std::string label_;
+  bool enabled_;
+  int last_percent_ = -1;
+};
+
+// The command line as one string, for provenance.
+std::string CommandLine();
+void SetCommandLine(int argc, char** argv);
+
+// Subcommand registration (one per cmd_*.cpp).
+void RegisterSimulate(CLI::App& app, Runner& runner);
+
+}  // namespace spinstrike::cli

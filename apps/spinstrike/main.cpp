@@ -1,0 +1,37 @@
+// spinstrike — calibration, dataset, fitting and simulation tools for a table-tennis robot
+// that returns topspin and backspin balls. See README.md and docs/.
+#include <iostream>
+
+#include "cli.hpp"
+
+int main(int argc, char** argv) {
+  using namespace spinstrike::cli;
+  SetCommandLine(argc, argv);
+  CLI::App app{
+      "spinstrike — offline toolchain for a table-tennis robot that returns spinning balls\n"
+      "(Sun et al. 2024). Units: cm, cm/s, ms, degrees, pixels. See README.md and docs/."};
+  app.set_version_flag("--version", std::string("spinstrike ") + SPINSTRIKE_VERSION);
+  app.require_subcommand(1);
+  app.fallthrough(false);
+  Runner runner;
+  RegisterSimulate(app, runner);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);  // prints the message and a hint to stderr
+    return kExitBadUsage;
+  }
+  if (!runner) return kExitBadUsage;
+  try {
+    return runner();
+  } catch (const std::exception& e) {
+    std::cerr << "spinstrike: internal error: " << e.what() << std::endl;
+    return 3;
+  }
+}

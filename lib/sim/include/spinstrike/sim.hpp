@@ -1,0 +1,237 @@
+// spinstrike/sim.hpp — the simulator of the paper's rig: a ball launcher at the far end,
+// drag + Magnus flight with Nakashima table bounces (spinstrike/physics.hpp), a 60 fps
+// stereo pair with OpenCV distortion, and the logs a robot would record (detections,
+// triangulated positions) with the ground truth next to them.
+//
+// Units follow INTERFACES.md in everything a person reads or writes (cm, cm/s, ms, deg,
+// pixels); spin rates are in rev/s (`_rev_s`). Internally the flight runs in SI.
+// Deterministic: the same scenario and seed give the same bytes on the same platform
+// (the random numbers come from mt19937_64 with our own uniform/normal transforms).
+#pragma once
+
+#include <Eigen/Core>
+#include <functional>
+#include <map>
+#include <opencv2/core.hpp>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "spinstrike/base.hpp"
+#include "spinstrike/io.hpp"
+#include "spinstrike/physics.hpp"
+
+namespace spinstrike {
+
+// ---------------------------------------------------------------------------------------
+// Random numbers
+
+// mt19937_64 with our own uniform and normal transforms (the standard library's
+// distributions differ between implementations; these do not).
+class Rng {
+ public:
+  explicit Rng(std::uint64_t seed);
+  double Uniform();                       // [0, 1)
+  double Uniform(double lo, double hi);   // [lo, hi)
+  double Normal();                        // standard normal (Box-Muller)
+  double Normal(double mean, double sd);
+  std::uint64_t Bits();
+  int Index(int n);                       // uniform in [0, n)
+
+ private:
+  std::mt19937_64 engine_;  // its output sequence is fixed by the C++ standard
+  bool has_spare_ = false;
+  double spare_ = 0.0;
+};
+
+// A scalar scenario parameter: a constant, or a distribution to draw from per throw.
+// In YAML: a plain number; {dist: uniform, min: a, max: b}; {dist: normal, mean: m, sd: s
+// [, min: a, max: b]} (truncated by redrawing); {dist: choice, values: [..]}.
+struct Distribution {
+  enum class Kind { kConstant, kUniform, kNormal, kChoice };
+  Kind kind = Kind::kConstant;
+  double value = 0.0;               // constant; mean for normal
+  double sd = 0.0;                  // normal
+  double min = -1e300, max = 1e300; // uniform bounds; normal truncation
+  std::vector<double> values;       // choice
+  double Sample(Rng& rng) const;
+  double Lowest() const;   // smallest value it can produce
+  double Highest() const;  // largest value it can produce
+  static Distribution Constant(double v);
+};
+
+// ---------------------------------------------------------------------------------------
+// Scenario
+
+enum class SpinType { kTop, kBack, kNone };
+const char* ToString(SpinType s);  // "top", "back", "none"
+
+// One launcher setting family (the paper: topspin at 11, 14.2, 17.4 deg; backspin at 8,
+// 9.6, 11.2 deg). Directions: elevation above horizontal, azimuth from -Y toward +X.
+struct LaunchProfile {
+  SpinType spin = SpinType::kTop;
+  double weight = 1.0;             // share of the launches
+  Distribution elevation_deg;
+  Distribution speed_cm_s;
+  Distribution spin_rev_s;         // magnitude; the sign follows `spin`
+  Distribution azimuth_deg;
+  Distribution spin_axis_jitter_deg;  // tilt of the spin axis away from the lateral axis
+};
+
+struct LauncherConfig {
+  Distribution x_cm, y_cm, z_cm;   // launch position in the world frame
+  std::vector<LaunchProfile> profiles;
+};
+
+// A pinhole camera with OpenCV's distortion (k1 k2 p1 p2 k3 [k4 k5 k6]), posed by its
+// centre and a point it looks at (image rows point along -Z of the world as far as the
+// view direction allows, then rolled by roll_deg).
+struct CameraConfig {
+  double fx = 1100, fy = 1100, cx = 640, cy = 512;
+  std::vector<double> distortion = {0, 0, 0, 0, 0};
+  Eigen::Vector3d position_cm = Eigen::Vector3d::Zero();
+  Eigen::Vector3d look_at_cm = Eigen::Vector3d::UnitY();
+  double roll_deg = 0.0;
+};
+
+struct RigConfig {
+  int image_width = 1280, image_height = 1024;
+  double fps = 60.0;
+  double right_time_offset_ms = 0.0;  // right camera exposes this much later than the left
+  double exposure_ms = 4.0;           // for rendering (motion blur)
+  CameraConfig left, right;
+};
+
+struct NoiseConfig {
+  double pixel_sd_px = 0.3;           // detector centre noise per axis
+  double radius_sd_px = 0.2;
+  double dropout_prob = 0.01;         // per camera and frame: ball visible but not detected
+  double false_detection_prob = 0.005;  // per camera and frame: a detection somewhere else
+};
+
+struct Scenario {
+  std::string path;  // where it was loaded from (for messages and provenance)
+  BallModel ball;
+  SurfaceModel table;
+  TableGeometry geometry;
+  double step_ms = 0.5;               // RK4 step (<= 1 ms)
+  double hitting_plane_y_cm = table::kDefaultHittingPlaneYCm;
+  double after_plane_ms = 150.0;      // the flight is recorded this long past the plane
+  int throws = 300;                   // kept throws to produce
+  std::uint64_t seed = 1;
+  int max_attempts_per_throw = 50;    // give up if the launcher keeps far fewer serves
+  int min_visible_frames = 15;        // stereo frames before the plane a kept throw needs
+  Distribution gap_ms;                // idle time between throws
+  LauncherConfig launcher;
+  RigConfig rig;
+  NoiseConfig noise;
+};
+
+inline constexpr const char* kScenarioFormat = "spinstrike-scenario";
+inline constexpr int kScenarioVersion = 1;
+
+// Loads and validates a scenario file; every problem is listed (unknown keys, negative
+// speeds, empty distributions, steps above 1 ms, ...), naming the file and key.
+Result<Scenario> LoadScenario(const std::string& path);
+// Checks value ranges of a scenario built in code; same messages as LoadScenario.
+Status ValidateScenario(const Scenario& scenario);
+
+// ---------------------------------------------------------------------------------------
+// Stereo rig
+
+// A posed camera: x_cam = R_cam_from_world x_world + t_cam_from_world_cm (OpenCV camera
+// axes: x right, y down, z forward).
+struct PinholeCamera {
+  Eigen::Matrix3d K = Eigen::Matrix3d::Identity();
+  std::vector<double> distortion;  // OpenCV order, 0, 4, 5 or 8 values
+  Eigen::Matrix3d R_cam_from_world = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d t_cam_from_world_cm = Eigen::Vector3d::Zero();
+  int width = 0, height = 0;
+
+  static PinholeCamera FromConfig(const CameraConfig& config, int width, int height);
+  Eigen::Vector3d ToCamera(const Eigen::Vector3d& p_world_cm) const;
+  // Distorted pixel of a point in camera coordinates (z > 0), OpenCV's model.
+  Eigen::Vector2d ProjectCamera(const Eigen::Vector3d& p_cam) const;
+  Eigen::Vector2d Project(const Eigen::Vector3d& p_world_cm) const { return ProjectCamera(ToCamera(p_world_cm)); }
+  // Apparent radius in pixels of a sphere of radius_cm at p_world_cm (ignores distortion).
+  double ApparentRadiusPx(const Eigen::Vector3d& p_world_cm, double radius_cm) const;
+  // In front of the camera and its disc inside the image.
+  bool Sees(const Eigen::Vector3d& p_world_cm, double radius_cm) const;
+};
+
+struct StereoRig {
+  PinholeCamera left, right;
+  double right_time_offset_ms = 0.0;
+  // The rig in stereo.yml form (true values, rms 0, R_world/t_world_cm from the poses).
+  StereoCalibration ToCalibration() const;
+};
+StereoRig MakeRig(const RigConfig& config);
+
+// ---------------------------------------------------------------------------------------
+// Throws and the simulation run
+
+enum class ServeOutcome { kKept, kNet, kShort, kLong, kWide, kDoubleBounce, kNoPlane, kNotVisible };
+const char* ToString(ServeOutcome o);  // kept, net, short, long, wide, double_bounce, no_plane, not_visible
+
+// One launched ball and what it did.
+struct SimulatedThrow {
+  int index = 0;                // 1-based among kept throws
+  SpinType spin = SpinType::kTop;
+  double launch_deg = 0, speed_cm_s = 0, azimuth_deg = 0, spin_rev_s = 0;
+  double t_launch_ms = 0;       // on the log clock
+  BallState launch;             // SI, world frame
+  FlightPath path;
+  ServeOutcome outcome = ServeOutcome::kKept;
+  // First table bounce and the hitting-plane crossing, or nullptr.
+  const FlightEvent* bounce() const { return path.Find(FlightEventType::kTableBounce); }
+  const FlightEvent* plane() const { return path.Find(FlightEventType::kHittingPlane); }
+  double t_end_ms() const { return SToMs(path.t_end_s()); }
+};
+
+// Draws one serve from the launcher and integrates its flight from t_launch_ms.
+SimulatedThrow LaunchThrow(const Scenario& scenario, Rng& rng, double t_launch_ms);
+// Classifies a flight by the keep rules: clears the net, bounces exactly once on the
+// robot's half, then reaches the hitting plane (visibility is checked by the caller).
+ServeOutcome ClassifyServe(const Scenario& scenario, const FlightPath& path);
+
+// What a frame of the log shows, for renderers and other per-frame consumers.
+struct FrameTruth {
+  long long frame = 0;
+  double t_left_ms = 0, t_right_ms = 0;   // exposure starts of the two cameras
+  const SimulatedThrow* ball = nullptr;   // the throw in flight, or nullptr (valid during the call)
+};
+
+struct SimulationOptions {
+  std::string out_dir;
+  int throws = -1;              // overrides scenario.throws when >= 0
+  long long seed = -1;          // overrides scenario.seed when >= 0
+  std::string command_line;     // for provenance
+  std::function<void(int kept, int wanted)> progress;  // called after every kept throw
+  // Called for every frame of the log in order (rendering); an Error stops the run.
+  std::function<Status(const FrameTruth&)> on_frame;
+};
+
+struct SpinSummary {
+  int throws = 0;
+  double z_hit_min_cm = 1e300, z_hit_max_cm = -1e300;
+  double x_hit_min_cm = 1e300, x_hit_max_cm = -1e300;
+  double flight_min_ms = 1e300, flight_max_ms = -1e300;  // launch to hitting plane
+  double speed_hit_min_cm_s = 1e300, speed_hit_max_cm_s = -1e300;
+};
+
+struct SimulationSummary {
+  int attempted = 0, kept = 0;
+  std::map<std::string, int> rejected;   // by ServeOutcome name
+  std::map<std::string, SpinSummary> per_spin;
+  long long frames = 0, left_detections = 0, right_detections = 0, false_detections = 0;
+  std::vector<std::string> files;
+  std::string BriefReport() const;  // one line
+  std::string FullReport() const;   // a few lines per spin type
+};
+
+// Runs the scenario and writes into options.out_dir: detections.csv, positions.csv,
+// truth.csv (per throw), truth_frames.csv (per frame in flight), stereo.yml (the true rig)
+// and summary.md. All files are written atomically.
+Result<SimulationSummary> RunSimulation(const Scenario& scenario, const SimulationOptions& options);
+
+}  // namespace spinstrike

@@ -1,0 +1,115 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+
+#include "spinstrike/sim.hpp"
+
+namespace spinstrike {
+namespace {
+
+const std::string kPaper = std::string(SPINSTRIKE_SOURCE_DIR) + "/configs/paper-scenario.yml";
+
+std::string Slurp(const std::string& p) {
+  std::ifstream in(p);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+// Writes the paper scenario with one textual substitution and returns the load result.
+Result<Scenario> LoadEdited(const std::string& from, const std::string& to) {
+  std::string text = Slurp(kPaper);
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  text.replace(at, from.size(), to);
+  const auto path = std::filesystem::temp_directory_path() / ("scenario_" + std::to_string(::getpid()) + ".yml");
+  EXPECT_TRUE(WriteFileAtomically(path.string(), text).ok());
+  return LoadScenario(path.string());
+}
+
+TEST(Scenario, PaperDefaultLoadsWithThePaperElevations) {
+  auto s = LoadScenario(kPaper);
+  ASSERT_TRUE(s.ok()) << s.error().message;
+  ASSERT_EQ(s->launcher.profiles.size(), 2u);
+  EXPECT_EQ(s->launcher.profiles[0].spin, SpinType::kTop);
+  EXPECT_EQ(s->launcher.profiles[0].elevation_deg.values, (std::vector<double>{11, 14.2, 17.4}));
+  EXPECT_EQ(s->launcher.profiles[1].elevation_deg.values, (std::vector<double>{8, 9.6, 11.2}));
+  EXPECT_EQ(s->rig.image_width, 1280);
+  EXPECT_EQ(s->rig.fps, 60.0);
+  EXPECT_LE(s->step_ms, 1.0);
+}
+
+TEST(Scenario, UnknownKeyIsNamedWithItsPath) {
+  auto s = LoadEdited("  restitution: 0.9", "  restitution: 0.9\n  restitutoin: 0.8");
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().message.find("table.restitutoin: unknown key"), std::string::npos) << s.error().message;
+}
+
+TEST(Scenario, NegativeSpeedIsRejected) {
+  auto s = LoadEdited("speed_cm_s: { dist: normal, mean: 720, sd: 25 }", "speed_cm_s: -300");
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().message.find("launcher.profiles[0].speed_cm_s: expected positive speeds"), std::string::npos)
+      << s.error().message;
+}
+
+TEST(Scenario, EmptyDistributionIsRejected) {
+  auto s = LoadEdited("values: [ 11, 14.2, 17.4 ]", "values: [ ]");
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().message.find("launcher.profiles[0].elevation_deg.values: empty distribution"),
+            std::string::npos)
+      << s.error().message;
+}
+
+TEST(Scenario, StepAboveOneMillisecondIsRejected) {
+  auto s = LoadEdited("step_ms: 0.5", "step_ms: 2");
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().message.find("integrator.step_ms: expected 0 < step <= 1 ms"), std::string::npos);
+}
+
+TEST(Scenario, WrongFormatAndTextForANumberAreNamed) {
+  auto a = LoadEdited("format: spinstrike-scenario", "format: spinstrike-fuzzy");
+  ASSERT_FALSE(a.ok());
+  EXPECT_NE(a.error().message.find("key 'format'"), std::string::npos);
+  auto b = LoadEdited("k_drag_per_m: 0.14", "k_drag_per_m: fast");
+  ASSERT_FALSE(b.ok());
+  EXPECT_NE(b.error().message.find("ball.k_drag_per_m: expected a number"), std::string::npos) << b.error().message;
+}
+
+TEST(Distribution, SamplesStayInsideTheirBoundsAndChoiceOnlyGivesItsValues) {
+  Rng rng(7);
+  Distribution n;
+  n.kind = Distribution::Kind::kNormal;
+  n.value = 40;
+  n.sd = 10;
+  n.min = 30;
+  n.max = 45;
+  Distribution c;
+  c.kind = Distribution::Kind::kChoice;
+  c.values = {8, 9.6, 11.2};
+  int counts[3] = {0, 0, 0};
+  for (int i = 0; i < 3000; ++i) {
+    const double v = n.Sample(rng);
+    ASSERT_GE(v, 30);
+    ASSERT_LE(v, 45);
+    const double k = c.Sample(rng);
+    counts[k == 8 ? 0 : k == 9.6 ? 1 : 2]++;
+  }
+  for (int k : counts) EXPECT_GT(k, 900);
+}
+
+TEST(Rng, NormalHasUnitVarianceAndIsReproducible) {
+  Rng a(42), b(42);
+  double sum = 0, sum2 = 0;
+  const int n = 200000;
+  for (int i = 0; i < n; ++i) {
+    const double x = a.Normal();
+    ASSERT_EQ(x, b.Normal());
+    sum += x;
+    sum2 += x * x;
+  }
+  EXPECT_NEAR(sum / n, 0.0, 0.01);
+  EXPECT_NEAR(sum2 / n, 1.0, 0.01);
+}
+
+}  // namespace
+}  // namespace spinstrike
