@@ -1,9 +1,16 @@
-# One target per concern; the link lists below are the architecture.
-#   spinstrike_base     header-only: Result/Error, units, table frame constants   (no deps)
-#   spinstrike_physics  ball flight, table bounce, racket impact                  (Eigen only)
-#   spinstrike_io       CSV logs, parameter files, atomic writes                  (OpenCV core)
-#   spinstrike_sim      the simulator: launcher, flight events, stereo rig, logs  (physics, io, OpenCV)
-add_subdirectory(base)
-add_subdirectory(physics)
-add_subdirectory(io)
-add_subdirectory(sim)
+# One target per concern, one folder each: lib/<concern>/ with its public header under
+# lib/<concern>/include/spinstrike/. Each folder's CMakeLists.txt declares its PUBLIC and
+# PRIVATE links; together they are the architecture:
+#   Eigen only (the robot links these):  base, physics, features, predict, fuzzy,
+#                                        kinematics, runtime
+#   OpenCV:                              io, vision, render, sim, dataset, report
+#   Ceres + OpenCV (offline fitting):    calib, fit, strike
+# A library that the spinstrike executable needs appends itself to the global property
+# SPINSTRIKE_APP_LIBS.
+file(GLOB SPINSTRIKE_LIB_DIRS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} *)
+list(SORT SPINSTRIKE_LIB_DIRS)
+foreach(dir IN LISTS SPINSTRIKE_LIB_DIRS)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

@@ -2,12 +2,30 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <vector>
 #include <iostream>
 
 namespace spinstrike::cli {
 namespace {
 std::string g_command_line;
+
+std::vector<std::pair<int, RegisterFn>>& Registry() {
+  static std::vector<std::pair<int, RegisterFn>> registry;  // filled during static initialisation
+  return registry;
+}
+}  // namespace
+
+bool AddCommand(int order, RegisterFn fn) {
+  Registry().emplace_back(order, fn);
+  return true;
+}
+
+void RegisterAll(CLI::App& app, Runner& runner) {
+  auto list = Registry();
+  std::stable_sort(list.begin(), list.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& entry : list) entry.second(app, runner);
 }
 
 void AddCommonOptions(CLI::App& sub, CommonOptions& common) {

@@ -5,6 +5,7 @@
 #include "spinstrike/sim.hpp"
 
 namespace spinstrike::cli {
+namespace {
 
 void RegisterSimulate(CLI::App& app, Runner& runner) {
   struct Args {
@@ -51,4 +52,7 @@ void RegisterSimulate(CLI::App& app, Runner& runner) {
   });
 }
 
+const bool kRegistered = AddCommand(10, RegisterSimulate);
+
+}  // namespace
 }  // namespace spinstrike::cli

@@ -1,5 +1,6 @@
 add_library(spinstrike_io src/csv.cpp src/files.cpp src/params.cpp src/stereo_file.cpp)
 add_library(spinstrike::io ALIAS spinstrike_io)
+set_property(GLOBAL APPEND PROPERTY SPINSTRIKE_APP_LIBS spinstrike_io)
 target_include_directories(spinstrike_io PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 # fast-cpp-csv-parser (Debian libfccp-dev) is header-only.

@@ -1,0 +1,1 @@
+spinstrike_test(io_test SOURCES csv_test.cpp params_test.cpp LIBS spinstrike_io)

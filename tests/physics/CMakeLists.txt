@@ -1,0 +1,1 @@
+spinstrike_test(physics_test SOURCES physics_test.cpp flight_path_test.cpp LIBS spinstrike_physics)
