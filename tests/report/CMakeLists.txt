@@ -1,0 +1,1 @@
+spinstrike_test(report_test SOURCES report_test.cpp LIBS spinstrike_report spinstrike_io opencv_imgcodecs opencv_imgproc)
