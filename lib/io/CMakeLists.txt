@@ -1,4 +1,4 @@
-add_library(spinstrike_io src/csv.cpp src/files.cpp src/params.cpp src/stereo_file.cpp)
+add_library(spinstrike_io src/csv.cpp src/dataset.cpp src/files.cpp src/params.cpp src/stereo_file.cpp)
 add_library(spinstrike::io ALIAS spinstrike_io)
 set_property(GLOBAL APPEND PROPERTY SPINSTRIKE_APP_LIBS spinstrike_io)
 target_include_directories(spinstrike_io PUBLIC

@@ -1,1 +1,1 @@
-spinstrike_test(io_test SOURCES csv_test.cpp params_test.cpp LIBS spinstrike_io)
+spinstrike_test(io_test SOURCES csv_test.cpp dataset_test.cpp params_test.cpp LIBS spinstrike_io)

@@ -219,4 +219,41 @@ Status SaveStereoCalibration(const std::string& path, const StereoCalibration& c
 // problems in one Error.
 Result<StereoCalibration> LoadStereoCalibration(const std::string& path);
 
+// ---------------------------------------------------------------------------------------
+// Dataset CSV (INTERFACES.md): one row per throw, written by extract-dataset and read by
+// fit-regressors, tune-fuzzy and evaluate-dataset. Points are counted from the throw's
+// first valid stereo measurement (1-based); *_11 values are at point 11; t_hit_ms counts
+// from point 11. Units cm, cm/s, cm/s^2, ms.
+
+struct DatasetRow {
+  int throw_id = 0;
+  std::string spin;  // "top", "back" or "none"
+  int n_points = 0;
+  double t11_ms = 0;
+  double x2 = 0, y2 = 0, z2 = 0;
+  double x11 = 0, y11 = 0, z11 = 0;
+  double vx11 = 0, vy11 = 0, vz11 = 0;
+  double az11 = 0, az_vy11 = 0;
+  double x_hit = 0, z_hit = 0, t_hit_ms = 0;
+  std::vector<double> extra;  // values of Dataset::extra_columns, NaN where empty
+};
+
+struct Dataset {
+  std::string path;
+  std::vector<std::string> extra_columns;  // columns after the required ones, in file order
+  std::vector<DatasetRow> rows;
+  // Value of an extra column for a row, NaN if the column is absent.
+  double Extra(const DatasetRow& row, const std::string& column) const;
+};
+
+// The required columns, in order.
+const std::vector<std::string>& DatasetColumns();
+
+// Reads a dataset. Errors (file:line: column ...): missing file, missing required columns,
+// text in a number field, a non-finite required value, a spin other than top/back/none,
+// duplicate throw ids, no rows at all. Extra columns are kept (numbers or empty).
+Result<Dataset> ReadDataset(const std::string& path);
+// Writes atomically: the required columns then `extra_columns`.
+Status WriteDataset(const std::string& path, const Dataset& dataset);
+
 }  // namespace spinstrike
