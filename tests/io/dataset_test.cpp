@@ -49,5 +49,19 @@ TEST(Dataset, BadRowsAreNamedByFileLineAndColumn) {
   EXPECT_NE(ReadDataset(p).error().message.find("missing column(s) n_points"), std::string::npos);
 }
 
+TEST(ThrowPoints, RoundTripAndOutOfOrderTimesAreRejected) {
+  EXPECT_EQ(DatasetPointsPath("out/dataset.csv"), "out/dataset_points.csv");
+  EXPECT_EQ(DatasetPointsPath("a.b/data"), "a.b/data_points.csv");
+  ThrowPoints pts;
+  pts[2] = {{0.0, 1, 2, 3}, {16.7, 1.5, -8, 3.2}};
+  const std::string p = Temp("p.csv");
+  ASSERT_TRUE(WriteThrowPoints(p, pts).ok());
+  auto back = ReadThrowPoints(p);
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_EQ((*back)[2][1].y_cm, -8);
+  ASSERT_TRUE(WriteFileAtomically(p, "throw,point,t_ms,x_cm,y_cm,z_cm\n1,1,5,0,0,0\n1,2,5,0,0,0\n").ok());
+  EXPECT_EQ(ReadThrowPoints(p).error().message, p + ":3: column 't_ms': time does not increase within throw 1");
+}
+
 }  // namespace
 }  // namespace spinstrike

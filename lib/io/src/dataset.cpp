@@ -88,4 +88,50 @@ Status WriteDataset(const std::string& path, const Dataset& ds) {
   return w->Commit();
 }
 
+std::string DatasetPointsPath(const std::string& dataset_path) {
+  const size_t slash = dataset_path.find_last_of('/');
+  const size_t dot = dataset_path.find_last_of('.');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return dataset_path + "_points.csv";
+  return dataset_path.substr(0, dot) + "_points" + dataset_path.substr(dot);
+}
+
+Result<ThrowPoints> ReadThrowPoints(const std::string& path) {
+  auto reader = CsvReader::Open(path, {"throw", "point", "t_ms", "x_cm", "y_cm", "z_cm"});
+  if (!reader) return reader.error();
+  CsvReader& r = *reader;
+  const int c_throw = r.Column("throw"), c_point = r.Column("point"), c_t = r.Column("t_ms"), c_x = r.Column("x_cm"),
+            c_y = r.Column("y_cm"), c_z = r.Column("z_cm");
+  ThrowPoints out;
+  while (true) {
+    auto more = r.Next();
+    if (!more) return more.error();
+    if (!*more) break;
+    double v[6];
+    const int cols[6] = {c_throw, c_point, c_t, c_x, c_y, c_z};
+    for (int k = 0; k < 6; ++k) {
+      auto n = r.FiniteNumber(cols[k]);
+      if (!n) return n.error();
+      v[k] = *n;
+    }
+    auto& pts = out[static_cast<int>(v[0])];
+    if (static_cast<int>(v[1]) != static_cast<int>(pts.size()) + 1)
+      return Error{path + ":" + std::to_string(r.line()) + ": column 'point': expected point " +
+                   std::to_string(pts.size() + 1) + " of throw " + std::to_string(static_cast<int>(v[0]))};
+    if (!pts.empty() && v[2] <= pts.back().t_ms)
+      return Error{path + ":" + std::to_string(r.line()) + ": column 't_ms': time does not increase within throw " +
+                   std::to_string(static_cast<int>(v[0]))};
+    pts.push_back({v[2], v[3], v[4], v[5]});
+  }
+  return out;
+}
+
+Status WriteThrowPoints(const std::string& path, const ThrowPoints& points) {
+  auto w = CsvWriter::Open(path, {"throw", "point", "t_ms", "x_cm", "y_cm", "z_cm"}, 10);
+  if (!w) return w.error();
+  for (const auto& [id, pts] : points)
+    for (size_t k = 0; k < pts.size(); ++k)
+      w->Row({id, static_cast<int>(k + 1), pts[k].t_ms, pts[k].x_cm, pts[k].y_cm, pts[k].z_cm});
+  return w->Commit();
+}
+
 }  // namespace spinstrike

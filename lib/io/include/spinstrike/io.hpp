@@ -256,4 +256,17 @@ Result<Dataset> ReadDataset(const std::string& path);
 // Writes atomically: the required columns then `extra_columns`.
 Status WriteDataset(const std::string& path, const Dataset& dataset);
 
+// Companion of a dataset: the measured (triangulated, outlier-free) points of every throw,
+// `throw,point,t_ms,x_cm,y_cm,z_cm`, point numbered from 1 like the dataset's. Physics-based
+// and refined predictors need the points themselves, not only the point-11 features.
+// Its path is the dataset's with "_points" before the extension (DatasetPointsPath).
+struct ThrowPoint {
+  double t_ms = 0, x_cm = 0, y_cm = 0, z_cm = 0;
+};
+using ThrowPoints = std::map<int, std::vector<ThrowPoint>>;  // throw id -> points in time order
+std::string DatasetPointsPath(const std::string& dataset_path);
+// Errors: missing file or column, non-finite values, points of a throw out of order.
+Result<ThrowPoints> ReadThrowPoints(const std::string& path);
+Status WriteThrowPoints(const std::string& path, const ThrowPoints& points);
+
 }  // namespace spinstrike
