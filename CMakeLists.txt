@@ -31,8 +31,22 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d videoio)
 find_package(CLI11 REQUIRED)
 
+include(cmake/SpinstrikeInstall.cmake)
 add_subdirectory(lib)
 add_subdirectory(apps)
+
+# Installed package (cmake --install): headers, the exported targets and the config file.
+include(CMakePackageConfigHelpers)
+install(TARGETS spinstrike RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# Static libraries list their PRIVATE links in the export (as link-only); the warning
+# flags target carries nothing a consumer links, so it is exported as it is.
+install(TARGETS spinstrike_warnings EXPORT spinstrikeTargets)
+install(EXPORT spinstrikeTargets NAMESPACE spinstrike:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/spinstrike)
+configure_package_config_file(cmake/spinstrikeConfig.cmake.in ${PROJECT_BINARY_DIR}/spinstrikeConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/spinstrike)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/spinstrikeConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/spinstrikeConfig.cmake ${PROJECT_BINARY_DIR}/spinstrikeConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/spinstrike)
 
 if(SPINSTRIKE_BUILD_TESTS)
   enable_testing()
