@@ -6,6 +6,7 @@ option(SPINSTRIKE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SPINSTRIKE_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(SPINSTRIKE_WERROR "Treat warnings as errors (CI turns this on)" OFF)
 option(SPINSTRIKE_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(SPINSTRIKE_FUZZ "Build the libFuzzer targets in tests/fuzz (needs clang++)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
