@@ -1,0 +1,150 @@
+// spinstrike/fuzzy.hpp — the racket-tilt fuzzy controller of Sun et al. 2024 (§4.2):
+// Mamdani inference with two inputs, the predicted contact height z_hp (cm) and the spin
+// strength s = |a_z / v_y| (1/s), five sets each, and one output, the racket tilt (deg),
+// with one rule table per spin class (the paper's Table 1 topspin, Table 2 backspin).
+//
+// Spin sets per class: the paper's Fig. 6(b) axis is the signed a_z/v_y (Eq. 5), which is
+// positive for topspin and negative for backspin, so its W_S..W_B run from the weakest to
+// the strongest topspin but from the strongest to the weakest backspin. On s = |a_z/v_y|
+// the topspin W sets therefore ascend and the backspin W sets descend (W_S = strongest
+// backspin); only then do the verbatim tables say what the text says (stronger spin,
+// more tilt). docs/fuzzy.md has the argument.
+//
+// Inference: AND = min, implication = min (clipping), aggregation = max, defuzzification
+// = centre of gravity, computed exactly by integrating the piecewise-linear aggregate
+// (no sampling). Out-of-range inputs are clamped to their universe (the result says so).
+//
+// Sign of tilt_deg (docs/fuzzy.md, docs/kinematics.md): the pitch of the racket normal
+// above the horizontal, about the racket's handle axis. Positive opens the face (normal
+// tilts up: "backward and upward", backspin); negative closes it (normal tilts down:
+// "forward and downward", topspin). 0 = face vertical, normal along the swing direction.
+//
+// Targets: spinstrike_fuzzy (this header's runtime part; depends on nothing but the C++
+// standard library and spinstrike_base) and spinstrike_fuzzy_io (LoadFuzzyParams /
+// SaveFuzzyParams; offline, links spinstrike_io and OpenCV core).
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "spinstrike/base.hpp"
+
+namespace spinstrike {
+
+inline constexpr int kFuzzySets = 5;
+
+enum class SpinClass { kTop = 0, kBack = 1 };
+const char* ToString(SpinClass spin) noexcept;  // "top" / "back"
+
+// Set labels in universe order, as the paper names them.
+inline constexpr std::array<const char*, kFuzzySets> kZLabels = {"Z_L", "Z_ML", "Z_M", "Z_MH", "Z_H"};
+inline constexpr std::array<const char*, kFuzzySets> kSpinLabels = {"W_S", "W_MS", "W_M", "W_MB", "W_B"};
+inline constexpr std::array<const char*, kFuzzySets> kTopLabels = {"T_S", "T_MS", "T_M", "T_MB", "T_B"};
+inline constexpr std::array<const char*, kFuzzySets> kBackLabels = {"B_S", "B_MS", "B_M", "B_MB", "B_B"};
+const std::array<const char*, kFuzzySets>& OutputLabels(SpinClass spin) noexcept;
+
+// A trapezoid membership function: 0 outside [a, d], rising linearly on [a, b], 1 on
+// [b, c], falling on [c, d]. A triangle has b == c; a left shoulder a == b at the
+// universe minimum, a right shoulder c == d at the maximum.
+// Invariant (checked by ValidateFuzzyParams): a <= b <= c <= d and a < d.
+struct MembershipSet {
+  double a = 0.0, b = 0.0, c = 0.0, d = 0.0;
+  double Membership(double x) const noexcept;
+  double Centre() const noexcept { return 0.5 * (b + c); }  // middle of the core
+};
+
+// A linguistic variable: universe [min, max] and its five sets in label order.
+struct FuzzyVariable {
+  double min = 0.0, max = 0.0;
+  std::array<MembershipSet, kFuzzySets> sets{};
+  double Clamp(double x) const noexcept { return x < min ? min : (x > max ? max : x); }
+};
+
+// The rule base of one spin class: rules[i][j] is the index (0..4, label order) of the
+// output set for "z_hp is Z_i and s is W_j" (rows Z_L..Z_H, columns W_S..W_B).
+using RuleTable = std::array<std::array<int, kFuzzySets>, kFuzzySets>;
+
+struct SpinController {
+  FuzzyVariable spin_per_s;  // input 2, s = |a_z/v_y|, sets W_S..W_B (see the note above)
+  FuzzyVariable tilt_deg;    // output universe and sets (label order S..B)
+  RuleTable rules{};
+};
+
+// Everything fuzzy.yml holds (format spinstrike-fuzzy, version 1; docs/fuzzy.md).
+struct FuzzyParams {
+  FuzzyVariable z_hp_cm;  // input 1, sets Z_L..Z_H, ascending (shared by both classes)
+  SpinController top;     // Table 1: W sets ascending in s, output sets T_S..T_B
+  SpinController back;    // Table 2: W sets descending in s, output sets B_S..B_B
+  const SpinController& For(SpinClass spin) const noexcept { return spin == SpinClass::kTop ? top : back; }
+  SpinController& For(SpinClass spin) noexcept { return spin == SpinClass::kTop ? top : back; }
+};
+
+// Every violated constraint, each naming its key (e.g. "z_hp_cm.sets.Z_ML: b > c"):
+// finite values; min < max; each set a <= b <= c <= d, a < d, inside its universe; sets
+// ordered monotonically by label (every break point non-decreasing, or for the spin and
+// tilt variables alternatively all non-increasing; z_hp ascending only); neighbours
+// overlapping so every value in the universe has a positive membership; input variables
+// with a shoulder at each end of the universe (full membership up to the edge); rule
+// entries in 0..4. Empty when valid.
+std::vector<std::string> ValidateFuzzyParams(const FuzzyParams& params);
+
+// The paper's Table 1 / Table 2 as printed (row z_hp Z_L..Z_H, column W_S..W_B).
+RuleTable PaperRuleTable(SpinClass spin) noexcept;
+
+// Status of one inference. kOk also when inputs were clamped (see TiltResult flags).
+enum class TiltStatus { kOk = 0, kNonFiniteInput, kNoRuleFired };
+const char* ToString(TiltStatus status) noexcept;
+
+struct TiltResult {
+  double tilt_deg = 0.0;      // 0 unless status == kOk
+  TiltStatus status = TiltStatus::kOk;
+  bool z_clamped = false;     // z_hp was outside its universe and was clamped
+  bool spin_clamped = false;  // s was outside its universe and was clamped
+  // Firing strength of each output set after max-aggregation over the rules (label order).
+  std::array<double, kFuzzySets> strength{};
+};
+
+// The controller. Invariant: its parameters passed ValidateFuzzyParams (Create checks).
+// Evaluate is real-time safe: noexcept, no allocation, no locks, bounded work.
+class TiltController {
+ public:
+  static Result<TiltController> Create(const FuzzyParams& params);
+  const FuzzyParams& params() const noexcept { return params_; }
+
+  // Tilt for a ball of the given class. s is |a_z/v_y| (the sign is dropped, so either
+  // a_z/v_y itself or its magnitude may be passed). NaN/inf inputs -> kNonFiniteInput.
+  TiltResult Evaluate(SpinClass spin, double z_hp_cm, double spin_per_s) const noexcept;
+
+ private:
+  explicit TiltController(const FuzzyParams& params) : params_(params) {}
+  FuzzyParams params_;
+};
+
+// The aggregated output membership mu(y) = max_k min(strength_k, set_k(y)) — the function
+// whose centroid Evaluate returns; exposed for tests and plots. Real-time safe.
+double AggregateMembership(const FuzzyVariable& output, const std::array<double, kFuzzySets>& strength,
+                           double y) noexcept;
+
+// Exact centroid of the aggregate over [output.min, output.max]; NaN when its area is 0.
+// Real-time safe.
+double ExactCentroid(const FuzzyVariable& output, const std::array<double, kFuzzySets>& strength) noexcept;
+
+// ---------------------------------------------------------------------------------------
+// Offline: fuzzy.yml (link spinstrike_fuzzy_io). Errors name the file and every bad key.
+
+inline constexpr const char* kFuzzyFormat = "spinstrike-fuzzy";
+inline constexpr int kFuzzyVersion = 1;
+
+Result<FuzzyParams> LoadFuzzyParams(const std::string& path);
+// Writes atomically with provenance (command line, input files and their hashes).
+Status SaveFuzzyParams(const std::string& path, const FuzzyParams& params, const std::string& command,
+                       const std::vector<std::string>& input_paths);
+
+// Exports for peer tools: fuzzylite 6 FLL and MATLAB FIS text of one spin class's engine,
+// inputs `z_hp` and `spin`, output `tilt`, numbers with %.17g (exact round trip).
+// `resolution` is the Centroid resolution fuzzylite/MATLAB sample with.
+std::string ToFll(const FuzzyParams& params, SpinClass spin, int resolution = 100);
+std::string ToFis(const FuzzyParams& params, SpinClass spin, int resolution = 101);
+
+}  // namespace spinstrike

@@ -1,0 +1,11 @@
+# fuzzylite (Debian libfuzzylite-dev) is a test oracle only: linked here and into the
+# benchmark, never into a product target.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FUZZYLITE REQUIRED IMPORTED_TARGET fuzzylite)
+
+spinstrike_test(fuzzy_test SOURCES rules_test.cpp controller_test.cpp fuzzy_file_test.cpp
+  LIBS spinstrike_fuzzy spinstrike_fuzzy_io spinstrike_io)
+spinstrike_test(fuzzylite_test SOURCES fuzzylite_test.cpp
+  LIBS spinstrike_fuzzy spinstrike_fuzzy_io PkgConfig::FUZZYLITE)
+spinstrike_test(fuzzy_cli_test SOURCES fuzzy_cli_test.cpp
+  LIBS spinstrike_fuzzy spinstrike_fuzzy_io spinstrike_io PkgConfig::FUZZYLITE LABELS cli)

@@ -1,0 +1,80 @@
+// spinstrike export-fuzzy as a user runs it: files written, fuzzylite reads them, bad
+// input exits 1 naming the file, bad usage exits 2.
+#include <fl/Headers.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <filesystem>
+#include <memory>
+
+#include "spinstrike/io.hpp"
+#include "test_util.hpp"
+
+namespace spinstrike {
+namespace {
+
+struct RunResult {
+  int code = -1;
+  std::string out, err;
+};
+
+RunResult Spinstrike(const std::string& args) {
+  const std::string out = test::TempPath("stdout"), err = test::TempPath("stderr");
+  const std::string cmd = std::string(SPINSTRIKE_BINARY) + " " + args + " >" + out + " 2>" + err + " </dev/null";
+  const int status = std::system(cmd.c_str());
+  RunResult r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = *ReadFile(out);
+  r.err = *ReadFile(err);
+  return r;
+}
+
+TEST(ExportFuzzyCommand, WritesFllFilesThatFuzzyliteEvaluatesLikeOurController) {
+  const std::string dir = test::TempPath("fll");
+  const RunResult r = Spinstrike("export-fuzzy --fuzzy " + test::kDefaultFuzzy + " --format fll --out " + dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("topspin.fll"), std::string::npos);
+  auto ours = TiltController::Create(test::DefaultParams());
+  ASSERT_TRUE(ours.ok());
+  for (SpinClass spin : {SpinClass::kTop, SpinClass::kBack}) {
+    const std::string path = dir + (spin == SpinClass::kTop ? "/topspin.fll" : "/backspin.fll");
+    fl::FllImporter importer;
+    std::unique_ptr<fl::Engine> engine(importer.fromFile(path));
+    std::string why;
+    ASSERT_TRUE(engine->isReady(&why)) << why;
+    engine->getInputVariable("z_hp")->setValue(27.3);
+    engine->getInputVariable("spin")->setValue(0.44);
+    engine->process();
+    EXPECT_NEAR(engine->getOutputVariable("tilt")->getValue(), ours->Evaluate(spin, 27.3, 0.44).tilt_deg, 0.02);
+  }
+}
+
+TEST(ExportFuzzyCommand, WritesMatlabFisFiles) {
+  const std::string dir = test::TempPath("fis");
+  const RunResult r = Spinstrike("export-fuzzy --fuzzy " + test::kDefaultFuzzy + " --format fis --out " + dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto text = ReadFile(dir + "/backspin.fis");
+  ASSERT_TRUE(text.ok());
+  EXPECT_NE(text->find("DefuzzMethod='centroid'"), std::string::npos);
+}
+
+TEST(ExportFuzzyCommand, BadParameterFileExitsOneNamingFileAndKey) {
+  std::string text = *ReadFile(test::kDefaultFuzzy);
+  text.replace(text.find("version: 1"), 10, "version: 9");
+  const std::string bad = test::WriteText("bad-version.yml", text);
+  const RunResult r = Spinstrike("export-fuzzy --fuzzy " + bad + " --out " + test::TempPath("never"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find(bad + ": key 'version'"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(test::TempPath("never") + "/topspin.fll"));
+}
+
+TEST(ExportFuzzyCommand, UnknownFormatIsBadUsageAndHelpWorks) {
+  EXPECT_EQ(Spinstrike("export-fuzzy --fuzzy " + test::kDefaultFuzzy + " --format xls --out x").code, 2);
+  const RunResult help = Spinstrike("export-fuzzy --help");
+  EXPECT_EQ(help.code, 0);
+  EXPECT_NE(help.out.find("--quiet"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace spinstrike
