@@ -21,7 +21,11 @@ void ExpectRoundTrips(const RobotParams& robot, int* reached) {
   for (double radial = 38.0; radial <= 52.0; radial += 0.5) {
     for (double z = 0.0; z <= 50.0; z += 1.25) {
       ArmPose pose;
-      if (ArmInverse(robot, {radial, z}, &pose) != KinematicsStatus::kOk) continue;
+      if (ArmInverse(robot, {radial, z}, &pose) != KinematicsStatus::kOk) {
+        // The assumed geometry reaches the whole swing-radius window at table heights.
+        EXPECT_FALSE(radial >= 40.0 && radial <= 50.0) << "unreachable r " << radial << " z " << z;
+        continue;
+      }
       ++*reached;
       const ArmPoint p = ArmForward(robot, pose);
       EXPECT_NEAR(p.radial_cm, radial, 1e-9);

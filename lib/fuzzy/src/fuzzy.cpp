@@ -134,15 +134,23 @@ double ExactCentroid(const FuzzyVariable& output, const std::array<double, kFuzz
     // On [p, q] every clipped set is one line; the aggregate is their upper envelope,
     // linear between the points where two lines cross.
     std::array<Line, kFuzzySets> lines{};
+    int n_live = 0;  // lines not identically zero on [p, q]
     for (int i = 0; i < n_active; ++i) {
       const auto k = static_cast<size_t>(active[static_cast<size_t>(i)]);
-      lines[static_cast<size_t>(i)] = ClippedPiece(output.sets[k], strength[k], mid);
+      const Line line = ClippedPiece(output.sets[k], strength[k], mid);
+      if (line.offset != 0.0 || line.slope != 0.0) lines[static_cast<size_t>(n_live++)] = line;
     }
+    if (n_live == 0) continue;
+    if (n_live == 1) {
+      AddPiece(p, q, lines[0].At(p), lines[0].At(q), area, moment);
+      continue;
+    }
+    const int n_lines = n_live;
     std::array<double, 2 + kFuzzySets * (kFuzzySets - 1) / 2> sub{};
     int m = 0;
     sub[static_cast<size_t>(m++)] = p;
-    for (int i = 0; i < n_active; ++i) {
-      for (int j = i + 1; j < n_active; ++j) {
+    for (int i = 0; i < n_lines; ++i) {
+      for (int j = i + 1; j < n_lines; ++j) {
         const Line& li = lines[static_cast<size_t>(i)];
         const Line& lj = lines[static_cast<size_t>(j)];
         const double dp = li.At(p) - lj.At(p), dq = li.At(q) - lj.At(q);
@@ -156,7 +164,7 @@ double ExactCentroid(const FuzzyVariable& output, const std::array<double, kFuzz
     SortPrefix(sub, m);
     auto envelope = [&](double y) {
       double v = 0.0;
-      for (int i = 0; i < n_active; ++i) v = std::max(v, lines[static_cast<size_t>(i)].At(y));
+      for (int i = 0; i < n_lines; ++i) v = std::max(v, lines[static_cast<size_t>(i)].At(y));
       return v;
     };
     double y0 = sub[0], m0 = envelope(y0);
