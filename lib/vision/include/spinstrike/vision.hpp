@@ -1,0 +1,213 @@
+// spinstrike/vision.hpp — the ball detector (the paper's §2.2: an HSV threshold and the
+// ball's circle), with a sub-pixel centre, size and roundness checks, and a
+// region-of-interest tracker that keeps one camera's ball from frame to frame.
+//
+// Pixels follow OpenCV: (u, v) = (column, row), the centre of pixel (i, j) is at (i, j).
+// A motion-blurred ball is a disc swept along a short segment during the exposure; its
+// centre is the middle of that segment (the ball at mid-exposure), its radius the disc's.
+//
+// Links OpenCV core and imgproc only. Real-time use: BallDetector::Detect and
+// BallTracker::Track are noexcept, return a status instead of failing, and allocate nothing
+// after the first full-frame search of a given image size (buffers are reused).
+// Threading: a BallDetector or BallTracker holds per-call buffers, so an instance is used
+// by one thread at a time. Use one tracker per camera; trackers of different cameras may
+// run concurrently on different threads.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "spinstrike/base.hpp"
+
+namespace spinstrike {
+
+// ---------------------------------------------------------------------------------------
+// Configuration (a `spinstrike-detector` YAML file, configs/detector.yml)
+
+// How the centre is measured from the thresholded blob.
+enum class CentreMethod {
+  kSoftMoments,      // moments of per-pixel ball coverage, unmixed from the ball and
+                     // background colours: uses the anti-aliased and blurred edge (default)
+  kMaskMoments,      // moments of the binary HSV mask
+  kEnclosingCircle,  // cv::minEnclosingCircle of the mask pixels (the paper's method)
+};
+const char* ToString(CentreMethod m);  // "soft_moments", "mask_moments", "enclosing_circle"
+std::optional<CentreMethod> CentreMethodFromString(const std::string& text);
+
+struct DetectorConfig {
+  // HSV box. Hue in degrees [0, 360]; hue_min_deg > hue_max_deg wraps through 0 (reds).
+  // Saturation and value on OpenCV's 8-bit scale [0, 255].
+  double hue_min_deg = 0.0, hue_max_deg = 50.0;
+  int sat_min = 110, sat_max = 255;
+  int val_min = 70, val_max = 255;
+  // Accepted ball radius in pixels (the disc's radius, not the blur streak's).
+  double min_radius_px = 2.5, max_radius_px = 40.0;
+  // Roundness: blob area over the area of the smallest disc-swept-along-its-axis that holds
+  // it (1 for a perfect disc or blur streak, ~0.64 for a square, ~0.41 for a triangle).
+  double min_fill = 0.78;
+  // Longest accepted blur streak: (half length + radius) / radius.
+  double max_elongation = 4.0;
+  CentreMethod centre_method = CentreMethod::kSoftMoments;
+  // Tracked search window: half-size = roi_radius_factor * predicted radius + roi_margin_px
+  // + the prediction's own margin (capped at roi_max_margin_px).
+  double roi_radius_factor = 3.0;
+  double roi_margin_px = 6.0;
+  double roi_max_margin_px = 120.0;
+  // Search the whole frame when the ball is not in the window.
+  bool full_frame_fallback = true;
+  // Full-frame search: the frame is sampled every search_step_px pixels (0: chosen from
+  // min_radius_px so that every ball of the accepted size covers a sample), and at most
+  // max_candidates blobs of the sampled mask are refined at full resolution.
+  int search_step_px = 0;
+  int max_candidates = 6;
+  // Tracker: the ball counts as lost after this many frames in a row without it.
+  int max_missed_frames = 3;
+
+  // Every violated constraint, listed, naming the key ("size.min_radius_px: ...").
+  Status Validate() const;
+  // The sampling step the full-frame search uses.
+  int SearchStep() const;
+};
+
+inline constexpr const char* kDetectorFormat = "spinstrike-detector";
+inline constexpr int kDetectorVersion = 1;
+
+// Reads and validates a detector config; every problem (unknown key, wrong type, a value
+// out of range, min > max) is listed in one Error naming the file and the key. Missing
+// keys keep the defaults above.
+Result<DetectorConfig> LoadDetectorConfig(const std::string& path);
+Status SaveDetectorConfig(const std::string& path, const DetectorConfig& config);
+
+// ---------------------------------------------------------------------------------------
+// Detection
+
+enum class DetectStatus {
+  kFound,
+  kNoBlob,           // nothing in the HSV box
+  kTooSmall,         // the best blob's radius is below min_radius_px
+  kTooLarge,         // above max_radius_px
+  kNotRound,         // fill below min_fill or streak longer than max_elongation
+  kAtImageBorder,    // the blob touches the image border (its centre would be biased)
+  kEmptyImage,
+  kWrongImageType,   // not 8-bit, 3-channel BGR
+  kInvalidConfig,    // the detector was built from a config that fails Validate()
+  kInternalError,    // OpenCV threw (should not happen; reported, not thrown)
+};
+const char* ToString(DetectStatus s);
+
+// Where the ball is expected: centre and radius in pixels, and how far off the prediction
+// may be (pixels, added to the window's half-size).
+struct Prediction {
+  double u_px = 0.0, v_px = 0.0;
+  double radius_px = 0.0;
+  double margin_px = 0.0;
+};
+
+struct Detection {
+  DetectStatus status = DetectStatus::kNoBlob;
+  bool found = false;             // status == kFound
+  double u_px = 0.0, v_px = 0.0;  // centre (mid-exposure for a blurred ball)
+  double radius_px = 0.0;
+  double streak_px = 0.0;         // blur streak length (0 for a still ball)
+  double streak_angle_deg = 0.0;  // its direction, from +u toward +v
+  double score = 0.0;             // fill (roundness) of the accepted blob, (0, 1]
+  bool full_frame = false;        // found by the full-frame search, not the window
+  cv::Rect roi;                   // last window searched at full resolution
+};
+
+namespace vision_detail {
+struct StadiumFit;  // blob shape: a disc swept along a segment (detector.cpp)
+}
+
+// The detector. Guards its reusable buffers; see the threading note at the top.
+class BallDetector {
+ public:
+  explicit BallDetector(const DetectorConfig& config = {});
+
+  // Finds the ball in a BGR 8-bit frame. With a prediction it searches the window around
+  // it first, then (full_frame_fallback) the whole frame; without one, the whole frame.
+  // Bad images give kEmptyImage / kWrongImageType. Real-time safe.
+  Detection Detect(const cv::Mat& bgr, const std::optional<Prediction>& prediction = std::nullopt) noexcept;
+  // Only the window around the prediction, never the whole frame.
+  Detection DetectInWindow(const cv::Mat& bgr, const Prediction& prediction) noexcept;
+  // Only the full-frame search (sampled pass + full-resolution refinement).
+  Detection DetectFullFrame(const cv::Mat& bgr) noexcept;
+
+  const DetectorConfig& config() const { return config_; }
+
+ private:
+  // A connected blob of a thresholded mask, in the mask's pixel coordinates.
+  struct Blob {
+    int begin = 0, end = 0;  // its pixels' range in pixels_
+    int min_x = 0, min_y = 0, max_x = 0, max_y = 0;
+    double sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
+    int area() const { return end - begin; }
+  };
+  // A thresholded view: mask and labels of a w x h image (a window or the sampled frame).
+  struct View {
+    cv::Rect rect;  // full-resolution rectangle it covers (sampled: step pixels per cell)
+    int step = 1;
+    int width = 0, height = 0;
+    std::uint8_t* mask = nullptr;
+    int* labels = nullptr;
+    const std::uint8_t* hsv = nullptr;
+  };
+
+  Detection Fail(DetectStatus s) const;
+  DetectStatus CheckImage(const cv::Mat& bgr) const;
+  void ThresholdHsv(View& view) const;
+  void LabelBlobs(const View& view);
+  Detection SearchWindow(const cv::Mat& bgr, cv::Rect window, bool grow);
+  bool Measure(const cv::Mat& bgr, const View& view, const Blob& blob, int label, Detection& out,
+               DetectStatus& why);
+  void SoftMoments(const cv::Mat& bgr, const View& view, const Blob& blob, int label, double cx, double cy,
+                   const vision_detail::StadiumFit& mask_fit, double& u, double& v,
+                   vision_detail::StadiumFit& fit) const;
+  cv::Rect WindowAround(double u, double v, double half, const cv::Size& image) const;
+  void EnsureCapacity(size_t pixels);
+
+  DetectorConfig config_;
+  bool config_ok_ = true;
+  std::array<bool, 180> hue_ok_{};  // OpenCV hue (0..179, degrees / 2) inside the box
+  int max_window_ = 0;              // longest side of a full-resolution window
+  std::vector<std::uint8_t> hsv_buf_, mask_buf_;  // window or sampled-frame buffers
+  std::vector<int> label_buf_;
+  std::vector<int> pixels_;         // blob pixels (index y * width + x), flood-fill queue
+  std::vector<Blob> blobs_;         // at most kMaxBlobs, the largest ones
+  std::vector<cv::Point> points_;   // enclosing-circle input
+  cv::Mat small_bgr_;               // the sampled frame
+  static constexpr int kMaxBlobs = 64;
+};
+
+// Keeps one camera's ball across frames: predicts its centre from the last detections
+// (constant acceleration in the image with three, constant velocity with two), searches
+// the window there, and falls back to the full frame when the ball is lost (more than
+// max_missed_frames misses in a row) or when there is no track yet. One per camera; not
+// shared between threads.
+class BallTracker {
+ public:
+  explicit BallTracker(const DetectorConfig& config = {});
+  // Frame taken at t_ms (any monotonic clock in ms; frames may be skipped). Real-time safe.
+  Detection Track(const cv::Mat& bgr, double t_ms) noexcept;
+  // The prediction for a frame at t_ms, if the ball is tracked.
+  std::optional<Prediction> Predict(double t_ms) const noexcept;
+  void Reset() noexcept;
+  bool tracking() const { return count_ > 0; }
+  int missed_frames() const { return missed_; }
+  BallDetector& detector() { return detector_; }
+
+ private:
+  struct Sample {
+    double t_ms, u_px, v_px, radius_px;
+  };
+  BallDetector detector_;
+  std::array<Sample, 3> history_{};  // newest last
+  int count_ = 0;                    // valid samples in history_ (0..3)
+  int missed_ = 0;
+};
+
+}  // namespace spinstrike

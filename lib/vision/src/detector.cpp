@@ -1,0 +1,494 @@
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+#include "spinstrike/vision.hpp"
+
+namespace spinstrike {
+namespace vision_detail {
+
+// Shape of a blob, modelled as a disc swept along a segment (a "stadium").
+struct StadiumFit {
+  double k = 0.0;          // half length over radius
+  double radius = 0.0;
+  double half_length = 0.0;
+  double cos_a = 1.0, sin_a = 0.0;  // axis direction
+};
+
+}  // namespace vision_detail
+namespace {
+
+using vision_detail::StadiumFit;
+
+// Second moments of a disc of radius r swept along a segment of half length h = k r
+// (a "stadium"), divided by r^2: across the segment (f_across) and along it (f_along).
+double StadiumAcross(double k) { return (4.0 * k / 3.0 + kPi / 4.0) / (kPi + 4.0 * k); }
+double StadiumAlong(double k) {
+  return (4.0 * k * k * k / 3.0 + kPi * k * k + 8.0 * k / 3.0 + kPi / 4.0) / (kPi + 4.0 * k);
+}
+
+// Stadium of a uniform blob from its area and central second moments: the ratio of the
+// moments gives k, the area A = r^2 (pi + 4k) the radius.
+
+StadiumFit FitStadium(double area, double cxx, double cyy, double cxy) {
+  StadiumFit f;
+  const double mean = 0.5 * (cxx + cyy);
+  const double diff = std::sqrt(0.25 * (cxx - cyy) * (cxx - cyy) + cxy * cxy);
+  const double l_major = mean + diff, l_minor = std::max(mean - diff, 1e-9);
+  const double angle = 0.5 * std::atan2(2.0 * cxy, cxx - cyy);
+  f.cos_a = std::cos(angle);
+  f.sin_a = std::sin(angle);
+  const double ratio = l_major / l_minor;
+  // StadiumAlong/StadiumAcross rises monotonically from 1 at k = 0.
+  double lo = 0.0, hi = 40.0;
+  if (ratio <= 1.0) {
+    hi = 0.0;
+  } else {
+    for (int i = 0; i < 40; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (StadiumAlong(mid) / StadiumAcross(mid) < ratio ? lo : hi) = mid;
+    }
+  }
+  f.k = 0.5 * (lo + hi);
+  f.radius = std::sqrt(std::max(area, 0.0) / (kPi + 4.0 * f.k));
+  f.half_length = f.k * f.radius;
+  return f;
+}
+
+// Distance of (x, y) from the segment of half length h along (ca, sa) through (cx, cy).
+inline double SegmentDistance(double x, double y, double cx, double cy, const StadiumFit& f) {
+  const double dx = x - cx, dy = y - cy;
+  const double a = dx * f.cos_a + dy * f.sin_a;
+  const double b = -dx * f.sin_a + dy * f.cos_a;
+  const double over = std::max(std::abs(a) - f.half_length, 0.0);
+  return std::sqrt(over * over + b * b);
+}
+
+}  // namespace
+
+BallDetector::BallDetector(const DetectorConfig& config) : config_(config) {
+  config_ok_ = config_.Validate().ok();
+  for (int h = 0; h < 180; ++h) {
+    const double deg = 2.0 * h;
+    hue_ok_[static_cast<size_t>(h)] = config_.hue_min_deg <= config_.hue_max_deg
+                                          ? deg >= config_.hue_min_deg && deg <= config_.hue_max_deg
+                                          : deg >= config_.hue_min_deg || deg <= config_.hue_max_deg;
+  }
+  if (!config_ok_) return;
+  // The largest window: a tracked one around the largest ball with the largest margin, or
+  // a full-frame refinement around the longest accepted streak.
+  const double r = config_.max_radius_px;
+  const double half = config_.roi_radius_factor * r + r * config_.max_elongation + config_.roi_margin_px +
+                      config_.roi_max_margin_px + 2.0 * config_.SearchStep() + 8.0;
+  max_window_ = 2 * static_cast<int>(std::ceil(half)) + 1;
+  EnsureCapacity(static_cast<size_t>(max_window_) * static_cast<size_t>(max_window_));
+  blobs_.reserve(kMaxBlobs + 1);
+}
+
+void BallDetector::EnsureCapacity(size_t pixels) {
+  if (mask_buf_.size() >= pixels) return;
+  hsv_buf_.resize(3 * pixels);
+  mask_buf_.resize(pixels);
+  label_buf_.resize(pixels);
+  pixels_.resize(pixels);
+  points_.reserve(pixels);
+}
+
+Detection BallDetector::Fail(DetectStatus s) const {
+  Detection d;
+  d.status = s;
+  return d;
+}
+
+DetectStatus BallDetector::CheckImage(const cv::Mat& bgr) const {
+  if (!config_ok_) return DetectStatus::kInvalidConfig;
+  if (bgr.empty() || bgr.dims != 2) return DetectStatus::kEmptyImage;
+  if (bgr.type() != CV_8UC3) return DetectStatus::kWrongImageType;
+  return DetectStatus::kFound;
+}
+
+cv::Rect BallDetector::WindowAround(double u, double v, double half, const cv::Size& image) const {
+  if (!std::isfinite(u) || !std::isfinite(v) || !std::isfinite(half)) return {};
+  half = std::min(half, 0.5 * (max_window_ - 1));
+  const double x0 = std::floor(u - half), y0 = std::floor(v - half);
+  const double x1 = std::ceil(u + half) + 1, y1 = std::ceil(v + half) + 1;
+  const int ix0 = static_cast<int>(std::clamp(x0, 0.0, static_cast<double>(image.width)));
+  const int iy0 = static_cast<int>(std::clamp(y0, 0.0, static_cast<double>(image.height)));
+  const int ix1 = static_cast<int>(std::clamp(x1, 0.0, static_cast<double>(image.width)));
+  const int iy1 = static_cast<int>(std::clamp(y1, 0.0, static_cast<double>(image.height)));
+  if (ix1 - ix0 < 3 || iy1 - iy0 < 3) return {};
+  return {ix0, iy0, std::min(ix1 - ix0, max_window_), std::min(iy1 - iy0, max_window_)};
+}
+
+void BallDetector::ThresholdHsv(View& view) const {
+  const int n = view.width * view.height;
+  const std::uint8_t* p = view.hsv;
+  const int smin = config_.sat_min, smax = config_.sat_max, vmin = config_.val_min, vmax = config_.val_max;
+  for (int i = 0; i < n; ++i, p += 3) {
+    const bool in = p[0] < 180 && hue_ok_[p[0]] && p[1] >= smin && p[1] <= smax && p[2] >= vmin && p[2] <= vmax;
+    view.mask[i] = in ? 1 : 0;
+  }
+}
+
+// 8-connected flood fill; keeps the kMaxBlobs largest blobs. Allocation-free: pixels_ and
+// blobs_ have their capacity.
+void BallDetector::LabelBlobs(const View& view) {
+  const int w = view.width, h = view.height, n = w * h;
+  std::fill(view.labels, view.labels + n, 0);
+  blobs_.clear();
+  int used = 0;  // pixels_ filled so far
+  int next_label = 1;
+  for (int seed = 0; seed < n; ++seed) {
+    if (!view.mask[seed] || view.labels[seed]) continue;
+    const int label = next_label++;
+    Blob b;
+    b.begin = used;
+    b.min_x = b.max_x = seed % w;
+    b.min_y = b.max_y = seed / w;
+    view.labels[seed] = label;
+    pixels_[static_cast<size_t>(used++)] = seed;
+    for (int q = b.begin; q < used; ++q) {
+      const int idx = pixels_[static_cast<size_t>(q)];
+      const int x = idx % w, y = idx / w;
+      b.min_x = std::min(b.min_x, x);
+      b.max_x = std::max(b.max_x, x);
+      b.min_y = std::min(b.min_y, y);
+      b.max_y = std::max(b.max_y, y);
+      b.sx += x;
+      b.sy += y;
+      b.sxx += static_cast<double>(x) * x;
+      b.syy += static_cast<double>(y) * y;
+      b.sxy += static_cast<double>(x) * y;
+      for (int dy = -1; dy <= 1; ++dy) {
+        const int yy = y + dy;
+        if (yy < 0 || yy >= h) continue;
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int xx = x + dx;
+          if (xx < 0 || xx >= w) continue;
+          const int j = yy * w + xx;
+          if (view.mask[j] && !view.labels[j]) {
+            view.labels[j] = label;
+            pixels_[static_cast<size_t>(used++)] = j;
+          }
+        }
+      }
+    }
+    b.end = used;
+    if (static_cast<int>(blobs_.size()) < kMaxBlobs) {
+      blobs_.push_back(b);
+    } else {
+      auto smallest = std::min_element(blobs_.begin(), blobs_.end(),
+                                       [](const Blob& a, const Blob& c) { return a.area() < c.area(); });
+      if (smallest->area() < b.area()) *smallest = b;
+    }
+  }
+  std::sort(blobs_.begin(), blobs_.end(), [](const Blob& a, const Blob& c) { return a.area() > c.area(); });
+}
+
+// Checks one blob of a full-resolution window and measures it. False with `why` set when
+// it is not an acceptable ball.
+bool BallDetector::Measure(const cv::Mat& bgr, const View& view, const Blob& blob, int label, Detection& out,
+                           DetectStatus& why) {
+  const int w = view.width;
+  const double n = blob.area();
+  if (blob.min_x + view.rect.x == 0 || blob.min_y + view.rect.y == 0 || blob.max_x + view.rect.x == bgr.cols - 1 ||
+      blob.max_y + view.rect.y == bgr.rows - 1) {
+    why = DetectStatus::kAtImageBorder;
+    return false;
+  }
+  const double cx = blob.sx / n, cy = blob.sy / n;
+  const StadiumFit mask_fit =
+      FitStadium(n, blob.sxx / n - cx * cx, blob.syy / n - cy * cy, blob.sxy / n - cx * cy);
+  if (mask_fit.radius < config_.min_radius_px) {
+    why = DetectStatus::kTooSmall;
+    return false;
+  }
+  if (mask_fit.radius > config_.max_radius_px) {
+    why = DetectStatus::kTooLarge;
+    return false;
+  }
+  if (1.0 + mask_fit.k > config_.max_elongation) {
+    why = DetectStatus::kNotRound;
+    return false;
+  }
+  // Fill: the blob's area over the smallest stadium on its axis that encloses it (pixel
+  // centres, plus a quarter pixel for their extent).
+  double r_enc = 0.0;
+  for (int q = blob.begin; q < blob.end; ++q) {
+    const int idx = pixels_[static_cast<size_t>(q)];
+    r_enc = std::max(r_enc, SegmentDistance(idx % w, idx / w, cx, cy, mask_fit));
+  }
+  r_enc += 0.25;
+  const double fill = n / (kPi * r_enc * r_enc + 4.0 * r_enc * mask_fit.half_length);
+  if (fill < config_.min_fill) {
+    why = DetectStatus::kNotRound;
+    return false;
+  }
+
+  double u = cx, v = cy;
+  StadiumFit fit = mask_fit;
+  if (config_.centre_method == CentreMethod::kEnclosingCircle) {
+    points_.clear();
+    for (int q = blob.begin; q < blob.end; ++q) {
+      const int idx = pixels_[static_cast<size_t>(q)];
+      points_.emplace_back(idx % w, idx / w);
+    }
+    cv::Point2f c;
+    float radius = 0.0f;
+    cv::minEnclosingCircle(points_, c, radius);
+    u = c.x;
+    v = c.y;
+    fit.radius = radius;
+    fit.half_length = 0.0;
+  } else if (config_.centre_method == CentreMethod::kSoftMoments) {
+    SoftMoments(bgr, view, blob, label, cx, cy, mask_fit, u, v, fit);
+  }
+  out = Detection{};
+  out.status = DetectStatus::kFound;
+  out.found = true;
+  out.u_px = u + view.rect.x;
+  out.v_px = v + view.rect.y;
+  out.radius_px = fit.radius;
+  out.streak_px = 2.0 * fit.half_length;
+  out.streak_angle_deg = RadToDeg(std::atan2(fit.sin_a, fit.cos_a));
+  out.score = std::min(fill, 1.0);
+  out.roi = view.rect;
+  return true;
+}
+
+// Sub-pixel centre from the ball's coverage of each pixel near the blob: every pixel's
+// colour is unmixed between the local background (median of a ring around the blob) and
+// the ball (mean of the blob's core). Pixels that are no mix of the two (a white line)
+// weigh nothing. For a disc of radius r blurred along a segment of length L the coverage
+// has area pi r^2 and second moments r^2/4 across and r^2/4 + L^2/12 along, whatever the
+// threshold cut off; the region is re-fitted to the coverage twice so the blurred tails
+// are inside it. Leaves u, v, fit unchanged when the colours do not separate.
+void BallDetector::SoftMoments(const cv::Mat& bgr, const View& view, const Blob& blob, int label, double cx,
+                               double cy, const StadiumFit& mask_fit, double& u, double& v, StadiumFit& fit) const {
+  const int w = view.width;
+  auto pixel = [&](int x, int y) { return bgr.ptr<std::uint8_t>(y + view.rect.y) + 3 * (x + view.rect.x); };
+  const double r = mask_fit.radius;
+  const int x0 = std::max(blob.min_x - 6, 0), x1 = std::min(blob.max_x + 6, view.width - 1);
+  const int y0 = std::max(blob.min_y - 6, 0), y1 = std::min(blob.max_y + 6, view.height - 1);
+  double core[3] = {0, 0, 0};
+  int n_core = 0;
+  std::array<std::array<int, 256>, 3> hist{};
+  int n_bg = 0;
+  for (int pass = 0; pass < 2 && n_core == 0; ++pass) {
+    const double core_r = pass == 0 ? r - 1.5 : r + 1.0;
+    for (int y = y0; y <= y1; ++y) {
+      for (int x = x0; x <= x1; ++x) {
+        const int idx = y * w + x;
+        const double d = SegmentDistance(x, y, cx, cy, mask_fit);
+        const std::uint8_t* p = pixel(x, y);
+        if (view.labels[idx] == label && d <= core_r) {
+          for (int c = 0; c < 3; ++c) core[c] += p[c];
+          ++n_core;
+        } else if (pass == 0 && !view.mask[idx] && d >= r + 2.5 && d <= r + 4.5) {
+          for (int c = 0; c < 3; ++c) ++hist[static_cast<size_t>(c)][p[c]];
+          ++n_bg;
+        }
+      }
+    }
+  }
+  if (n_core == 0 || n_bg < 8) return;
+  double bg[3], dir[3], dir2 = 0.0;
+  for (int c = 0; c < 3; ++c) {
+    int seen = 0, level = 0;
+    while (level < 255 && (seen += hist[static_cast<size_t>(c)][static_cast<size_t>(level)]) * 2 < n_bg) ++level;
+    bg[c] = level;
+    dir[c] = core[c] / n_core - bg[c];
+    dir2 += dir[c] * dir[c];
+  }
+  if (dir2 < 900.0) return;  // ball and background colours closer than ~30 levels
+  const double max_residual2 = 0.04 * dir2 + 100.0;  // 20 % of the colour step plus noise
+  double ru = cx, rv = cy;  // region: a stadium around the coverage
+  StadiumFit region = mask_fit;
+  double region_r = r + 2.0;
+  for (int iter = 0; iter < 3; ++iter) {
+    const double reach = region.half_length + region_r;
+    const int bx0 = std::max(static_cast<int>(std::floor(ru - reach)), 0);
+    const int bx1 = std::min(static_cast<int>(std::ceil(ru + reach)), view.width - 1);
+    const int by0 = std::max(static_cast<int>(std::floor(rv - reach)), 0);
+    const int by1 = std::min(static_cast<int>(std::ceil(rv + reach)), view.height - 1);
+    double sw = 0, swx = 0, swy = 0, swxx = 0, swyy = 0, swxy = 0;
+    for (int y = by0; y <= by1; ++y) {
+      for (int x = bx0; x <= bx1; ++x) {
+        const int idx = y * w + x;
+        if (view.mask[idx] && view.labels[idx] != label) continue;
+        if (SegmentDistance(x, y, ru, rv, region) > region_r) continue;
+        const std::uint8_t* p = pixel(x, y);
+        double diff[3], t = 0.0;
+        for (int c = 0; c < 3; ++c) {
+          diff[c] = p[c] - bg[c];
+          t += diff[c] * dir[c];
+        }
+        t /= dir2;
+        double res2 = 0.0;
+        for (int c = 0; c < 3; ++c) res2 += (diff[c] - t * dir[c]) * (diff[c] - t * dir[c]);
+        if (res2 > max_residual2 && view.labels[idx] != label) continue;
+        const double wgt = std::clamp(t, 0.0, 1.0);
+        const double dx = x - ru, dy = y - rv;  // about the region centre, for precision
+        sw += wgt;
+        swx += wgt * dx;
+        swy += wgt * dy;
+        swxx += wgt * dx * dx;
+        swyy += wgt * dy * dy;
+        swxy += wgt * dx * dy;
+      }
+    }
+    if (sw < 1.0) return;
+    const double mu = swx / sw, mv = swy / sw;
+    const double cxx = swxx / sw - mu * mu, cyy = swyy / sw - mv * mv, cxy = swxy / sw - mu * mv;
+    ru += mu;
+    rv += mv;
+    const double spread = std::sqrt(0.25 * (cxx - cyy) * (cxx - cyy) + cxy * cxy);
+    const double angle = 0.5 * std::atan2(2.0 * cxy, cxx - cyy);
+    region.cos_a = std::cos(angle);
+    region.sin_a = std::sin(angle);
+    region.radius = std::sqrt(sw / kPi);
+    region.half_length = 0.5 * std::sqrt(std::max(0.0, 12.0 * 2.0 * spread));  // L^2/12 = major - minor
+    region.k = region.half_length / std::max(region.radius, 1e-9);
+    region_r = region.radius + 2.0;
+  }
+  u = ru;
+  v = rv;
+  fit = region;
+}
+
+Detection BallDetector::SearchWindow(const cv::Mat& bgr, cv::Rect window, bool grow) {
+  if (window.area() <= 0) return Fail(DetectStatus::kNoBlob);
+  View view;
+  view.rect = window;
+  view.width = window.width;
+  view.height = window.height;
+  view.mask = mask_buf_.data();
+  view.labels = label_buf_.data();
+  view.hsv = hsv_buf_.data();
+  cv::Mat hsv(window.height, window.width, CV_8UC3, hsv_buf_.data());
+  cv::cvtColor(bgr(window), hsv, cv::COLOR_BGR2HSV);
+  ThresholdHsv(view);
+  LabelBlobs(view);
+  Detection best = Fail(DetectStatus::kNoBlob);
+  best.roi = window;
+  DetectStatus why_rejected = DetectStatus::kNoBlob;
+  int cut_blob = -1;  // the largest blob cut by the window's border (not the image's)
+  for (size_t i = 0; i < blobs_.size(); ++i) {
+    const Blob& b = blobs_[i];
+    const bool cut = (b.min_x == 0 && window.x > 0) || (b.min_y == 0 && window.y > 0) ||
+                     (b.max_x == window.width - 1 && window.x + window.width < bgr.cols) ||
+                     (b.max_y == window.height - 1 && window.y + window.height < bgr.rows);
+    if (cut) {
+      if (cut_blob < 0) cut_blob = static_cast<int>(i);
+      continue;
+    }
+    Detection d;
+    DetectStatus why = DetectStatus::kNoBlob;
+    const int label = view.labels[pixels_[static_cast<size_t>(b.begin)]];
+    if (Measure(bgr, view, b, label, d, why)) {
+      if (!best.found || d.score > best.score) best = d;
+    } else if (why_rejected == DetectStatus::kNoBlob) {
+      why_rejected = why;  // of the largest rejected blob
+    }
+  }
+  if (best.found) return best;
+  if (grow && cut_blob >= 0) {
+    // Re-centre on the cut blob with room for the whole of it.
+    const Blob& b = blobs_[static_cast<size_t>(cut_blob)];
+    const double u = window.x + 0.5 * (b.min_x + b.max_x), v = window.y + 0.5 * (b.min_y + b.max_y);
+    const double extent = 0.5 * std::max(b.max_x - b.min_x, b.max_y - b.min_y);
+    const double half = std::max(0.5 * std::max(window.width, window.height), extent) + extent + config_.roi_margin_px;
+    Detection d = SearchWindow(bgr, WindowAround(u, v, half, bgr.size()), false);
+    return d;
+  }
+  if (cut_blob >= 0 && why_rejected == DetectStatus::kNoBlob) why_rejected = DetectStatus::kNotRound;
+  best.status = why_rejected;
+  return best;
+}
+
+Detection BallDetector::DetectInWindow(const cv::Mat& bgr, const Prediction& p) noexcept {
+  try {
+    if (DetectStatus s = CheckImage(bgr); s != DetectStatus::kFound) return Fail(s);
+    const double r = std::clamp(p.radius_px, config_.min_radius_px, config_.max_radius_px);
+    const double margin = std::clamp(p.margin_px, 0.0, config_.roi_max_margin_px);
+    const double half = config_.roi_radius_factor * r + config_.roi_margin_px + margin;
+    return SearchWindow(bgr, WindowAround(p.u_px, p.v_px, half, bgr.size()), true);
+  } catch (...) {
+    return Fail(DetectStatus::kInternalError);
+  }
+}
+
+Detection BallDetector::DetectFullFrame(const cv::Mat& bgr) noexcept {
+  try {
+    if (DetectStatus s = CheckImage(bgr); s != DetectStatus::kFound) return Fail(s);
+    const int step = config_.SearchStep();
+    const int sw = (bgr.cols + step - 1) / step, sh = (bgr.rows + step - 1) / step;
+    small_bgr_.create(sh, sw, CV_8UC3);
+    EnsureCapacity(static_cast<size_t>(sw) * static_cast<size_t>(sh));
+    // Sample the frame (no averaging: a sampled pixel keeps the ball's pure colour).
+    for (int y = 0; y < sh; ++y) {
+      const std::uint8_t* src = bgr.ptr<std::uint8_t>(y * step);
+      std::uint8_t* dst = small_bgr_.ptr<std::uint8_t>(y);
+      for (int x = 0; x < sw; ++x, dst += 3) {
+        const std::uint8_t* p = src + 3 * (x * step);
+        dst[0] = p[0];
+        dst[1] = p[1];
+        dst[2] = p[2];
+      }
+    }
+    View view;
+    view.rect = cv::Rect(0, 0, bgr.cols, bgr.rows);
+    view.step = step;
+    view.width = sw;
+    view.height = sh;
+    view.mask = mask_buf_.data();
+    view.labels = label_buf_.data();
+    view.hsv = hsv_buf_.data();
+    cv::Mat hsv(sh, sw, CV_8UC3, hsv_buf_.data());
+    cv::cvtColor(small_bgr_, hsv, cv::COLOR_BGR2HSV);
+    ThresholdHsv(view);
+    LabelBlobs(view);
+    // Candidates (largest first) are refined at full resolution, which reuses the buffers.
+    std::array<Blob, kMaxBlobs> candidates;
+    const size_t n = std::min(blobs_.size(), static_cast<size_t>(config_.max_candidates));
+    std::copy(blobs_.begin(), blobs_.begin() + static_cast<std::ptrdiff_t>(n), candidates.begin());
+    Detection best = Fail(DetectStatus::kNoBlob);
+    DetectStatus why_rejected = DetectStatus::kNoBlob;
+    const double longest = 2.0 * config_.max_radius_px * config_.max_elongation + 2.0 * step;
+    for (size_t i = 0; i < n; ++i) {
+      const Blob& b = candidates[i];
+      const double extent = step * (std::max(b.max_x - b.min_x, b.max_y - b.min_y) + 1.0);
+      Detection d;
+      if (extent > longest) {
+        d.status = DetectStatus::kTooLarge;
+      } else {
+        const double r = std::clamp(std::sqrt(b.area() * step * step / kPi), config_.min_radius_px,
+                                    config_.max_radius_px);
+        const double u = step * 0.5 * (b.min_x + b.max_x), v = step * 0.5 * (b.min_y + b.max_y);
+        const double half = 0.5 * extent + step + r + std::max(config_.roi_margin_px, 6.0);
+        d = SearchWindow(bgr, WindowAround(u, v, half, bgr.size()), true);
+      }
+      if (d.found) {
+        if (!best.found || d.score > best.score) best = d;
+      } else if (why_rejected == DetectStatus::kNoBlob) {
+        why_rejected = d.status;
+      }
+    }
+    if (!best.found) best.status = why_rejected;
+    best.full_frame = true;
+    return best;
+  } catch (...) {
+    return Fail(DetectStatus::kInternalError);
+  }
+}
+
+Detection BallDetector::Detect(const cv::Mat& bgr, const std::optional<Prediction>& prediction) noexcept {
+  if (DetectStatus s = CheckImage(bgr); s != DetectStatus::kFound) return Fail(s);
+  if (!prediction) return DetectFullFrame(bgr);
+  Detection d = DetectInWindow(bgr, *prediction);
+  if (d.found || !config_.full_frame_fallback) return d;
+  Detection full = DetectFullFrame(bgr);
+  return full.found || full.status != DetectStatus::kNoBlob ? full : d;
+}
+
+}  // namespace spinstrike

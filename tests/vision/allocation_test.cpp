@@ -1,0 +1,60 @@
+// Per-frame detection must not allocate after warm-up: global operator new is counted
+// while a flag is set.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "spinstrike/vision.hpp"
+#include "synthetic_scene.hpp"
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace spinstrike {
+namespace {
+
+TEST(BallTracker, AllocatesNothingPerFrameAfterWarmUp) {
+  const cv::Mat background = synthetic::TableBackground({1280, 1024}, 51);
+  cv::RNG rng(52);
+  std::vector<cv::Mat> frames;
+  std::vector<cv::Point2d> truth;
+  for (int i = 0; i < 24; ++i) {
+    synthetic::Ball b;
+    b.u_px = 100 + 40.0 * i;
+    b.v_px = 300 + 8.0 * i + 0.4 * i * i;
+    b.radius_px = 6;
+    b.blur_du_px = 10;
+    frames.push_back(synthetic::Frame(background, {b}, 3.0, rng));
+    truth.emplace_back(b.u_px, b.v_px);
+  }
+  frames.push_back(synthetic::Frame(background, {}, 3.0, rng));  // ball gone: full-frame searches
+  frames.push_back(frames.back());
+  frames.push_back(frames.back());
+  frames.push_back(frames.back());
+  frames.push_back(frames[0]);  // a new throw
+  BallTracker tracker;
+  // Warm-up: one full-frame search of this image size.
+  ASSERT_TRUE(tracker.detector().DetectFullFrame(frames[0]).found);
+  g_allocations = 0;
+  g_counting = true;
+  int found = 0;
+  for (size_t i = 0; i < frames.size(); ++i) found += tracker.Track(frames[i], 16.7 * static_cast<double>(i)).found;
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(found, 25);
+}
+
+}  // namespace
+}  // namespace spinstrike
