@@ -10,7 +10,7 @@ function(spinstrike_bench name)
 endfunction()
 
 # One file of benchmarks per concern: bench/<concern>.cmake declares its programs.
-file(GLOB SPINSTRIKE_BENCH_FRAGMENTS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
+file(GLOB SPINSTRIKE_BENCH_FRAGMENTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
 list(SORT SPINSTRIKE_BENCH_FRAGMENTS)
 foreach(fragment IN LISTS SPINSTRIKE_BENCH_FRAGMENTS)
   include(${fragment})

@@ -7,7 +7,7 @@
 #   Ceres + OpenCV (offline fitting):    calib, fit, strike
 # A library that the spinstrike executable needs appends itself to the global property
 # SPINSTRIKE_APP_LIBS.
-file(GLOB SPINSTRIKE_LIB_DIRS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} *)
+file(GLOB SPINSTRIKE_LIB_DIRS CONFIGURE_DEPENDS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} *)
 list(SORT SPINSTRIKE_LIB_DIRS)
 foreach(dir IN LISTS SPINSTRIKE_LIB_DIRS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)

@@ -18,7 +18,7 @@ function(spinstrike_test name)
 endfunction()
 
 # One folder per library (tests/<concern>/CMakeLists.txt).
-file(GLOB SPINSTRIKE_TEST_DIRS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} *)
+file(GLOB SPINSTRIKE_TEST_DIRS CONFIGURE_DEPENDS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} *)
 list(SORT SPINSTRIKE_TEST_DIRS)
 foreach(dir IN LISTS SPINSTRIKE_TEST_DIRS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
