@@ -14,9 +14,14 @@ function(spinstrike_fuzzer name)
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   target_link_libraries(${name} PRIVATE ${F_LIBS})
+  # New inputs go to a scratch corpus in the build tree; the seeds in the source tree stay as
+  # they are. Crashes are written as build-fuzz/tests/fuzz/crash-<target>-*.
+  set(scratch ${CMAKE_CURRENT_BINARY_DIR}/corpus-${name})
+  file(MAKE_DIRECTORY ${scratch})
   add_test(NAME Fuzz.${name}
     COMMAND ${name} -max_total_time=${SPINSTRIKE_FUZZ_SECONDS} -rss_limit_mb=2048 -timeout=10
-            -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/crash-${name}- ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${F_CORPUS})
+            -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/crash-${name}- ${scratch}
+            ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${F_CORPUS})
   set_tests_properties(Fuzz.${name} PROPERTIES LABELS fuzz TIMEOUT 600)
 endfunction()
 spinstrike_fuzzer(fuzz_csv SOURCES fuzz_csv.cpp LIBS spinstrike_io CORPUS csv)

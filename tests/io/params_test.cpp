@@ -88,3 +88,19 @@ TEST(ParamFile, AcceptsPlainYamlWithoutTheOpenCvDirective) {
 
 }  // namespace
 }  // namespace spinstrike
+
+namespace spinstrike {
+namespace {
+
+// Inputs the fuzzers found crashing; each must now give an Error.
+TEST(ParamFile, FuzzerFoundInputsAreErrorsNotCrashes) {
+  for (const char* name : {"fuzz-params-length-error.yml"}) {
+    const std::string path = std::string(SPINSTRIKE_SOURCE_DIR) + "/tests/io/regressions/" + name;
+    auto pf = OpenParamFile(path, "spinstrike-scenario", {1});
+    ASSERT_FALSE(pf.ok()) << name;
+    EXPECT_EQ(pf.error().message.rfind(path + ": not valid YAML", 0), 0u) << pf.error().message;
+  }
+}
+
+}  // namespace
+}  // namespace spinstrike

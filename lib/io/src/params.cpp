@@ -32,6 +32,10 @@ Result<ParamFile> OpenParamFile(const std::string& path, const std::string& expe
     std::string why = e.err;
     while (!why.empty() && (why.back() == '\n' || why.back() == ' ')) why.pop_back();
     return Error{path + ": not valid YAML: " + why};
+  } catch (const std::exception& e) {
+    // OpenCV 4.6's parser lets some malformed inputs escape as std::length_error (found by
+    // fuzzing; tests/io/regressions/).
+    return Error{path + ": not valid YAML: the parser failed (" + std::string(e.what()) + ")"};
   }
   const cv::FileNode root = pf.fs.root();
   if (!root.isMap()) return Error{path + ": expected a YAML map of keys at the top level"};

@@ -1,0 +1,59 @@
+%YAML:1.0
+---
+# The paper's scenario (Sun et al. 2024): a launcher at the far end serves topspin and
+# backspin balls at three elevations each to a robot whose hitting plane is y = -42 cm,
+# watched by a 1280x1024, 60 fps stereo pair. Units: cm, cm/s, ms, deg, px; spin in rev/s.
+# Sources of every default: docs/simulator.md.
+format: spinstrike-scenario
+version: 1
+dzescription: "Sun et al. 2024 launcher scenario, default rig behind the robot"
+seed: 1
+throws: 300
+gap_ms: { dist: uniform, min: 600, max: 1000 }
+min_visible_frames: 15
+ball:
+  radius_mm: 20
+  mass_g: 2.7
+  gravity_mps2: 9.81
+  k_drag_per_m: 0.14
+  k_magnus_per_rad: 0.002
+  spin_decay_per_s: 0.005
+table:
+  restitution: 0.9
+  friction: 0.25
+  floor_below_cm: 76
+integrator:
+  step_ms: 0.5
+launcher:
+  x_cm: { dist: normal, mean: 0, sd: 3 }
+  y_cm: 300
+  z_cm: 40
+  profiles:
+    - spin: top
+      weight: 1
+      elevation_deg: { dist: choice, values: [ 11, 14.2, 17.4 ] }
+      speed_cm_s: { dist: normal, mean: 720, sd: 25 }
+      spin_rev_s: { dist: normal, mean: 40, sd: 6, min: 10 }
+      azimuth_deg: { : 0
+  exposure_ms: 4
+  left:
+    fx: 1105.0
+    fy: 1103.5
+    cx: 643.2
+    cy: 509.7
+    distortion: [ -0.12, 0.08, 0.0005, -0.0003, 0.0 ]
+    position_cm: [ -50, -200, 150 ]
+    look_at_cm: [ 0, 160, 0 ]
+  right:
+    fx: 1098.2
+    fy: 1097.1
+    cx: 636.4
+    cy: 515.1
+    distortion: [ -0.11, 0.07, -0.0004, 0.0002, 0.0 ]
+    position_cm: [ 50, -200, 150 ]
+    look_at_cm: [ 0, 160, 0 ]
+noise:
+  pixel_sd_px: 0.3
+  radius_sd_px: 0.2
+  dropout_prob: 0.01
+  false_detection_prob: 0.005
