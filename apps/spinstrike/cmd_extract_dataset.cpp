@@ -1,0 +1,124 @@
+// spinstrike extract-dataset — from a recorded log to the per-throw dataset CSV.
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+
+#include "cli.hpp"
+#include "spinstrike/dataset.hpp"
+
+namespace spinstrike::cli {
+namespace {
+
+// Lines in a file (the progress total), read in chunks; 0 when unreadable.
+long long CountLines(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) return 0;
+  static char buf[1 << 16];
+  long long lines = 0;
+  size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0)
+    for (size_t i = 0; i < n; ++i) lines += buf[i] == '\n';
+  std::fclose(f);
+  return lines;
+}
+
+void RegisterExtractDataset(CLI::App& app, Runner& runner) {
+  struct Args {
+    std::string detections, positions, left_video, right_video, timestamps, stereo, config, out, report;
+    double y_hp = table::kDefaultHittingPlaneYCm;
+    CommonOptions common;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* sub = app.add_subcommand(
+      "extract-dataset",
+      "Split a log into throws and write one dataset row per throw: spin class (top/back/none against the\n"
+      "drag-only model), point-11 features (x2..z2, x11..vz11, az11, az_vy11) and the hitting-plane labels\n"
+      "(x_hit, z_hit, t_hit_ms from point 11). Prints found/kept/dropped counts and the spin classes.\n"
+      "Example: spinstrike extract-dataset --detections out/sim/detections.csv --stereo out/sim/stereo.yml\n"
+      "         --out out/dataset.csv --report reports/extraction");
+  auto* det = sub->add_option("--detections", args->detections, "Detections CSV (frame,t_ms,lu,lv,ru,rv; raw pixels)")
+                  ->check(CLI::ExistingFile);
+  auto* pos = sub->add_option("--positions", args->positions, "Positions CSV (frame,t_ms,x_cm,y_cm,z_cm; world frame)")
+                  ->check(CLI::ExistingFile);
+  auto* lv = sub->add_option("--left-video", args->left_video, "Left video file or image folder")->check(CLI::ExistingPath);
+  auto* rv = sub->add_option("--right-video", args->right_video, "Right video file or image folder")
+                 ->check(CLI::ExistingPath);
+  sub->add_option("--timestamps", args->timestamps, "Timestamps CSV (frame,t_ms) for the videos")
+      ->check(CLI::ExistingFile);
+  det->excludes(pos);
+  lv->excludes(det)->excludes(pos);
+  lv->needs(rv);
+  rv->needs(lv);
+  sub->add_option("--stereo", args->stereo, "stereo.yml (needed for detections and video)")->check(CLI::ExistingFile);
+  auto* yhp = sub->add_option("--y-hp", args->y_hp, "Hitting plane y in cm (default -42, or the config's)");
+  sub->add_option("--config", args->config, "Extraction config (YAML, format spinstrike-extract; "
+                                             "see configs/extract-dataset.yml)")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--out", args->out, "Dataset CSV to write")->required();
+  sub->add_option("--report", args->report, "Folder for extraction.md and its plots");
+  AddCommonOptions(*sub, args->common);
+  sub->callback([args, &runner, yhp, sub] {
+    if (args->detections.empty() && args->positions.empty() && args->left_video.empty())
+      throw CLI::RequiredError("one of --detections, --positions or --left-video/--right-video");
+    if ((!args->detections.empty() || !args->left_video.empty()) && args->stereo.empty())
+      throw CLI::RequiredError("--stereo (needed with --detections or video)");
+    const bool y_given = yhp->count() > 0;
+    (void)sub;
+    runner = [args, y_given]() -> int {
+      const char* cmd = "extract-dataset";
+      ExtractionOptions options;
+      if (!args->config.empty()) {
+        auto loaded = LoadExtractionOptions(args->config);
+        if (!loaded) return Fail(cmd, loaded.error());
+        options = *loaded;
+      }
+      if (y_given) options.labels.y_hp_cm = args->y_hp;
+      if (std::string v = options.Validate(); !v.empty()) return Fail(cmd, Error{"--y-hp/--config: " + v});
+      std::unique_ptr<SampleSource> source;
+      std::string input;
+      if (!args->positions.empty()) {
+        auto s = OpenPositionsLog(args->positions);
+        if (!s) return Fail(cmd, s.error());
+        source = std::move(*s);
+        input = args->positions;
+      } else {
+        auto calib = LoadStereoCalibration(args->stereo);
+        if (!calib) return Fail(cmd, calib.error());
+        if (!args->left_video.empty()) {
+          // TODO(lead): wire spinstrike_vision's BallDetector here once the vision branch is
+          // merged: a DetectionProvider that reads both videos (and --timestamps), detects
+          // the ball in each pair and fails when the videos differ in length; then
+          // TriangulateDetections(...) as for the CSV.
+          return Fail(cmd, Error{args->left_video +
+                                 ": video input needs the ball detector (spinstrike_vision), which this build "
+                                 "does not include; detect first and pass --detections"});
+        }
+        auto s = OpenDetectionsLog(args->detections, *calib, options.stereo);
+        if (!s) return Fail(cmd, s.error());
+        source = std::move(*s);
+        input = args->detections;
+      }
+      Progress progress("extracting frames", args->common.quiet);
+      const long long total = !args->common.quiet && ::isatty(2) ? CountLines(input) - 1 : 0;
+      auto result = ExtractDataset(*source, options,
+                                   [&progress, total](long long frames) { progress.Update(frames, total); });
+      progress.Done();
+      if (!result) return Fail(cmd, result.error());
+      if (Status st = WriteDataset(args->out, result->dataset); !st) return Fail(cmd, st.error());
+      if (!args->report.empty()) {
+        if (Status st = WriteExtractionReport(args->report, *result, options, input); !st) return Fail(cmd, st.error());
+      }
+      std::cout << result->summary.FullReport();
+      std::cout << "wrote: " << args->out;
+      if (!args->report.empty()) std::cout << " " << JoinPath(args->report, "extraction.md");
+      std::cout << std::endl;
+      return kExitOk;
+    };
+  });
+}
+
+const bool kRegistered = AddCommand(30, RegisterExtractDataset);
+
+}  // namespace
+}  // namespace spinstrike::cli

@@ -1,0 +1,158 @@
+// spinstrike/dataset.hpp — extract-dataset: from a log of 3-D ball positions (a positions
+// CSV, or detections triangulated with spinstrike/stereo.hpp) to the per-throw dataset of
+// INTERFACES.md. Streaming: one sample at a time, one throw in memory at a time, so peak
+// memory does not grow with the log (only the dataset's rows, one per throw, accumulate).
+// Offline (OpenCV through io/stereo). Rules and figures: docs/dataset.md.
+//
+// Per throw: segmentation (gap, a new launch, gating against the track's prediction),
+// table-bounce detection, point-11 features and the spin class (spinstrike/features.hpp,
+// the runtime's own code), and the hitting-plane labels from a local quadratic fit around
+// the crossing. Dropped throws are counted by reason.
+#pragma once
+
+#include <Eigen/Core>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "spinstrike/base.hpp"
+#include "spinstrike/features.hpp"
+#include "spinstrike/io.hpp"
+#include "spinstrike/stereo.hpp"
+
+namespace spinstrike {
+
+// ---------------------------------------------------------------------------------------
+// Options (configs/extract-dataset.yml, format spinstrike-extract, version 1)
+
+struct SegmentationOptions {
+  double max_gap_ms = 100;          // a throw ends when no point was accepted for this long
+  double gate_cm = 10;              // a point is accepted within gate_cm + gate_cm_per_s * dt
+  double gate_cm_per_s = 300;       //   of the track's prediction (dt since its last point)
+  double max_speed_cm_s = 2500;     // starting a track: faster pairs are not one ball
+  double new_launch_dy_cm = 100;    // a consistent new track this far behind (+Y) starts a new throw
+  int min_points = 5;               // shorter tracks are fragments (false detections), not throws
+  int max_points = 4096;            // a longer track is closed (bounds memory)
+  double bounce_max_z_cm = 10;      // a z minimum (vz - to +) below this height is a table bounce
+  double ball_radius_cm = 2;
+};
+
+struct LabelOptions {
+  double y_hp_cm = table::kDefaultHittingPlaneYCm;
+  int points_each_side = 3;         // post-bounce points each side of the plane in the fit
+};
+
+struct ExtractionOptions {
+  SegmentationOptions segmentation;
+  FeatureOptions features;          // .model is shared with spin (k_D, g)
+  SpinOptions spin;
+  TriangulationOptions stereo;
+  LabelOptions labels;
+  int plot_throws = 3;              // throws per spin class kept for the report's Fig. 2 plot
+  // Empty when valid; otherwise "key: what" for the first violation.
+  std::string Validate() const;
+};
+
+inline constexpr const char* kExtractFormat = "spinstrike-extract";
+inline constexpr int kExtractVersion = 1;
+
+// Reads a config over `defaults`; absent keys keep their defaults; unknown keys, wrong
+// types and out-of-range values are errors naming the file and key (all listed).
+Result<ExtractionOptions> LoadExtractionOptions(const std::string& path, ExtractionOptions defaults = {});
+
+// ---------------------------------------------------------------------------------------
+// Inputs
+
+// One frame of a log in the world frame. valid = false: no (usable) measurement.
+struct LogSample {
+  long long frame = 0;
+  double t_ms = 0;
+  bool valid = false;
+  Eigen::Vector3d p_cm = Eigen::Vector3d::Zero();
+};
+
+// Counts of what a source saw (stereo sources fill the stereo ones).
+struct SourceStats {
+  long long frames = 0, measured = 0;
+  long long missing_left = 0, missing_right = 0, epipolar_rejected = 0, behind_camera = 0;
+};
+
+// A stream of samples in time order. Next() returns false at the end, an Error naming the
+// file and line for bad input (unsorted or duplicate times, a non-number, a NaN time, a
+// pixel outside the calibrated image).
+class SampleSource {
+ public:
+  virtual ~SampleSource() = default;
+  virtual Result<bool> Next(LogSample* sample) = 0;
+  virtual const SourceStats& stats() const = 0;
+  virtual std::string name() const = 0;
+};
+
+// positions CSV: frame,t_ms,x_cm,y_cm,z_cm (frame optional). A row with any NaN coordinate
+// is "not measured".
+Result<std::unique_ptr<SampleSource>> OpenPositionsLog(const std::string& path);
+
+// One stereo frame of detections in raw pixels; NaN where a camera saw no ball.
+struct DetectionFrame {
+  long long frame = 0;
+  double t_ms = 0;
+  double lu = 0, lv = 0, ru = 0, rv = 0;
+  std::string where;  // "file:line" or "video frame N", for messages
+};
+// Supplies frames in order: true and a frame, false at the end, or an Error.
+using DetectionProvider = std::function<Result<bool>(DetectionFrame*)>;
+
+// Triangulates a stream of detections (any provider: the detections CSV below, or a video
+// detector). Detections outside the calibrated image are an Error (wrong stereo.yml).
+Result<std::unique_ptr<SampleSource>> TriangulateDetections(std::string name, DetectionProvider provider,
+                                                            const StereoCalibration& calib,
+                                                            const TriangulationOptions& options);
+// detections CSV: frame,t_ms,lu,lv,ru,rv (lr, rr and extra columns are ignored).
+Result<std::unique_ptr<SampleSource>> OpenDetectionsLog(const std::string& path, const StereoCalibration& calib,
+                                                        const TriangulationOptions& options);
+
+// ---------------------------------------------------------------------------------------
+// Extraction
+
+// Extra dataset columns written after the required ones, in this order.
+const std::vector<std::string>& ExtraDatasetColumns();
+
+// A few throws for the report's Fig. 2: measured points and the drag-only model started
+// from the spin fit's state at point 1 (no Magnus), over the pre-bounce times.
+struct ThrowPlot {
+  int throw_id = 0;
+  std::string spin;
+  std::vector<double> t_ms, y_cm, z_cm;              // measured, whole throw
+  std::vector<double> model_y_cm, model_z_cm;        // drag-only model, pre-bounce
+};
+
+struct ExtractionSummary {
+  SourceStats source;
+  long long outliers = 0;        // points rejected by the gating (false detections)
+  long long fragments = 0;       // tracks shorter than min_points
+  int found = 0, kept = 0;
+  std::map<std::string, int> dropped;      // by reason
+  std::map<std::string, int> spin_counts;  // kept throws by class
+  std::vector<ThrowPlot> plots;
+  std::string BriefReport() const;
+  std::string FullReport() const;
+};
+
+struct ExtractionResult {
+  Dataset dataset;  // required columns + ExtraDatasetColumns()
+  ExtractionSummary summary;
+};
+
+// Runs the whole extraction over a source. progress(frames) is called every few thousand
+// frames. An Error for bad input, invalid options, or a log without any kept throw.
+Result<ExtractionResult> ExtractDataset(SampleSource& source, const ExtractionOptions& options,
+                                        const std::function<void(long long)>& progress = {});
+
+// Writes DIR/extraction.md and its PNG plots (counts, spin classes, feature histograms,
+// the Fig. 2 plot of a few throws with the drag-only model).
+Status WriteExtractionReport(const std::string& dir, const ExtractionResult& result,
+                             const ExtractionOptions& options, const std::string& input);
+
+}  // namespace spinstrike

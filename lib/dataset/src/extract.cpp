@@ -1,0 +1,379 @@
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "spinstrike/dataset.hpp"
+
+namespace spinstrike {
+namespace {
+
+using Eigen::Vector3d;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+struct Pt {
+  long long frame = 0;
+  double t_ms = 0;
+  Vector3d p = Vector3d::Zero();
+};
+
+// Splits the sample stream into tracks of one ball each (rules: docs/dataset.md).
+// Invariant: track_ holds the active track's points in time order; pool_ holds recent points
+// that fit no track (false detections, or the first points of the next ball).
+class Segmenter {
+ public:
+  Segmenter(const SegmentationOptions& o, double g_cm_s2, std::function<void(std::vector<Pt>&)> emit)
+      : o_(o), g_(g_cm_s2), emit_(std::move(emit)) {}
+
+  void Add(const LogSample& s) {
+    // Expire pool points older than the gap: they joined nothing.
+    while (!pool_.empty() && s.t_ms - pool_.front().t_ms > o_.max_gap_ms) {
+      pool_.erase(pool_.begin());
+      ++outliers;
+    }
+    if (!track_.empty() && s.t_ms - track_.back().t_ms > o_.max_gap_ms) Close();
+    if (!s.valid) return;
+    const Pt p{s.frame, s.t_ms, s.p_cm};
+    if (!track_.empty() && Consistent(p)) {
+      track_.push_back(p);
+      if (static_cast<int>(track_.size()) >= o_.max_points) Close();
+      return;
+    }
+    pool_.push_back(p);
+    if (pool_.size() > kPoolSize) {
+      pool_.erase(pool_.begin());
+      ++outliers;
+    }
+    TryStart();
+  }
+
+  void Finish() {
+    Close();
+    outliers += static_cast<long long>(pool_.size());
+    pool_.clear();
+  }
+
+  long long outliers = 0, fragments = 0;
+
+ private:
+  static constexpr size_t kPoolSize = 8;
+
+  double Gate(double dt_ms) const { return o_.gate_cm + o_.gate_cm_per_s * MsToS(dt_ms); }
+
+  // Prediction from the last few points: mean velocity, corrected to the last point's time
+  // with gravity, plus the gravity arc.
+  bool Consistent(const Pt& p) const {
+    const size_t n = track_.size();
+    const Pt& last = track_.back();
+    const double dt = MsToS(p.t_ms - last.t_ms);
+    const Vector3d a(0, 0, -g_);
+    Vector3d pred = last.p;
+    if (n >= 2) {
+      const Pt& first = track_[n - std::min<size_t>(n, 4)];
+      const double span = MsToS(last.t_ms - first.t_ms);
+      const Vector3d v = (last.p - first.p) / span + a * (0.5 * span);
+      pred += v * dt + 0.5 * a * dt * dt;
+      // Through the table: reflect (a bounce between the frames; restitution ~0.9).
+      if (pred.z() < o_.ball_radius_cm) pred.z() = o_.ball_radius_cm + 0.9 * (o_.ball_radius_cm - pred.z());
+    }
+    const double gate = n >= 2 ? Gate(p.t_ms - last.t_ms) : o_.max_speed_cm_s * dt + o_.gate_cm;
+    return (p.p - pred).norm() <= gate;
+  }
+
+  bool Triple(const Pt& a, const Pt& b, const Pt& c) const {
+    const double dab = MsToS(b.t_ms - a.t_ms), dbc = MsToS(c.t_ms - b.t_ms);
+    if (!(dab > 0) || !(dbc > 0)) return false;
+    const Vector3d v = (b.p - a.p) / dab;
+    if (v.norm() > o_.max_speed_cm_s) return false;
+    const Vector3d g(0, 0, -g_);
+    const Vector3d pred = b.p + (v + g * (0.5 * dab)) * dbc + 0.5 * g * dbc * dbc;
+    return (c.p - pred).norm() <= Gate(c.t_ms - b.t_ms);
+  }
+
+  // Starts a track from three consistent pool points ending with the newest. While a track
+  // is active, only a new launch (this far back toward the launcher) replaces it.
+  void TryStart() {
+    const size_t m = pool_.size();
+    if (m < 3) return;
+    const Pt& c = pool_[m - 1];
+    for (size_t j = m - 1; j-- > 1;) {
+      for (size_t i = j; i-- > 0;) {
+        if (!Triple(pool_[i], pool_[j], c)) continue;
+        if (!track_.empty() && !(pool_[i].p.y() > track_.back().p.y() + o_.new_launch_dy_cm)) {
+          // Not a new launch: the active ball re-acquired after the gating lost it (a bounce
+          // or a dropout it did not predict well), if it could have got there.
+          const Pt& last = track_.back();
+          const double dt = MsToS(pool_[i].t_ms - last.t_ms);
+          if (!(dt > 0) || (pool_[i].p - last.p).norm() > o_.max_speed_cm_s * dt + o_.gate_cm) continue;
+          for (size_t k = 0; k < m; ++k)
+            if (k == i || k == j || k == m - 1) track_.push_back(pool_[k]);
+            else ++outliers;
+          pool_.clear();
+          return;
+        }
+        Close();
+        std::vector<Pt> start{pool_[i], pool_[j], c};
+        outliers += static_cast<long long>(m) - 3;
+        pool_.clear();
+        track_ = std::move(start);
+        return;
+      }
+    }
+  }
+
+  void Close() {
+    if (track_.empty()) return;
+    if (static_cast<int>(track_.size()) < o_.min_points) {
+      ++fragments;
+      outliers += static_cast<long long>(track_.size());
+    } else {
+      emit_(track_);
+    }
+    track_.clear();
+  }
+
+  SegmentationOptions o_;
+  double g_;
+  std::function<void(std::vector<Pt>&)> emit_;
+  std::vector<Pt> track_, pool_;
+};
+
+// Quadratic in tau = t - t_ref (s) for one axis over points [lo, hi]; false if singular.
+struct Quad {
+  double c0 = 0, c1 = 0, c2 = 0, rms = 0;
+  double At(double tau) const { return c0 + tau * (c1 + tau * c2); }
+};
+bool FitQuad(const std::vector<TrackPoint>& pts, int lo, int hi, double t_ref, int axis, Quad* q) {
+  const int n = hi - lo + 1;
+  if (n < 3) return false;
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  auto value = [&](int i) { return axis == 0 ? pts[i].x_cm : axis == 1 ? pts[i].y_cm : pts[i].z_cm; };
+  for (int i = lo; i <= hi; ++i) {
+    const double tau = MsToS(pts[i].t_ms - t_ref);
+    const Eigen::Vector3d row(1.0, tau, tau * tau);
+    A += row * row.transpose();
+    b += value(i) * row;
+  }
+  Eigen::LDLT<Eigen::Matrix3d> ldlt(A);
+  if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 1e-14 * ldlt.vectorD().maxCoeff())) return false;
+  const Eigen::Vector3d c = ldlt.solve(b);
+  q->c0 = c(0), q->c1 = c(1), q->c2 = c(2);
+  double rss = 0;
+  for (int i = lo; i <= hi; ++i) {
+    const double r = value(i) - q->At(MsToS(pts[i].t_ms - t_ref));
+    rss += r * r;
+  }
+  q->rms = std::sqrt(rss / n);
+  return c.allFinite();
+}
+
+// Root of q(tau) = target in [lo, hi] (s), by bisection on a bracket, else NaN.
+double SolveQuad(const Quad& q, double target, double lo, double hi) {
+  double flo = q.At(lo) - target, fhi = q.At(hi) - target;
+  if (flo == 0) return lo;
+  if (fhi == 0) return hi;
+  if ((flo > 0) == (fhi > 0)) return kNaN;
+  for (int k = 0; k < 100; ++k) {
+    const double mid = 0.5 * (lo + hi), fm = q.At(mid) - target;
+    if ((fm > 0) == (flo > 0)) {
+      lo = mid;
+      flo = fm;
+    } else {
+      hi = mid;
+    }
+  }
+  return 0.5 * (lo + hi);
+}
+
+}  // namespace
+
+const std::vector<std::string>& ExtraDatasetColumns() {
+  static const std::vector<std::string> cols = {
+      "t1_ms",        "frame1",          "n_frames",         "n_pre_bounce", "t_bounce_ms",
+      "bounce_x",     "bounce_y",        "spin_az_cm_s2",    "spin_az_sd",   "spin_score",
+      "az11_sd",      "fit_rms_cm",      "spin_rms_cm",      "label_rms_cm", "label_points"};
+  return cols;
+}
+
+std::string ExtractionSummary::BriefReport() const {
+  std::ostringstream ss;
+  ss << "extracted " << kept << " throws of " << found << " found";
+  if (!dropped.empty()) {
+    ss << " (dropped:";
+    for (const auto& [reason, n] : dropped) ss << " " << reason << " " << n;
+    ss << ")";
+  }
+  ss << "; spin:";
+  for (const auto& [spin, n] : spin_counts) ss << " " << spin << " " << n;
+  ss << "; " << source.frames << " frames, " << source.measured << " measured, " << outliers << " outliers";
+  return ss.str();
+}
+
+std::string ExtractionSummary::FullReport() const {
+  std::ostringstream ss;
+  ss << BriefReport() << "\n";
+  ss << "stereo: missing left " << source.missing_left << ", missing right " << source.missing_right
+     << ", epipolar rejected " << source.epipolar_rejected << ", behind camera " << source.behind_camera << "\n";
+  ss << "segmentation: " << fragments << " fragments (tracks too short to be throws)\n";
+  return ss.str();
+}
+
+Result<ExtractionResult> ExtractDataset(SampleSource& source, const ExtractionOptions& options_in,
+                                        const std::function<void(long long)>& progress) {
+  ExtractionOptions o = options_in;
+  o.spin.model = o.features.model;
+  if (std::string v = o.Validate(); !v.empty()) return Error{"extraction options: " + v};
+  ExtractionResult result;
+  ExtractionSummary& sum = result.summary;
+  Dataset& ds = result.dataset;
+  ds.extra_columns = ExtraDatasetColumns();
+  const double g_cm = MToCm(o.features.model.gravity_m_s2);
+  std::vector<TrackPoint> pts;
+  std::map<std::string, int> plotted;
+
+  auto drop = [&](const std::string& reason) { ++sum.dropped[reason]; };
+
+  auto process = [&](std::vector<Pt>& track) {
+    const int id = ++sum.found;
+    const int n = static_cast<int>(track.size());
+    pts.resize(static_cast<size_t>(n));
+    for (int i = 0; i < n; ++i) pts[i] = {track[i].t_ms, track[i].p.x(), track[i].p.y(), track[i].p.z()};
+    // Direction: toward the robot (-Y) over the first points.
+    const int k = std::min(n - 1, 4);
+    if (!(pts[k].y_cm < pts[0].y_cm)) return drop("wrong_direction");
+    // Table bounce: the first z minimum below bounce_max_z_cm (vz turns from - to +).
+    int bounce = -1;
+    for (int i = 1; i + 1 < n && bounce < 0; ++i)
+      if (pts[i].z_cm <= pts[i - 1].z_cm && pts[i].z_cm < pts[i + 1].z_cm &&
+          pts[i].z_cm < o.segmentation.bounce_max_z_cm)
+        bounce = i;
+    if (bounce < 0) return drop("no_bounce");
+    // Is the lowest point before or after the contact? Whichever side's fit explains it.
+    int first_post = bounce + 1;
+    Quad pre_z, post_z;
+    const bool have_pre = FitQuad(pts, std::max(0, bounce - 5), bounce - 1, pts[bounce].t_ms, 2, &pre_z);
+    const bool have_post = FitQuad(pts, bounce + 1, std::min(n - 1, bounce + 5), pts[bounce].t_ms, 2, &post_z);
+    if (have_pre && have_post && std::abs(pts[bounce].z_cm - post_z.c0) < std::abs(pts[bounce].z_cm - pre_z.c0))
+      first_post = bounce;
+    const int n_pre = first_post;
+    if (n_pre < o.features.point) return drop("bounce_before_point_" + std::to_string(o.features.point));
+    // Bounce time and place: the pre-bounce fit reaching z = ball radius.
+    double t_bounce = kNaN, bounce_x = kNaN, bounce_y = kNaN;
+    {
+      const int lo = std::max(0, n_pre - 6), hi = n_pre - 1;
+      const double t_ref = pts[hi].t_ms;
+      Quad qx, qy, qz;
+      if (FitQuad(pts, lo, hi, t_ref, 0, &qx) && FitQuad(pts, lo, hi, t_ref, 1, &qy) &&
+          FitQuad(pts, lo, hi, t_ref, 2, &qz)) {
+        const double span = first_post < n ? MsToS(pts[first_post].t_ms - t_ref) : 0.05;
+        const double tau = SolveQuad(qz, o.segmentation.ball_radius_cm, 0.0, span);
+        if (std::isfinite(tau)) {
+          t_bounce = t_ref + SToMs(tau);
+          bounce_x = qx.At(tau);
+          bounce_y = qy.At(tau);
+        }
+      }
+    }
+    // Point-11 features: the runtime's code on points 1..11.
+    PointFeatures f;
+    if (FitStatus st = ComputeFeatures(pts.data(), n_pre, o.features, &f); st != FitStatus::kOk)
+      return drop(std::string("features_") + ToString(st));
+    if (!(f.vy11 < 0)) return drop("wrong_direction");
+    // Spin class over all pre-bounce points.
+    const SpinResult spin = ClassifySpin(pts.data(), std::min(n_pre, kMaxFitPoints), o.spin);
+    if (spin.status != FitStatus::kOk) return drop(std::string("spin_") + ToString(spin.status));
+    // Labels: first post-bounce point beyond the plane, quadratic fits over the nearest
+    // post-bounce points on both sides.
+    const double y_hp = o.labels.y_hp_cm;
+    int j = -1;
+    for (int i = first_post; i < n && j < 0; ++i)
+      if (pts[i].y_cm <= y_hp) j = i;
+    if (j < 0) return drop("no_plane");
+    const int m = o.labels.points_each_side;
+    const int lo = std::max(first_post, j - m), hi = std::min(n - 1, j + m - 1);
+    if (j - 1 < first_post || hi - lo + 1 < 3) return drop("too_few_label_points");
+    const double t_ref = pts[j].t_ms;
+    Quad lx, ly, lz;
+    if (!FitQuad(pts, lo, hi, t_ref, 0, &lx) || !FitQuad(pts, lo, hi, t_ref, 1, &ly) ||
+        !FitQuad(pts, lo, hi, t_ref, 2, &lz))
+      return drop("label_fit_singular");
+    const double tau_prev = MsToS(pts[j - 1].t_ms - t_ref);
+    double tau = SolveQuad(ly, y_hp, tau_prev, 0.0);
+    if (!std::isfinite(tau)) tau = SolveQuad(ly, y_hp, 2 * tau_prev, -tau_prev);  // noise at the ends
+    if (!std::isfinite(tau)) return drop("label_fit_no_crossing");
+    const double t_hit = t_ref + SToMs(tau);
+
+    DatasetRow row;
+    row.throw_id = id;
+    row.spin = ToString(spin.spin);
+    row.n_points = n;
+    row.t11_ms = f.t11_ms;
+    row.x2 = f.x2, row.y2 = f.y2, row.z2 = f.z2;
+    row.x11 = f.x11, row.y11 = f.y11, row.z11 = f.z11;
+    row.vx11 = f.vx11, row.vy11 = f.vy11, row.vz11 = f.vz11;
+    row.az11 = f.az11, row.az_vy11 = f.az_vy11;
+    row.x_hit = lx.At(tau);
+    row.z_hit = lz.At(tau);
+    row.t_hit_ms = t_hit - f.t11_ms;
+    const double label_rms = std::sqrt((lx.rms * lx.rms + ly.rms * ly.rms + lz.rms * lz.rms));
+    row.extra = {track.front().t_ms,
+                 static_cast<double>(track.front().frame),
+                 static_cast<double>(track.back().frame - track.front().frame + 1),
+                 static_cast<double>(n_pre),
+                 t_bounce,
+                 bounce_x,
+                 bounce_y,
+                 spin.az_cm_s2,
+                 spin.az_sd_cm_s2,
+                 spin.score,
+                 f.az11_sd,
+                 f.fit_rms_cm,
+                 spin.rms_cm,
+                 label_rms,
+                 static_cast<double>(hi - lo + 1)};
+    ds.rows.push_back(std::move(row));
+    ++sum.kept;
+    ++sum.spin_counts[ToString(spin.spin)];
+    if (plotted[ToString(spin.spin)] < o.plot_throws) {
+      ++plotted[ToString(spin.spin)];
+      ThrowPlot plot;
+      plot.throw_id = id;
+      plot.spin = ToString(spin.spin);
+      for (const TrackPoint& p : pts) {
+        plot.t_ms.push_back(p.t_ms);
+        plot.y_cm.push_back(p.y_cm);
+        plot.z_cm.push_back(p.z_cm);
+      }
+      ModelState s = spin.fit.state;
+      for (int i = 0; i < n_pre; ++i) {
+        s = Propagate(o.features.model, s, pts[i].t_ms);
+        plot.model_y_cm.push_back(s.p_cm.y());
+        plot.model_z_cm.push_back(s.p_cm.z());
+      }
+      sum.plots.push_back(std::move(plot));
+    }
+  };
+
+  Segmenter seg(o.segmentation, g_cm, process);
+  LogSample sample;
+  while (true) {
+    auto more = source.Next(&sample);
+    if (!more) return more.error();
+    if (!*more) break;
+    seg.Add(sample);
+    if (progress && (source.stats().frames & 4095) == 0) progress(source.stats().frames);
+  }
+  seg.Finish();
+  sum.source = source.stats();
+  sum.outliers = seg.outliers;
+  sum.fragments = seg.fragments;
+  if (sum.kept == 0) {
+    std::string why = sum.found == 0 ? "no throws found" : "no throw kept";
+    return Error{source.name() + ": " + why + " (" + sum.BriefReport() + ")"};
+  }
+  return result;
+}
+
+}  // namespace spinstrike

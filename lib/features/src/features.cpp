@@ -1,0 +1,339 @@
+#include "spinstrike/features.hpp"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+
+namespace spinstrike {
+namespace {
+
+using Eigen::Vector3d;
+using Mat9 = Eigen::Matrix<double, 9, 9>;
+using Vec9 = Eigen::Matrix<double, 9, 1>;
+
+constexpr double kMaxStepMs = 5.0;        // RK4 step: the drag time constant is ~1 s
+constexpr double kSigmaFloorCm = 1e-4;    // keeps weights finite on noise-free data
+constexpr int kGaussNewtonIterations = 8;
+
+double KPerCm(const DragModel& m) { return m.k_drag_per_m * 0.01; }
+
+// One RK4 step of length h_s of dp = v, dv = drag(v) + a |v| / ref_speed (a alone when
+// ref_speed is 0).
+void Rk4(const DragModel& m, const Vector3d& a, double ref_speed, double h, Vector3d& p, Vector3d& v) {
+  const double k = KPerCm(m), g = MToCm(m.gravity_m_s2);
+  const double inv_ref = ref_speed > 0 ? 1.0 / ref_speed : 0.0;
+  auto acc = [&](const Vector3d& u) {
+    const double speed = u.norm();
+    Vector3d r = -k * speed * u + (inv_ref > 0 ? speed * inv_ref : 1.0) * a;
+    r.z() -= g;
+    return r;
+  };
+  const Vector3d a1 = acc(v);
+  const Vector3d v2 = v + 0.5 * h * a1;
+  const Vector3d a2 = acc(v2);
+  const Vector3d v3 = v + 0.5 * h * a2;
+  const Vector3d a3 = acc(v3);
+  const Vector3d v4 = v + h * a3;
+  const Vector3d a4 = acc(v4);
+  p += h / 6.0 * (v + 2.0 * v2 + 2.0 * v3 + v4);
+  v += h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+}
+
+void Advance(const DragModel& m, const Vector3d& a, double ref_speed, double dt_ms, Vector3d& p, Vector3d& v) {
+  if (dt_ms == 0.0) return;
+  const int steps = std::max(1, static_cast<int>(std::ceil(std::abs(dt_ms) / kMaxStepMs)));
+  const double h = MsToS(dt_ms) / steps;
+  for (int i = 0; i < steps; ++i) Rk4(m, a, ref_speed, h, p, v);
+}
+
+FitStatus CheckPoints(const TrackPoint* pts, int n) {
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(pts[i].t_ms)) return FitStatus::kBadTimes;
+    if (!std::isfinite(pts[i].x_cm) || !std::isfinite(pts[i].y_cm) || !std::isfinite(pts[i].z_cm))
+      return FitStatus::kNotFinite;
+    if (i > 0 && !(pts[i].t_ms > pts[i - 1].t_ms)) return FitStatus::kBadTimes;
+  }
+  return FitStatus::kOk;
+}
+
+Vector3d Pos(const TrackPoint& p) { return {p.x_cm, p.y_cm, p.z_cm}; }
+
+// Per-axis polynomial of `order` in tau = (t - t_ref) / scale. Fills p, v, a at t_ref and
+// the standard error of a per axis, and the residual rms per axis.
+struct PolyFit {
+  Vector3d p, v, a, a_sd, rms;
+};
+bool FitPolynomial(const TrackPoint* pts, int n, double t_ref_ms, int order, PolyFit* out) {
+  using MatP = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
+  using VecP = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
+  const int m = order + 1;
+  if (n < m + 1) return false;
+  const double scale_s = std::max(MsToS(pts[n - 1].t_ms - pts[0].t_ms), 1e-6);
+  MatP A = MatP::Zero(m, m);
+  VecP b[3] = {VecP::Zero(m), VecP::Zero(m), VecP::Zero(m)};
+  VecP row(m);
+  for (int i = 0; i < n; ++i) {
+    const double tau = MsToS(pts[i].t_ms - t_ref_ms) / scale_s;
+    double pw = 1.0;
+    for (int j = 0; j < m; ++j, pw *= tau) row(j) = pw;
+    A.noalias() += row * row.transpose();
+    const Vector3d y = Pos(pts[i]);
+    for (int k = 0; k < 3; ++k) b[k] += y(k) * row;
+  }
+  Eigen::LDLT<MatP> ldlt(A);
+  if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 1e-12 * ldlt.vectorD().maxCoeff())) return false;
+  MatP inv = ldlt.solve(MatP::Identity(m, m));
+  for (int k = 0; k < 3; ++k) {
+    const VecP c = ldlt.solve(b[k]);
+    double rss = 0;
+    for (int i = 0; i < n; ++i) {
+      const double tau = MsToS(pts[i].t_ms - t_ref_ms) / scale_s;
+      double pw = 1.0, f = 0.0;
+      for (int j = 0; j < m; ++j, pw *= tau) f += c(j) * pw;
+      const double r = Pos(pts[i])(k) - f;
+      rss += r * r;
+    }
+    const double var = rss / std::max(1, n - m);
+    out->p(k) = c(0);
+    out->v(k) = c(1) / scale_s;
+    out->a(k) = 2.0 * c(2) / (scale_s * scale_s);
+    out->a_sd(k) = 2.0 / (scale_s * scale_s) * std::sqrt(std::max(0.0, var * inv(2, 2)));
+    out->rms(k) = std::sqrt(rss / n);
+  }
+  return out->p.allFinite() && out->v.allFinite() && out->a.allFinite();
+}
+
+}  // namespace
+
+Vector3d DragAcceleration(const DragModel& model, const Vector3d& v_cm_s) noexcept {
+  Vector3d a = -KPerCm(model) * v_cm_s.norm() * v_cm_s;
+  a.z() -= MToCm(model.gravity_m_s2);
+  return a;
+}
+
+ModelState Propagate(const DragModel& model, const ModelState& state, double t_ms, const Vector3d& a_extra_cm_s2,
+                     bool scale_with_speed) noexcept {
+  ModelState s = state;
+  const double ref = scale_with_speed ? state.v_cm_s.norm() : 0.0;
+  Advance(model, a_extra_cm_s2, ref, t_ms - state.t_ms, s.p_cm, s.v_cm_s);
+  s.t_ms = t_ms;
+  return s;
+}
+
+const char* ToString(FitStatus status) {
+  switch (status) {
+    case FitStatus::kOk: return "ok";
+    case FitStatus::kTooFewPoints: return "too_few_points";
+    case FitStatus::kBadTimes: return "bad_times";
+    case FitStatus::kNotFinite: return "not_finite";
+    case FitStatus::kSingular: return "singular_fit";
+  }
+  return "?";
+}
+
+DragFit FitDragModel(const DragModel& model, const TrackPoint* pts, int n, double t_ref_ms) noexcept {
+  DragFit fit;
+  fit.points = n;
+  if (n < 5 || n > kMaxFitPoints) return fit;
+  if (FitStatus s = CheckPoints(pts, n); s != FitStatus::kOk) {
+    fit.status = s;
+    return fit;
+  }
+  if (!std::isfinite(t_ref_ms)) {
+    fit.status = FitStatus::kBadTimes;
+    return fit;
+  }
+  // Start from a quadratic fit: a_extra = (fitted acceleration) - (drag-only acceleration).
+  PolyFit poly;
+  if (!FitPolynomial(pts, n, t_ref_ms, 2, &poly)) {
+    fit.status = FitStatus::kSingular;
+    return fit;
+  }
+  Vec9 theta;
+  theta << poly.p, poly.v, poly.a - DragAcceleration(model, poly.v);
+
+  // Split: points before t_ref are reached by integrating backward, the others forward.
+  int split = 0;
+  while (split < n && pts[split].t_ms < t_ref_ms) ++split;
+
+  Vector3d weight = Vector3d::Ones();
+  constexpr int kPerturbed = 6;  // v (3) and a (3) by finite differences; p is exactly linear
+  const double step[kPerturbed] = {1e-2, 1e-2, 1e-2, 1e-1, 1e-1, 1e-1};
+  Mat9 JtWJ;
+  Vector3d rss;
+  for (int iter = 0; iter < kGaussNewtonIterations; ++iter) {
+    // The extra acceleration scales with |v| (as Magnus does), theta's a being its value at
+    // t_ref; the reference speed is frozen per iteration so the finite differences agree.
+    const double ref_speed = std::max(theta.segment<3>(3).norm(), 1e-6);
+    JtWJ.setZero();
+    Vec9 JtWr = Vec9::Zero();
+    rss.setZero();
+    // Walk each direction once, carrying the base and the perturbed states along.
+    for (int dir = 0; dir < 2; ++dir) {
+      Vector3d p[kPerturbed + 1], v[kPerturbed + 1], a[kPerturbed + 1];
+      for (int k = 0; k <= kPerturbed; ++k) {
+        p[k] = theta.segment<3>(0);
+        v[k] = theta.segment<3>(3);
+        a[k] = theta.segment<3>(6);
+        if (k >= 1 && k <= 3) v[k](k - 1) += step[k - 1];
+        if (k >= 4) a[k](k - 4) += step[k - 1];
+      }
+      double t = t_ref_ms;
+      const int begin = dir == 0 ? split : split - 1, end = dir == 0 ? n : -1, inc = dir == 0 ? 1 : -1;
+      for (int i = begin; i != end; i += inc) {
+        for (int k = 0; k <= kPerturbed; ++k) Advance(model, a[k], ref_speed, pts[i].t_ms - t, p[k], v[k]);
+        t = pts[i].t_ms;
+        Eigen::Matrix<double, 3, 9> J;
+        J.block<3, 3>(0, 0).setIdentity();
+        for (int k = 1; k <= kPerturbed; ++k) J.col(2 + k) = (p[k] - p[0]) / step[k - 1];
+        const Vector3d r = Pos(pts[i]) - p[0];
+        rss += r.cwiseAbs2();
+        JtWJ.noalias() += J.transpose() * weight.asDiagonal() * J;
+        JtWr.noalias() += J.transpose() * weight.cwiseProduct(r);
+      }
+    }
+    // Jacobi-scaled solve (positions, velocities and accelerations differ in scale).
+    const Vec9 d = JtWJ.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+    const Mat9 S = d.asDiagonal() * JtWJ * d.asDiagonal();
+    Eigen::LDLT<Mat9> ldlt(S);
+    if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 1e-12)) {
+      fit.status = FitStatus::kSingular;
+      return fit;
+    }
+    const Vec9 delta = d.asDiagonal() * ldlt.solve(d.asDiagonal() * JtWr);
+    if (!delta.allFinite()) {
+      fit.status = FitStatus::kSingular;
+      return fit;
+    }
+    // After a few unweighted steps, weight each axis by its residual variance.
+    if (iter >= 2) {
+      const double dof = std::max(1.0, n - 3.0);
+      for (int k = 0; k < 3; ++k) weight(k) = 1.0 / std::max(rss(k) / dof, kSigmaFloorCm * kSigmaFloorCm);
+    }
+    if (iter == kGaussNewtonIterations - 1) break;  // last pass: only the covariance
+    theta += delta;
+  }
+  // Covariance of theta: (J^T W J)^-1 with W from the residuals of the last pass.
+  Mat9 cov;
+  {
+    const Vec9 d = JtWJ.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+    const Mat9 S = d.asDiagonal() * JtWJ * d.asDiagonal();
+    Eigen::LDLT<Mat9> ldlt(S);
+    cov = d.asDiagonal() * ldlt.solve(Mat9::Identity()) * d.asDiagonal();
+  }
+  fit.state.t_ms = t_ref_ms;
+  fit.state.p_cm = theta.segment<3>(0);
+  fit.state.v_cm_s = theta.segment<3>(3);
+  fit.a_extra_cm_s2 = theta.segment<3>(6);
+  for (int k = 0; k < 3; ++k) {
+    fit.v_sd_cm_s(k) = std::sqrt(std::max(0.0, cov(3 + k, 3 + k)));
+    fit.a_extra_sd_cm_s2(k) = std::sqrt(std::max(0.0, cov(6 + k, 6 + k)));
+    fit.rms_cm(k) = std::sqrt(rss(k) / n);
+  }
+  fit.status = theta.allFinite() ? FitStatus::kOk : FitStatus::kSingular;
+  return fit;
+}
+
+// ---------------------------------------------------------------------------------------
+
+const char* ToString(AccelerationFit fit) {
+  return fit == AccelerationFit::kDragModel ? "drag_model" : "polynomial";
+}
+
+bool FromString(const std::string& text, AccelerationFit* fit) {
+  if (text == "drag_model") *fit = AccelerationFit::kDragModel;
+  else if (text == "polynomial") *fit = AccelerationFit::kPolynomial;
+  else return false;
+  return true;
+}
+
+std::string FeatureOptions::Validate() const {
+  if (point < 2 || point > kMaxFitPoints) return "point: expected 2.." + std::to_string(kMaxFitPoints);
+  if (window > point) return "window: expected <= point (" + std::to_string(point) + "): only points 1..point may be used";
+  if (method == AccelerationFit::kPolynomial) {
+    if (order < 2 || order > 5) return "order: expected 2..5";
+    if (window < order + 2) return "window: expected >= order + 2 (" + std::to_string(order + 2) + ")";
+  } else if (window < 5) {
+    return "window: expected >= 5 for the drag_model fit";
+  }
+  if (!(model.k_drag_per_m >= 0.0) || !std::isfinite(model.k_drag_per_m)) return "k_drag_per_m: expected >= 0";
+  if (!(model.gravity_m_s2 > 0.0) || !std::isfinite(model.gravity_m_s2)) return "gravity_m_s2: expected > 0";
+  return {};
+}
+
+FitStatus ComputeFeatures(const TrackPoint* pts, int count, const FeatureOptions& o, PointFeatures* out) noexcept {
+  if (count < o.point || o.point < 2 || o.window > o.point || o.window < 3) return FitStatus::kTooFewPoints;
+  if (FitStatus s = CheckPoints(pts, o.point); s != FitStatus::kOk) return s;
+  const TrackPoint* w = pts + (o.point - o.window);
+  const double t11 = pts[o.point - 1].t_ms;
+  PointFeatures f;
+  f.t11_ms = t11;
+  f.points_used = o.window;
+  Vector3d p11, v11, p2 = Pos(pts[1]);
+  const bool p2_in_window = o.point - o.window <= 1;
+  if (o.method == AccelerationFit::kDragModel) {
+    const DragFit fit = FitDragModel(o.model, w, o.window, t11);
+    if (!fit.ok()) return fit.status;
+    p11 = fit.state.p_cm;
+    v11 = fit.state.v_cm_s;
+    f.az11 = fit.a_extra_cm_s2.z();
+    f.az11_sd = fit.a_extra_sd_cm_s2.z();
+    f.fit_rms_cm = fit.rms_cm.norm();
+    if (p2_in_window) p2 = Propagate(o.model, fit.state, pts[1].t_ms, fit.a_extra_cm_s2, true).p_cm;
+  } else {
+    PolyFit poly;
+    if (!FitPolynomial(w, o.window, t11, o.order, &poly)) return FitStatus::kSingular;
+    p11 = poly.p;
+    v11 = poly.v;
+    f.az11 = poly.a.z() - DragAcceleration(o.model, poly.v).z();
+    f.az11_sd = poly.a_sd.z();
+    f.fit_rms_cm = poly.rms.norm();
+    // Point 2 stays as measured: a polynomial of higher order is poor at the window's end.
+  }
+  f.x2 = p2.x(), f.y2 = p2.y(), f.z2 = p2.z();
+  f.x11 = p11.x(), f.y11 = p11.y(), f.z11 = p11.z();
+  f.vx11 = v11.x(), f.vy11 = v11.y(), f.vz11 = v11.z();
+  f.az_vy11 = v11.y() != 0.0 ? f.az11 / v11.y() : 0.0;
+  if (!std::isfinite(f.az11) || !std::isfinite(f.az_vy11) || !v11.allFinite()) return FitStatus::kSingular;
+  *out = f;
+  return FitStatus::kOk;
+}
+
+// ---------------------------------------------------------------------------------------
+
+const char* ToString(SpinClass spin) {
+  switch (spin) {
+    case SpinClass::kTop: return "top";
+    case SpinClass::kBack: return "back";
+    case SpinClass::kNone: return "none";
+  }
+  return "?";
+}
+
+std::string SpinOptions::Validate() const {
+  if (!(threshold_sigmas > 0.0) || !std::isfinite(threshold_sigmas)) return "threshold_sigmas: expected > 0";
+  if (!(min_abs_cm_s2 >= 0.0) || !std::isfinite(min_abs_cm_s2)) return "min_abs_cm_s2: expected >= 0";
+  if (min_points < 5 || min_points > kMaxFitPoints) return "min_points: expected 5.." + std::to_string(kMaxFitPoints);
+  if (!(model.k_drag_per_m >= 0.0) || !std::isfinite(model.k_drag_per_m)) return "k_drag_per_m: expected >= 0";
+  return {};
+}
+
+SpinResult ClassifySpin(const TrackPoint* pts, int count, const SpinOptions& o) noexcept {
+  SpinResult r;
+  r.points = count;
+  if (count < o.min_points || count < 5) return r;
+  const int n = std::min(count, kMaxFitPoints);
+  r.fit = FitDragModel(o.model, pts, n, pts[0].t_ms);
+  r.status = r.fit.status;
+  if (!r.fit.ok()) return r;
+  r.points = n;
+  r.az_cm_s2 = r.fit.a_extra_cm_s2.z();
+  r.az_sd_cm_s2 = r.fit.a_extra_sd_cm_s2.z();
+  r.score = r.az_cm_s2 / std::max(r.az_sd_cm_s2, 1e-9);
+  r.rms_cm = r.fit.rms_cm.norm();
+  if (std::abs(r.score) >= o.threshold_sigmas && std::abs(r.az_cm_s2) >= o.min_abs_cm_s2)
+    r.spin = r.az_cm_s2 < 0 ? SpinClass::kTop : SpinClass::kBack;
+  return r;
+}
+
+}  // namespace spinstrike
