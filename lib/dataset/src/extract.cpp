@@ -249,16 +249,34 @@ Result<ExtractionResult> ExtractDataset(SampleSource& source, const ExtractionOp
       if (pts[i].z_cm <= pts[i - 1].z_cm && pts[i].z_cm < pts[i + 1].z_cm &&
           pts[i].z_cm < o.segmentation.bounce_max_z_cm)
         bounce = i;
-    if (bounce < 0) return drop("no_bounce");
     // Is the lowest point before or after the contact? Whichever side's fit explains it.
-    int first_post = bounce + 1;
-    Quad pre_z, post_z;
-    const bool have_pre = FitQuad(pts, std::max(0, bounce - 5), bounce - 1, pts[bounce].t_ms, 2, &pre_z);
-    const bool have_post = FitQuad(pts, bounce + 1, std::min(n - 1, bounce + 5), pts[bounce].t_ms, 2, &post_z);
-    if (have_pre && have_post && std::abs(pts[bounce].z_cm - post_z.c0) < std::abs(pts[bounce].z_cm - pre_z.c0))
-      first_post = bounce;
+    int first_post = bounce < 0 ? n : bounce + 1;
+    if (bounce >= 0) {
+      Quad pre_z, post_z;
+      const bool have_pre = FitQuad(pts, std::max(0, bounce - 5), bounce - 1, pts[bounce].t_ms, 2, &pre_z);
+      const bool have_post = FitQuad(pts, bounce + 1, std::min(n - 1, bounce + 5), pts[bounce].t_ms, 2, &post_z);
+      if (have_pre && have_post && std::abs(pts[bounce].z_cm - post_z.c0) < std::abs(pts[bounce].z_cm - pre_z.c0))
+        first_post = bounce;
+    }
     const int n_pre = first_post;
-    if (n_pre < o.features.point) return drop("bounce_before_point_" + std::to_string(o.features.point));
+    // Spin class over all pre-bounce points (the whole track when it shows no bounce).
+    const SpinResult spin = ClassifySpin(pts.data(), std::min(n_pre, kMaxFitPoints), o.spin);
+    ThrowSummary& ts = sum.throws.emplace_back();
+    ts.throw_id = id;
+    ts.t1_ms = pts[0].t_ms;
+    ts.n_points = n;
+    ts.n_pre_bounce = n_pre;
+    ts.spin = ToString(spin.spin);
+    ts.spin_az_cm_s2 = spin.az_cm_s2;
+    ts.spin_score = spin.score;
+    ts.status = "kept";
+    auto drop_throw = [&](const std::string& reason) {
+      ts.status = reason;
+      drop(reason);
+    };
+    if (spin.status != FitStatus::kOk) return drop_throw(std::string("spin_") + ToString(spin.status));
+    if (bounce < 0) return drop_throw("no_bounce");
+    if (n_pre < o.features.point) return drop_throw("bounce_before_point_" + std::to_string(o.features.point));
     // Bounce time and place: the pre-bounce fit reaching z = ball radius.
     double t_bounce = kNaN, bounce_x = kNaN, bounce_y = kNaN;
     {
@@ -268,7 +286,8 @@ Result<ExtractionResult> ExtractDataset(SampleSource& source, const ExtractionOp
       if (FitQuad(pts, lo, hi, t_ref, 0, &qx) && FitQuad(pts, lo, hi, t_ref, 1, &qy) &&
           FitQuad(pts, lo, hi, t_ref, 2, &qz)) {
         const double span = first_post < n ? MsToS(pts[first_post].t_ms - t_ref) : 0.05;
-        const double tau = SolveQuad(qz, o.segmentation.ball_radius_cm, 0.0, span);
+        double tau = SolveQuad(qz, o.segmentation.ball_radius_cm, 0.0, span);
+        if (!std::isfinite(tau)) tau = SolveQuad(qz, o.segmentation.ball_radius_cm, -span, 2 * span);  // noise
         if (std::isfinite(tau)) {
           t_bounce = t_ref + SToMs(tau);
           bounce_x = qx.At(tau);
@@ -279,30 +298,27 @@ Result<ExtractionResult> ExtractDataset(SampleSource& source, const ExtractionOp
     // Point-11 features: the runtime's code on points 1..11.
     PointFeatures f;
     if (FitStatus st = ComputeFeatures(pts.data(), n_pre, o.features, &f); st != FitStatus::kOk)
-      return drop(std::string("features_") + ToString(st));
-    if (!(f.vy11 < 0)) return drop("wrong_direction");
-    // Spin class over all pre-bounce points.
-    const SpinResult spin = ClassifySpin(pts.data(), std::min(n_pre, kMaxFitPoints), o.spin);
-    if (spin.status != FitStatus::kOk) return drop(std::string("spin_") + ToString(spin.status));
+      return drop_throw(std::string("features_") + ToString(st));
+    if (!(f.vy11 < 0)) return drop_throw("wrong_direction");
     // Labels: first post-bounce point beyond the plane, quadratic fits over the nearest
     // post-bounce points on both sides.
     const double y_hp = o.labels.y_hp_cm;
     int j = -1;
     for (int i = first_post; i < n && j < 0; ++i)
       if (pts[i].y_cm <= y_hp) j = i;
-    if (j < 0) return drop("no_plane");
+    if (j < 0) return drop_throw("no_plane");
     const int m = o.labels.points_each_side;
     const int lo = std::max(first_post, j - m), hi = std::min(n - 1, j + m - 1);
-    if (j - 1 < first_post || hi - lo + 1 < 3) return drop("too_few_label_points");
+    if (j - 1 < first_post || hi - lo + 1 < 3) return drop_throw("too_few_label_points");
     const double t_ref = pts[j].t_ms;
     Quad lx, ly, lz;
     if (!FitQuad(pts, lo, hi, t_ref, 0, &lx) || !FitQuad(pts, lo, hi, t_ref, 1, &ly) ||
         !FitQuad(pts, lo, hi, t_ref, 2, &lz))
-      return drop("label_fit_singular");
+      return drop_throw("label_fit_singular");
     const double tau_prev = MsToS(pts[j - 1].t_ms - t_ref);
     double tau = SolveQuad(ly, y_hp, tau_prev, 0.0);
     if (!std::isfinite(tau)) tau = SolveQuad(ly, y_hp, 2 * tau_prev, -tau_prev);  // noise at the ends
-    if (!std::isfinite(tau)) return drop("label_fit_no_crossing");
+    if (!std::isfinite(tau)) return drop_throw("label_fit_no_crossing");
     const double t_hit = t_ref + SToMs(tau);
 
     DatasetRow row;

@@ -128,6 +128,17 @@ struct ThrowPlot {
   std::vector<double> model_y_cm, model_z_cm;        // drag-only model, pre-bounce
 };
 
+// Every throw found, kept or not (one per throw, so small): for reports and for checking
+// the spin classes of throws that never reach the plane.
+struct ThrowSummary {
+  int throw_id = 0;
+  double t1_ms = 0;            // time of point 1
+  int n_points = 0, n_pre_bounce = 0;
+  std::string status;          // "kept" or the drop reason
+  std::string spin;            // class from the pre-bounce points ("none" if not classified)
+  double spin_az_cm_s2 = 0, spin_score = 0;
+};
+
 struct ExtractionSummary {
   SourceStats source;
   long long outliers = 0;        // points rejected by the gating (false detections)
@@ -136,6 +147,7 @@ struct ExtractionSummary {
   std::map<std::string, int> dropped;      // by reason
   std::map<std::string, int> spin_counts;  // kept throws by class
   std::vector<ThrowPlot> plots;
+  std::vector<ThrowSummary> throws;
   std::string BriefReport() const;
   std::string FullReport() const;
 };

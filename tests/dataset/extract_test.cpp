@@ -1,0 +1,170 @@
+// Extraction against the simulator's truth (lib/sim): throws found, spin classes, labels
+// against the exact plane crossing, point-11 velocity and az11 against the true state.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+
+#include "spinstrike/dataset.hpp"
+#include "spinstrike/sim.hpp"
+
+namespace spinstrike {
+namespace {
+
+namespace fs = std::filesystem;
+
+using Table = std::map<std::string, std::vector<double>>;
+Table ReadTable(const std::string& path, std::vector<std::string>* spins = nullptr) {
+  Table t;
+  auto r = CsvReader::Open(path);
+  EXPECT_TRUE(r.ok());
+  while (*r->Next())
+    for (size_t c = 0; c < r->header().size(); ++c) {
+      if (spins && r->header()[c] == "spin") spins->push_back(r->Text(static_cast<int>(c)));
+      auto v = r->Number(static_cast<int>(c));
+      t[r->header()[c]].push_back(v.ok() ? *v : std::nan(""));
+    }
+  return t;
+}
+
+struct Simulated {
+  std::string dir;
+  Scenario scenario;
+};
+
+const Simulated& Sim() {
+  static const Simulated sim = [] {
+    Simulated s;
+    s.dir = (fs::temp_directory_path() / ("spinstrike_dataset_" + std::to_string(::getpid()))).string();
+    auto sc = LoadScenario(std::string(SPINSTRIKE_SOURCE_DIR) + "/configs/paper-scenario.yml");
+    EXPECT_TRUE(sc.ok());
+    s.scenario = *sc;
+    SimulationOptions o;
+    o.out_dir = s.dir;
+    o.throws = 120;
+    o.seed = 17;
+    auto r = RunSimulation(s.scenario, o);
+    EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.error().message);
+    return s;
+  }();
+  return sim;
+}
+
+struct Errors {
+  int truth = 0, found = 0, spin_ok = 0;
+  double x = 0, z = 0, t = 0, vy = 0, vz = 0, az = 0, az_bias = 0;  // mean |error| (az_bias: mean)
+};
+
+Errors Compare(const ExtractionResult& result) {
+  const Simulated& sim = Sim();
+  std::vector<std::string> spins;
+  const Table truth = ReadTable(sim.dir + "/truth.csv", &spins);
+  const Table frames = ReadTable(sim.dir + "/truth_frames.csv");
+  std::map<long long, size_t> frame_at;  // t_ms (rounded to us) -> row
+  for (size_t i = 0; i < frames.at("t_ms").size(); ++i) frame_at[std::llround(frames.at("t_ms")[i] * 1000)] = i;
+  const Dataset& ds = result.dataset;
+  Errors e;
+  e.truth = static_cast<int>(truth.at("throw").size());
+  const double k_m = sim.scenario.ball.k_magnus_per_rad, decay = sim.scenario.ball.spin_decay_per_s;
+  for (int i = 0; i < e.truth; ++i) {
+    const double t0 = truth.at("t_launch_ms")[i], t_hit = truth.at("t_hit_abs_ms")[i];
+    const DatasetRow* row = nullptr;
+    for (const auto& r : ds.rows) {
+      const double t1 = ds.Extra(r, "t1_ms");
+      if (t1 >= t0 && t1 <= t_hit) row = &r;
+    }
+    if (row == nullptr) continue;
+    ++e.found;
+    e.spin_ok += row->spin == spins[i];
+    e.x += std::abs(row->x_hit - truth.at("x_hit")[i]);
+    e.z += std::abs(row->z_hit - truth.at("z_hit")[i]);
+    e.t += std::abs(row->t11_ms + row->t_hit_ms - t_hit);
+    const size_t f = frame_at.at(std::llround(row->t11_ms * 1000));
+    const double vx = frames.at("vx_cm_s")[f], vy = frames.at("vy_cm_s")[f], vz = frames.at("vz_cm_s")[f];
+    e.vy += std::abs(row->vy11 - vy);
+    e.vz += std::abs(row->vz11 - vz);
+    // True Magnus a_z = k_M (w x v)_z, the spin decayed since launch.
+    const double s = std::exp(-decay * MsToS(row->t11_ms - t0));
+    const double wx = s * truth.at("wx0_rad_s")[i], wy = s * truth.at("wy0_rad_s")[i];
+    const double az = k_m * (wx * vy - wy * vx);
+    e.az += std::abs(row->az11 - az);
+    e.az_bias += row->az11 - az;
+  }
+  const double n = std::max(1, e.found);
+  for (double* v : {&e.x, &e.z, &e.t, &e.vy, &e.vz, &e.az, &e.az_bias}) *v /= n;
+  std::printf("found %d/%d, spin ok %d; mean |err| x %.3f z %.3f cm, t %.3f ms, vy %.1f vz %.1f cm/s, "
+              "az11 %.1f cm/s^2 (bias %.1f)\n",
+              e.found, e.truth, e.spin_ok, e.x, e.z, e.t, e.vy, e.vz, e.az, e.az_bias);
+  return e;
+}
+
+void ExpectIssueFigures(const Errors& e) {
+  EXPECT_GE(e.found, 0.99 * e.truth);
+  EXPECT_GE(e.spin_ok, 0.99 * e.truth);
+  EXPECT_LE(e.x, 0.5);
+  EXPECT_LE(e.z, 0.5);
+  EXPECT_LE(e.t, 2.0);
+  EXPECT_LT(e.vy, 25.0);
+  EXPECT_LT(e.vz, 8.0);
+  EXPECT_LT(e.az, 70.0);  // ~0.7 m/s^2 per 3 mm (PHYSICS.md); the sim's z noise is smaller
+  EXPECT_LT(std::abs(e.az_bias), 15.0);
+}
+
+TEST(Extract, DetectionsLogMeetsTheIssueFiguresAgainstSimulatorTruth) {
+  const Simulated& sim = Sim();
+  auto calib = LoadStereoCalibration(sim.dir + "/stereo.yml");
+  ASSERT_TRUE(calib.ok());
+  ExtractionOptions o;
+  auto src = OpenDetectionsLog(sim.dir + "/detections.csv", *calib, o.stereo);
+  ASSERT_TRUE(src.ok()) << src.error().message;
+  auto result = ExtractDataset(**src, o);
+  ASSERT_TRUE(result.ok()) << result.error().message;
+  EXPECT_GT((*src)->stats().epipolar_rejected, 0);  // the simulator's false detections
+  ExpectIssueFigures(Compare(*result));
+}
+
+TEST(Extract, PositionsLogMeetsTheIssueFiguresAgainstSimulatorTruth) {
+  auto src = OpenPositionsLog(Sim().dir + "/positions.csv");
+  ASSERT_TRUE(src.ok());
+  auto result = ExtractDataset(**src, ExtractionOptions{});
+  ASSERT_TRUE(result.ok()) << result.error().message;
+  ExpectIssueFigures(Compare(*result));
+}
+
+TEST(Extract, DatasetRoundTripsThroughTheIoReaderWithTheExtraColumns) {
+  auto src = OpenPositionsLog(Sim().dir + "/positions.csv");
+  ASSERT_TRUE(src.ok());
+  auto result = ExtractDataset(**src, ExtractionOptions{});
+  ASSERT_TRUE(result.ok());
+  const std::string path = Sim().dir + "/dataset.csv";
+  ASSERT_TRUE(WriteDataset(path, result->dataset).ok());
+  auto back = ReadDataset(path);
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_EQ(back->rows.size(), result->dataset.rows.size());
+  EXPECT_EQ(back->extra_columns, ExtraDatasetColumns());
+  for (const auto& r : back->rows) {
+    EXPECT_GT(back->Extra(r, "n_pre_bounce"), 10);
+    EXPECT_LT(std::abs(back->Extra(r, "bounce_y")), 137.0);  // on the robot's half
+    EXPECT_GT(r.t_hit_ms, 0);
+  }
+}
+
+TEST(Extract, ReportHasCountsAndFigure2Plot) {
+  auto src = OpenPositionsLog(Sim().dir + "/positions.csv");
+  ASSERT_TRUE(src.ok());
+  auto result = ExtractDataset(**src, ExtractionOptions{});
+  ASSERT_TRUE(result.ok());
+  const std::string dir = Sim().dir + "/report";
+  ASSERT_TRUE(WriteExtractionReport(dir, *result, ExtractionOptions{}, "positions.csv").ok());
+  auto md = ReadFile(dir + "/extraction.md");
+  ASSERT_TRUE(md.ok());
+  EXPECT_NE(md->find("throws found"), std::string::npos);
+  EXPECT_NE(md->find("flights_vs_drag_model.png"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir + "/flights_vs_drag_model.png"));
+  EXPECT_TRUE(fs::exists(dir + "/hist_az11.png"));
+}
+
+}  // namespace
+}  // namespace spinstrike

@@ -1,0 +1,1 @@
+spinstrike_test(stereo_test SOURCES stereo_test.cpp LIBS spinstrike_stereo spinstrike_sim opencv_calib3d)
