@@ -31,7 +31,7 @@ TEST(Scenario, PaperDefaultLoadsWithThePaperElevations) {
   auto s = LoadScenario(kPaper);
   ASSERT_TRUE(s.ok()) << s.error().message;
   ASSERT_EQ(s->launcher.profiles.size(), 2u);
-  EXPECT_EQ(s->launcher.profiles[0].spin, SpinType::kTop);
+  EXPECT_EQ(s->launcher.profiles[0].spin, SpinClass::kTop);
   EXPECT_EQ(s->launcher.profiles[0].elevation_deg.values, (std::vector<double>{11, 14.2, 17.4}));
   EXPECT_EQ(s->launcher.profiles[1].elevation_deg.values, (std::vector<double>{8, 9.6, 11.2}));
   EXPECT_EQ(s->rig.image_width, 1280);

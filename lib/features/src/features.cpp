@@ -301,14 +301,6 @@ FitStatus ComputeFeatures(const TrackPoint* pts, int count, const FeatureOptions
 
 // ---------------------------------------------------------------------------------------
 
-const char* ToString(SpinClass spin) {
-  switch (spin) {
-    case SpinClass::kTop: return "top";
-    case SpinClass::kBack: return "back";
-    case SpinClass::kNone: return "none";
-  }
-  return "?";
-}
 
 std::string SpinOptions::Validate() const {
   if (!(threshold_sigmas > 0.0) || !std::isfinite(threshold_sigmas)) return "threshold_sigmas: expected > 0";

@@ -54,7 +54,6 @@ inline void AddPiece(double y0, double y1, double m0, double m1, double& area, d
 
 }  // namespace
 
-const char* ToString(SpinClass spin) noexcept { return spin == SpinClass::kTop ? "top" : "back"; }
 
 const std::array<const char*, kFuzzySets>& OutputLabels(SpinClass spin) noexcept {
   return spin == SpinClass::kTop ? kTopLabels : kBackLabels;

@@ -5,15 +5,6 @@
 
 namespace spinstrike {
 
-const char* ToString(SpinType s) {
-  switch (s) {
-    case SpinType::kTop: return "top";
-    case SpinType::kBack: return "back";
-    case SpinType::kNone: return "none";
-  }
-  return "none";
-}
-
 const char* ToString(ServeOutcome o) {
   switch (o) {
     case ServeOutcome::kKept: return "kept";
@@ -61,8 +52,8 @@ SimulatedThrow LaunchThrow(const Scenario& s, Rng& rng, double t_launch_ms) {
   axis = Eigen::AngleAxisd(DegToRad(tilt_deg), heading) * axis;                  // sidespin part
   axis = Eigen::AngleAxisd(DegToRad(gyro_deg), Eigen::Vector3d::UnitZ()) * axis;  // gyro part
   double sign = 1.0;
-  if (t.spin == SpinType::kBack) sign = -1.0;
-  if (t.spin == SpinType::kNone) {
+  if (t.spin == SpinClass::kBack) sign = -1.0;
+  if (t.spin == SpinClass::kNone) {
     // Residual spin of a "no spin" serve about a random axis.
     const Eigen::Vector3d rnd(rng.Normal(), rng.Normal(), rng.Normal());
     axis = rnd.norm() > 1e-12 ? rnd.normalized() : Eigen::Vector3d::UnitX();

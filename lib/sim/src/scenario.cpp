@@ -210,9 +210,9 @@ Result<Scenario> LoadScenario(const std::string& path) {
                                    "spin_axis_jitter_deg"});
       LaunchProfile p;
       const std::string spin = r.Text(pn, "spin", at + ".spin", "", true);
-      if (spin == "top") p.spin = SpinType::kTop;
-      else if (spin == "back") p.spin = SpinType::kBack;
-      else if (spin == "none") p.spin = SpinType::kNone;
+      if (spin == "top") p.spin = SpinClass::kTop;
+      else if (spin == "back") p.spin = SpinClass::kBack;
+      else if (spin == "none") p.spin = SpinClass::kNone;
       else if (!spin.empty()) r.Fail(at + ".spin", "expected top, back or none, got '" + spin + "'");
       p.weight = r.Number(pn, "weight", at + ".weight", 1.0);
       p.elevation_deg = ReadDistribution(r, pn, "elevation_deg", at + ".elevation_deg", Distribution::Constant(10));

@@ -52,6 +52,26 @@ class [[nodiscard]] Status {
   std::optional<Error> error_;
 };
 
+// Spin class of a served ball, as the dataset's `spin` column writes it. A ball flying
+// toward -Y has topspin when w_x > 0 (w x v points down), backspin when w_x < 0.
+enum class SpinClass { kTop, kBack, kNone };
+inline const char* ToString(SpinClass spin) noexcept {
+  switch (spin) {
+    case SpinClass::kTop: return "top";
+    case SpinClass::kBack: return "back";
+    case SpinClass::kNone: return "none";
+  }
+  return "none";
+}
+// Parses "top", "back" or "none"; false otherwise.
+inline bool SpinClassFromString(const std::string& text, SpinClass* spin) noexcept {
+  if (text == "top") *spin = SpinClass::kTop;
+  else if (text == "back") *spin = SpinClass::kBack;
+  else if (text == "none") *spin = SpinClass::kNone;
+  else return false;
+  return true;
+}
+
 // World frame (INTERFACES.md, the paper's Fig. 3a): origin on the table surface at the
 // midpoint of the robot-side end line; +X across the table, +Y toward the launcher, +Z up.
 namespace table {

@@ -125,8 +125,7 @@ FitStatus ComputeFeatures(const TrackPoint* points, int count, const FeatureOpti
 // ---------------------------------------------------------------------------------------
 // Spin classifier (the paper's §3.1)
 
-enum class SpinClass { kTop, kBack, kNone };
-const char* ToString(SpinClass spin);  // "top", "back", "none"
+// SpinClass (top, back, none) and ToString come from spinstrike/base.hpp.
 
 // The measured flight is compared with the drag-only model by fitting FitDragModel to the
 // pre-bounce points: the extra vertical acceleration a_z and its standard error sd (from

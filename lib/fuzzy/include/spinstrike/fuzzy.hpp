@@ -34,8 +34,8 @@ namespace spinstrike {
 
 inline constexpr int kFuzzySets = 5;
 
-enum class SpinClass { kTop = 0, kBack = 1 };
-const char* ToString(SpinClass spin) noexcept;  // "top" / "back"
+// SpinClass comes from spinstrike/base.hpp. A `none` ball is steered by the topspin
+// controller: a ball without spin leaves the table bounce with topspin (Nakashima).
 
 // Set labels in universe order, as the paper names them.
 inline constexpr std::array<const char*, kFuzzySets> kZLabels = {"Z_L", "Z_ML", "Z_M", "Z_MH", "Z_H"};
@@ -76,8 +76,8 @@ struct FuzzyParams {
   FuzzyVariable z_hp_cm;  // input 1, sets Z_L..Z_H, ascending (shared by both classes)
   SpinController top;     // Table 1: W sets ascending in s, output sets T_S..T_B
   SpinController back;    // Table 2: W sets descending in s, output sets B_S..B_B
-  const SpinController& For(SpinClass spin) const noexcept { return spin == SpinClass::kTop ? top : back; }
-  SpinController& For(SpinClass spin) noexcept { return spin == SpinClass::kTop ? top : back; }
+  const SpinController& For(SpinClass spin) const noexcept { return spin == SpinClass::kBack ? back : top; }
+  SpinController& For(SpinClass spin) noexcept { return spin == SpinClass::kBack ? back : top; }
 };
 
 // Every violated constraint, each naming its key (e.g. "z_hp_cm.sets.Z_ML: b > c"):

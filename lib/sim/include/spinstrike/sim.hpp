@@ -63,13 +63,12 @@ struct Distribution {
 // ---------------------------------------------------------------------------------------
 // Scenario
 
-enum class SpinType { kTop, kBack, kNone };
-const char* ToString(SpinType s);  // "top", "back", "none"
+// SpinClass (top, back, none) is spinstrike/base.hpp's.
 
 // One launcher setting family (the paper: topspin at 11, 14.2, 17.4 deg; backspin at 8,
 // 9.6, 11.2 deg). Directions: elevation above horizontal, azimuth from -Y toward +X.
 struct LaunchProfile {
-  SpinType spin = SpinType::kTop;
+  SpinClass spin = SpinClass::kTop;
   double weight = 1.0;             // share of the launches
   Distribution elevation_deg;
   Distribution speed_cm_s;
@@ -176,7 +175,7 @@ const char* ToString(ServeOutcome o);  // kept, net, short, long, wide, double_b
 // One launched ball and what it did.
 struct SimulatedThrow {
   int index = 0;                // 1-based among kept throws
-  SpinType spin = SpinType::kTop;
+  SpinClass spin = SpinClass::kTop;
   double launch_deg = 0, speed_cm_s = 0, azimuth_deg = 0, spin_rev_s = 0;
   double t_launch_ms = 0;       // on the log clock
   BallState launch;             // SI, world frame
