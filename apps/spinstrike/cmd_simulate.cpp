@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "cli.hpp"
+#include "spinstrike/render.hpp"
 #include "spinstrike/sim.hpp"
 
 namespace spinstrike::cli {
@@ -12,6 +13,12 @@ void RegisterSimulate(CLI::App& app, Runner& runner) {
     std::string config, out;
     long long seed = -1;
     int throws = -1;
+    std::string render = "none";
+    int render_throws = -1;
+    double render_noise = RenderOptions{}.noise_sd;
+    int render_supersample = RenderOptions{}.ball_supersample;
+    int render_motion_samples = RenderOptions{}.motion_samples;
+    ChessboardOptions boards;
     CommonOptions common;
   };
   auto args = std::make_shared<Args>();
@@ -20,6 +27,9 @@ void RegisterSimulate(CLI::App& app, Runner& runner) {
       "Simulate launcher serves, ball flight (drag + Magnus, Nakashima bounce) and the 60 fps stereo rig.\n"
       "Writes into --out: detections.csv, positions.csv, truth.csv (per throw), truth_frames.csv,\n"
       "stereo.yml (the true rig) and summary.md; prints kept/rejected counts per reason.\n"
+      "With --render images|video also left/ right/ PNG frames or left.avi right.avi (FFV1, lossless),\n"
+      "frames.csv (frame,t_ms timestamps) and render_truth.csv; with --chessboards N, chessboards/ with\n"
+      "N stereo pairs, stereo_calib.xml (image list), stereo.yml and truth.yml (poses, true corners).\n"
       "Example: spinstrike simulate --config configs/paper-scenario.yml --out out/sim --throws 300 --seed 1");
   sub->add_option("--config", args->config, "Scenario file (YAML, format spinstrike-scenario)")
       ->required()
@@ -28,6 +38,22 @@ void RegisterSimulate(CLI::App& app, Runner& runner) {
   sub->add_option("--seed", args->seed, "Random seed (overrides the scenario's)")->check(CLI::NonNegativeNumber);
   sub->add_option("--throws", args->throws, "Number of kept throws (overrides the scenario's)")
       ->check(CLI::Range(1, 1000000));
+  sub->add_option("--render", args->render, "Render the ball frames: none (default), images (PNG) or video (AVI)")
+      ->check(CLI::IsMember({"none", "images", "video"}));
+  sub->add_option("--render-throws", args->render_throws, "Render only the first N throws' frames (default all)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--render-noise", args->render_noise, "Sensor noise sigma in grey levels (default 2)");
+  sub->add_option("--render-supersample", args->render_supersample, "Ball anti-aliasing: N x N samples per pixel (default 4)");
+  sub->add_option("--render-motion-samples", args->render_motion_samples,
+                  "Ball positions averaged over the exposure for motion blur (default 8)");
+  sub->add_option("--chessboards", args->boards.pairs, "Render N chessboard stereo pairs into OUT/chessboards/")
+      ->check(CLI::Range(0, 999));
+  sub->add_option("--board-cols", args->boards.board.cols, "Chessboard inner corners per row (default 9)");
+  sub->add_option("--board-rows", args->boards.board.rows, "Chessboard inner corners per column (default 6)");
+  sub->add_option("--square-cm", args->boards.board.square_cm, "Chessboard square size in cm (default 4)");
+  sub->add_option("--board-blur", args->boards.blur_sd_px, "Chessboard lens blur sigma in px (default 0.6)");
+  sub->add_flag("--world-board", args->boards.world_board,
+                "Also render the board flat on the table at its documented pose (docs/render.md)");
   AddCommonOptions(*sub, args->common);
   sub->callback([args, &runner] {
     runner = [args]() -> int {
@@ -38,14 +64,51 @@ void RegisterSimulate(CLI::App& app, Runner& runner) {
       opt.throws = args->throws;
       opt.seed = args->seed;
       opt.command_line = CommandLine();
-      Progress progress("simulating", args->common.quiet);
+      const std::uint64_t seed = args->seed >= 0 ? static_cast<std::uint64_t>(args->seed) : scenario->seed;
+
+      // Settings are checked before anything is written.
+      LogRenderSettings render;
+      render.mode = *RenderModeFromString(args->render);
+      render.max_throws = args->render_throws;
+      render.options.noise_sd = args->render_noise;
+      render.options.ball_supersample = args->render_supersample;
+      render.options.motion_samples = args->render_motion_samples;
+      render.seed = seed;
+      ChessboardOptions boards = args->boards;
+      boards.noise_sd = args->render_noise;
+      boards.seed = seed;
+      if (boards.pairs > 0 || boards.world_board)
+        if (Status v = boards.Validate(); !v) return Fail("simulate", v.error());
+
+      std::vector<std::string> extra_files;
+      if (boards.pairs > 0 || boards.world_board) {
+        Provenance prov;
+        prov.command = opt.command_line;
+        prov.inputs.emplace_back(scenario->path, HashFile(scenario->path));
+        auto set = WriteChessboardSet(JoinPath(args->out, "chessboards"), *scenario, boards, prov);
+        if (!set) return Fail("simulate", set.error());
+        if (!args->common.quiet) std::cerr << set->BriefReport() << std::endl;
+        extra_files.insert(extra_files.end(), set->files.begin(), set->files.end());
+      }
+
+      auto renderer = LogRenderer::Open(args->out, *scenario, render);
+      if (!renderer) return Fail("simulate", renderer.error());
+      if (render.mode != RenderMode::kNone)
+        opt.on_frame = [&renderer](const FrameTruth& ft) { return renderer->OnFrame(ft); };
+      Progress progress(render.mode == RenderMode::kNone ? "simulating" : "simulating and rendering",
+                        args->common.quiet);
       opt.progress = [&progress](int kept, int wanted) { progress.Update(kept, wanted); };
       auto summary = RunSimulation(*scenario, opt);
       progress.Done();
       if (!summary) return Fail("simulate", summary.error());
+      auto rendered = renderer->Finish();
+      if (!rendered) return Fail("simulate", rendered.error());
       std::cout << summary->FullReport();
+      if (render.mode != RenderMode::kNone) std::cout << rendered->BriefReport() << "\n";
       std::cout << "wrote:";
       for (const auto& f : summary->files) std::cout << " " << f;
+      for (const auto& f : rendered->files) std::cout << " " << f;
+      for (const auto& f : extra_files) std::cout << " " << f;
       std::cout << std::endl;
       return kExitOk;
     };
