@@ -51,7 +51,9 @@ void RegisterSimulate(CLI::App& app, Runner& runner) {
   sub->add_option("--board-cols", args->boards.board.cols, "Chessboard inner corners per row (default 9)");
   sub->add_option("--board-rows", args->boards.board.rows, "Chessboard inner corners per column (default 6)");
   sub->add_option("--square-cm", args->boards.board.square_cm, "Chessboard square size in cm (default 4)");
-  sub->add_option("--board-blur", args->boards.blur_sd_px, "Chessboard lens blur sigma in px (default 0.6)");
+  sub->add_option("--board-blur", args->boards.blur_sd_px, "Chessboard lens blur sigma in px (default 0.8)");
+  sub->add_option("--world-square-cm", args->boards.world_square_cm,
+                  "Square size of the world board (default: --square-cm)");
   sub->add_flag("--world-board", args->boards.world_board,
                 "Also render the board flat on the table at its documented pose (docs/render.md)");
   AddCommonOptions(*sub, args->common);

@@ -2,7 +2,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "spinstrike/render.hpp"
@@ -12,8 +11,7 @@ namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-// Ball and board colours (BGR, 0..255).
-const cv::Vec3f kBallOrange(20.f, 115.f, 250.f);
+// Board colours (grey levels).
 constexpr float kBoardWhite = 215.f, kBoardBlack = 35.f;
 
 std::uint64_t SplitMix64(std::uint64_t x) {
@@ -232,41 +230,48 @@ Result<CameraRenderer> CameraRenderer::Create(const PinholeCamera& camera, const
   r.world_from_cam_ = camera.R_cam_from_world.transpose();
   r.centre_world_cm_ = -r.world_from_cam_ * camera.t_cam_from_world_cm;
 
-  // Ray table: OpenCV's iterative undistortion as a start, then Newton on our own
-  // projection so that ProjectCamera(ray) returns the pixel to 1e-6 px.
+  // Ray table: Newton on our own projection, so that ProjectCamera(ray) returns the pixel
+  // to 1e-7 px. Each pixel starts from its left neighbour's ray and reuses its Jacobian
+  // (the map is smooth), refreshing it when convergence slows.
   const int w = camera.width, h = camera.height;
-  std::vector<cv::Point2d> pixels;
-  pixels.reserve(static_cast<size_t>(w) * h);
-  for (int v = 0; v < h; ++v)
-    for (int u = 0; u < w; ++u) pixels.emplace_back(u, v);
-  cv::Mat K(3, 3, CV_64F), D(1, std::max<int>(5, static_cast<int>(camera.distortion.size())), CV_64F, cv::Scalar(0));
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) K.at<double>(i, j) = camera.K(i, j);
-  for (size_t i = 0; i < camera.distortion.size(); ++i) D.at<double>(0, static_cast<int>(i)) = camera.distortion[i];
-  std::vector<cv::Point2d> guess;
-  cv::undistortPoints(pixels, guess, K, D, cv::noArray(), cv::noArray(),
-                      cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 20, 1e-10));
   r.rays_.create(h, w, CV_64FC2);
   const double eps = 1e-7;
+  auto jacobian = [&camera, eps](const Eigen::Vector2d& x) {
+    const Eigen::Vector2d f0 = camera.ProjectCamera({x.x(), x.y(), 1.0});
+    Eigen::Matrix2d J;
+    J.col(0) = (camera.ProjectCamera({x.x() + eps, x.y(), 1.0}) - f0) / eps;
+    J.col(1) = (camera.ProjectCamera({x.x(), x.y() + eps, 1.0}) - f0) / eps;
+    return J;
+  };
+  const double fx = camera.K(0, 0), fy = camera.K(1, 1), cx = camera.K(0, 2), cy = camera.K(1, 2);
   for (int v = 0; v < h; ++v) {
+    bool have_prev = false;
+    Eigen::Vector2d x;
+    Eigen::Matrix2d J_inv;
     for (int u = 0; u < w; ++u) {
-      const size_t i = static_cast<size_t>(v) * w + u;
-      Eigen::Vector2d x(guess[i].x, guess[i].y);
       const Eigen::Vector2d target(u, v);
+      if (have_prev) {
+        x.x() += 1.0 / fx;
+      } else {
+        x = {(u - cx) / fx, (v - cy) / fy};
+        J_inv = jacobian(x).inverse();
+      }
       bool ok = false;
-      for (int it = 0; it < 8 && x.allFinite(); ++it) {
+      for (int it = 0; it < 30 && x.allFinite() && J_inv.allFinite(); ++it) {
         const Eigen::Vector2d f = camera.ProjectCamera({x.x(), x.y(), 1.0}) - target;
         if (f.norm() < 1e-7) {
           ok = true;
           break;
         }
-        Eigen::Matrix2d J;
-        J.col(0) = (camera.ProjectCamera({x.x() + eps, x.y(), 1.0}) - target - f) / eps;
-        J.col(1) = (camera.ProjectCamera({x.x(), x.y() + eps, 1.0}) - target - f) / eps;
-        if (std::abs(J.determinant()) < 1e-12) break;
-        x -= J.inverse() * f;
+        if (it == 3 || it == 10) J_inv = jacobian(x).inverse();
+        x -= J_inv * f;
       }
-      if (!ok || std::hypot(x.x(), x.y()) > 3.0) x.setConstant(std::numeric_limits<double>::quiet_NaN());
+      if (!ok || std::hypot(x.x(), x.y()) > 3.0) {
+        have_prev = false;
+        r.rays_.at<cv::Vec2d>(v, u) = cv::Vec2d(std::nan(""), std::nan(""));
+        continue;
+      }
+      have_prev = true;
       r.rays_.at<cv::Vec2d>(v, u) = cv::Vec2d(x.x(), x.y());
     }
   }
@@ -329,17 +334,46 @@ void CameraRenderer::BuildScene(const TableGeometry& geometry) {
   }
 }
 
+namespace {
+// 65536 standard-normal quantiles at (i + 0.5) / 65536 (tails cut at 4.3 sigma): a noise
+// sample is a table entry picked by 16 random bits, ~20x faster than cv::RNG's normals.
+const std::vector<float>& NormalQuantiles() {
+  static const std::vector<float> table = [] {
+    std::vector<float> t(65536);
+    for (size_t i = 0; i < t.size(); ++i) {
+      const double p = (static_cast<double>(i) + 0.5) / static_cast<double>(t.size());
+      double lo = -10, hi = 10;  // solve 0.5 erfc(-z / sqrt 2) = p
+      for (int it = 0; it < 60; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (0.5 * std::erfc(-mid / std::sqrt(2.0)) < p ? lo : hi) = mid;
+      }
+      t[i] = static_cast<float>(0.5 * (lo + hi));
+    }
+    return t;
+  }();
+  return table;
+}
+}  // namespace
+
 cv::Mat CameraRenderer::AddNoise(const cv::Mat& image_f, double sd, std::uint64_t seed) const {
-  cv::Mat out;
-  if (sd > 0) {
-    cv::Mat noise(image_f.size(), CV_32FC3);
-    cv::RNG rng(SplitMix64(seed) | 1ULL);
-    rng.fill(noise, cv::RNG::NORMAL, 0.0, sd);
-    cv::Mat sum;
-    cv::add(image_f, noise, sum);
-    sum.convertTo(out, CV_8UC3);
-  } else {
-    image_f.convertTo(out, CV_8UC3);
+  cv::Mat out(image_f.size(), CV_8UC3);
+  const std::vector<float>& q = NormalQuantiles();
+  const float s = static_cast<float>(sd);
+  const int n = image_f.cols * 3;
+  for (int v = 0; v < image_f.rows; ++v) {
+    const float* in = image_f.ptr<float>(v);
+    uchar* o = out.ptr<uchar>(v);
+    std::uint64_t state = SplitMix64(seed ^ (static_cast<std::uint64_t>(v) * 0xD1B54A32D192ED03ULL)) | 1ULL;
+    for (int i = 0; i < n; i += 4) {
+      state ^= state >> 12;  // xorshift64*
+      state ^= state << 25;
+      state ^= state >> 27;
+      const std::uint64_t bits = state * 0x2545F4914F6CDD1DULL;
+      for (int k = 0; k < 4 && i + k < n; ++k) {
+        const float noise = sd > 0 ? s * q[(bits >> (16 * k)) & 0xFFFF] : 0.f;
+        o[i + k] = cv::saturate_cast<uchar>(in[i + k] + noise);
+      }
+    }
   }
   return out;
 }
@@ -374,6 +408,7 @@ cv::Mat CameraRenderer::RenderBallNoiseFree(const std::vector<Eigen::Vector3d>& 
   const int n = options_.ball_supersample;
   const Eigen::Vector3d light = (camera_.R_cam_from_world * options_.light_dir_world).normalized();
   const float ambient = static_cast<float>(options_.ambient);
+  const cv::Vec3f ball(options_.ball_bgr);
   const float norm = 1.f / static_cast<float>(n * n * samples);
   const int absent = samples - static_cast<int>(present.size());
   for (int v = all.y; v < all.y + all.height; ++v) {
@@ -406,7 +441,7 @@ cv::Mat CameraRenderer::RenderBallNoiseFree(const std::vector<Eigen::Vector3d>& 
             }
             const Eigen::Vector3d normal = (t * d - s.c).normalized();
             const float shade = ambient + (1.f - ambient) * static_cast<float>(std::max(0.0, normal.dot(light)));
-            cv::Vec3f c = kBallOrange * shade;
+            cv::Vec3f c = ball * shade;
             if (net_depth < t) c = net_alpha * net_colour_ + (1.f - net_alpha) * c;
             sum += c;
           }

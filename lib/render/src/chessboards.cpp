@@ -116,6 +116,8 @@ Status ChessboardOptions::Validate() const {
   if (supersample < 1 || supersample > 16) p.push_back("supersample: expected 1..16");
   if (!(blur_sd_px >= 0 && blur_sd_px <= 5)) p.push_back("--board-blur: expected 0..5 px");
   if (!(noise_sd >= 0 && noise_sd <= 50)) p.push_back("--render-noise: expected 0..50 grey levels");
+  if (!(world_square_cm < 0 || (world_square_cm > 0.2 && world_square_cm <= 50)))
+    p.push_back("--world-square-cm: expected 0.2..50 cm");
   if (p.empty()) return Status::Ok();
   std::string msg = "chessboard settings: " + p[0];
   for (size_t i = 1; i < p.size(); ++i) msg += "; " + p[i];
@@ -176,7 +178,8 @@ Eigen::Isometry3d WorldBoardPose(const ChessboardSpec& b) {
   Eigen::Matrix3d R;
   R << Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitY(), -Eigen::Vector3d::UnitZ();
   T.linear() = R;
-  T.translation() = Eigen::Vector3d(-0.5 * (b.cols - 1) * b.square_cm, 70.0 + 0.5 * (b.rows - 1) * b.square_cm, 0.0);
+  T.translation() = Eigen::Vector3d(-0.5 * (b.cols - 1) * b.square_cm, 70.0 + 0.5 * (b.rows - 1) * b.square_cm,
+                                   kWorldBoardThicknessCm);
   return T;
 }
 
@@ -222,12 +225,14 @@ Result<ChessboardSetSummary> WriteChessboardSet(const std::string& out_dir, cons
     pairs.back().tilt_deg = tilt;
   }
   std::optional<ChessboardPair> world;
+  ChessboardOptions world_options = o;
+  if (o.world_square_cm > 0) world_options.board.square_cm = o.world_square_cm;
   if (o.world_board) {
-    const Eigen::Isometry3d T = WorldBoardPose(o.board);
-    if (SeenWhole(rig.left, o.board, T) < 0 || SeenWhole(rig.right, o.board, T) < 0)
+    const Eigen::Isometry3d T = WorldBoardPose(world_options.board);
+    if (SeenWhole(rig.left, world_options.board, T) < 0 || SeenWhole(rig.right, world_options.board, T) < 0)
       return Error{"chessboards: the world board (flat on the table, centred at x = 0, y = 70 cm) is not seen whole "
-                   "by both cameras; change --square-cm or the rig"};
-    world = RenderChessboardPair(*left, *right, rig, o, T, o.seed * 1000 + 999);
+                   "by both cameras; change --world-square-cm or the rig"};
+    world = RenderChessboardPair(*left, *right, rig, world_options, T, o.seed * 1000 + 999);
   }
 
   if (Status st = EnsureDirectory(out_dir); !st) return st.error();
@@ -282,7 +287,8 @@ Result<ChessboardSetSummary> WriteChessboardSet(const std::string& out_dir, cons
     if (world) {
       fs << "world_board_convention"
          << "board flat on the table, board x = world +X, board y = world -Y, board z = world -Z; "
-            "board centre at world (0, 70, 0) cm";
+            "board centre at world (0, 70, 0.2) cm (a 2 mm board on the table)";
+      fs << "world_board_square_cm" << world_options.board.square_cm;
       fs << "world_board";
       write_pair(fs, *world, "world_left.png", "world_right.png");
     }

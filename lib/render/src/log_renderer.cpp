@@ -59,7 +59,8 @@ Result<std::string> OpenVideo(VideoFile& video, const std::string& path, double 
 // AtomicFile it does not fsync: thousands of 3 MB frames would wait ~0.4 s each.
 Status WritePng(const std::string& path, const cv::Mat& image) {
   const std::string tmp = path.substr(0, path.size() - 4) + ".tmp-render.png";
-  if (!cv::imwrite(tmp, image, {cv::IMWRITE_PNG_COMPRESSION, 1})) {
+  if (!cv::imwrite(tmp, image,
+                   {cv::IMWRITE_PNG_COMPRESSION, 1, cv::IMWRITE_PNG_STRATEGY, cv::IMWRITE_PNG_STRATEGY_HUFFMAN_ONLY})) {
     std::error_code ec;
     std::filesystem::remove(tmp, ec);
     return Error{path + ": cannot write the PNG frame"};

@@ -7,8 +7,9 @@
 // (Newton on PinholeCamera::ProjectCamera, so an image point and Project() agree to 1e-6 px)
 // and sub-pixel rays are bilinear in that table. Pixel convention: OpenCV's (pixel (u, v)
 // covers [u-0.5, u+0.5] x [v-0.5, v+0.5]). Images are 8-bit BGR.
-// Deterministic: the same camera, options and seeds give the same bytes (noise comes from
-// cv::RNG seeded per frame and camera). Offline code (OpenCV); not real-time.
+// Deterministic: the same camera, options and seeds give the same bytes (the noise is our
+// own xorshift generator seeded per frame, camera and row, mapped through a table of normal
+// quantiles). Offline code (OpenCV); not real-time.
 // Conventions, scene and measured accuracy: docs/render.md.
 #pragma once
 
@@ -41,6 +42,7 @@ struct RenderOptions {
   // ambient share; the table scene is unlit texture.
   Eigen::Vector3d light_dir_world = Eigen::Vector3d(0.0, -0.6, 1.0);
   double ambient = 0.5;
+  cv::Vec3d ball_bgr = cv::Vec3d(20, 115, 250);  // fully lit ball colour (orange)
   Status Validate() const;
 };
 
@@ -66,9 +68,10 @@ struct ChessboardOptions {
   double max_roll_deg = 15.0;     // in-plane rotation
   double min_fill = 0.2, max_fill = 0.6;  // board width / image width (rejection sampled)
   int supersample = 6;            // n x n samples per pixel on the board
-  double blur_sd_px = 0.6;        // lens blur (Gaussian) over the whole image
+  double blur_sd_px = 0.8;        // lens blur (Gaussian) over the whole image
   double noise_sd = 2.0;          // as RenderOptions::noise_sd
   bool world_board = false;       // also render the board flat on the table (docs/render.md)
+  double world_square_cm = -1;    // its square size; < 0: board.square_cm (--world-square-cm)
   std::uint64_t seed = 1;
   Status Validate() const;
 };
@@ -191,8 +194,10 @@ struct ChessboardPair {
 // An Error when none is found in many attempts (board too large for the rig's overlap).
 Result<Eigen::Isometry3d> DrawBoardPose(const StereoRig& rig, const ChessboardOptions& options, Rng& rng,
                                         double* tilt_deg);
-// The world board's documented pose: flat on the table, rows along +X, board y along -Y,
-// centred on x = 0 with its centre at y = 70 cm (docs/render.md).
+// The world board's documented pose: flat on the table (its printed face 2 mm above the
+// surface), rows along +X, board y along -Y, board z along -Z, centred on x = 0 with its
+// centre at y = 70 cm (docs/render.md).
+inline constexpr double kWorldBoardThicknessCm = 0.2;
 Eigen::Isometry3d WorldBoardPose(const ChessboardSpec& board);
 // Renders the board at world_from_board in both cameras.
 ChessboardPair RenderChessboardPair(const CameraRenderer& left, const CameraRenderer& right, const StereoRig& rig,
