@@ -74,6 +74,9 @@ Result<Mono> CalibrateMono(const std::vector<std::vector<cv::Point2f>>& points, 
     return Error{std::string(which) + " camera: cv::calibrateCamera failed: " + e.msg};
   }
   D = D.reshape(1, 1);
+  // OpenCV may hand back a longer vector (e.g. 14 for the rational model) whose extra
+  // terms were held at zero by the flags; anything else would be a different model.
+  if (D.cols > n && cv::countNonZero(D.colRange(n, D.cols) != 0.0) == 0) D = D.colRange(0, n).clone();
   if (D.cols != n)  // never let a stage silently change the model
     return Error{std::string(which) + " camera: initialisation returned " + std::to_string(D.cols) +
                  " distortion coefficients, expected " + std::to_string(n)};
@@ -499,6 +502,11 @@ Result<CalibrationSummary> CalibrateStereo(const std::vector<StereoView>& input_
                                  " px (sd), more than 3x the covariance sd " + fmt(sigmas.intr[0][0], 2) +
                                  " px: views disagree beyond the noise (model or detection problem)");
   }
+  if (sigmas.ok && sigmas.truncated)
+    summary.warnings.push_back("the fit is nearly degenerate (typical of the rational model): sd's come from a "
+                               "pseudo-inverse and understate the uncertainty of the undetermined directions");
+  if (options.covariance && !sigmas.ok)
+    summary.warnings.push_back("covariance unavailable (the problem is rank deficient): no sd's written");
   const double redundancy = 1.0 - (2.0 * 9.0 + 6.0 + 6.0 * used.size()) / (4.0 * n_pts);
   if (redundancy < 0.5) summary.warnings.push_back("few corners per parameter: the RMS underestimates the true error");
   for (size_t i = 0; i < views.size(); ++i)

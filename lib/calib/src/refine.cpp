@@ -111,14 +111,25 @@ RefineResult RefineRig(const std::vector<StereoView>& views, const std::vector<c
     ceres::Covariance::Options cov_options;
     cov_options.algorithm_type = ceres::SPARSE_QR;
     cov_options.num_threads = options.num_threads;
-    ceres::Covariance covariance(cov_options);
     std::vector<std::pair<const double*, const double*>> blocks;
     for (double* b : shared) blocks.emplace_back(b, b);
+    auto covariance_ptr = std::make_unique<ceres::Covariance>(cov_options);
+    if (!covariance_ptr->Compute(blocks, &problem)) {
+      // Near-degenerate models (the rational one trades numerator against denominator)
+      // defeat the sparse QR's rank test; the SVD still gives the (large) sd's.
+      cov_options.algorithm_type = ceres::DENSE_SVD;
+      cov_options.min_reciprocal_condition_number = 1e-14;
+      cov_options.null_space_rank = -1;  // drop directions the data does not determine
+      covariance_ptr = std::make_unique<ceres::Covariance>(cov_options);
+      if (!covariance_ptr->Compute(blocks, &problem)) covariance_ptr.reset();
+      sigmas->truncated = true;
+    }
     const int n_residuals = summary.num_residuals_reduced;
     const int n_params = summary.num_effective_parameters_reduced;
     const double dof = std::max(1, n_residuals - n_params);
     const double variance = 2.0 * summary.final_cost / dof;
-    if (covariance.Compute(blocks, &problem)) {
+    if (covariance_ptr) {
+      ceres::Covariance& covariance = *covariance_ptr;
       auto diag = [&](const double* b, int size, double* out) {
         std::vector<double> m(static_cast<size_t>(size * size));
         covariance.GetCovarianceBlock(b, b, m.data());

@@ -25,6 +25,7 @@ struct RigSigmas {  // standard deviations, same layout
   std::vector<double> dist[2];
   std::array<double, 6> right_from_left{};
   bool ok = false;
+  bool truncated = false;  // pseudo-inverse: undetermined directions dropped, sd's too small
 };
 
 struct RefineResult {
