@@ -187,6 +187,24 @@ TEST_F(StereoCalibrateCli, ExchangedLeftAndRightForTheWholeSetIsAnError) {
   EXPECT_NE(r.err.find("exchanged.xml"), std::string::npos) << r.err;
 }
 
+TEST_F(StereoCalibrateCli, WorldBoardSetsRWorldAndAWorldImageWithoutBoardIsNamed) {
+  const std::string out = (TempDir() / "world.yml").string();
+  const std::string list = WriteList("world.xml", SamplePairs(8));
+  const auto r = Spinstrike("stereo-calibrate --list " + list + kBoard + " --no-cross-validation --out " + out +
+                            " --world-left " + kData + "/left11.jpg --world-right " + kData +
+                            "/right11.jpg --world-origin-cm 10,20 --world-yaw-deg 30");
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto c = spinstrike::LoadStereoCalibration(out);
+  ASSERT_TRUE(c.ok()) << c.error().message;  // the loader checks R_world is a rotation
+  EXPECT_GT(cv::norm(c->R_world - cv::Mat::eye(3, 3, CV_64F)), 0.1);
+  const fs::path blank = TempDir() / "world_blank.png";
+  cv::imwrite(blank.string(), cv::Mat(480, 640, CV_8U, cv::Scalar(90)));
+  const auto bad = Spinstrike("stereo-calibrate --list " + list + kBoard + " --no-cross-validation --out " + out +
+                              " --world-left " + blank.string() + " --world-right " + kData + "/right11.jpg");
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.err.find("world_blank.png"), std::string::npos) << bad.err;
+}
+
 TEST_F(StereoCalibrateCli, NoInputsIsBadUsage) {
   EXPECT_EQ(Spinstrike("stereo-calibrate" + std::string(kBoard) + " --out x.yml").code, 2);
   EXPECT_EQ(Spinstrike("stereo-calibrate --left 'a*' --list b.xml" + std::string(kBoard) + " --out x.yml").code, 2);
