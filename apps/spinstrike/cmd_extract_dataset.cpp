@@ -25,8 +25,9 @@ long long CountLines(const std::string& path) {
 
 void RegisterExtractDataset(CLI::App& app, Runner& runner) {
   struct Args {
-    std::string detections, positions, left_video, right_video, timestamps, stereo, config, out, report;
+    std::string detections, positions, left_video, right_video, timestamps, stereo, config, out, report, detector;
     double y_hp = table::kDefaultHittingPlaneYCm;
+    double exposure_ms = 0.0;
     CommonOptions common;
   };
   auto args = std::make_shared<Args>();
@@ -46,6 +47,12 @@ void RegisterExtractDataset(CLI::App& app, Runner& runner) {
                  ->check(CLI::ExistingPath);
   sub->add_option("--timestamps", args->timestamps, "Timestamps CSV (frame,t_ms) for the videos")
       ->check(CLI::ExistingFile);
+  sub->add_option("--detector", args->detector, "Ball-detector config for video (format spinstrike-detector; "
+                                                 "see configs/detector.yml; default: built-in orange-ball settings)")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--exposure-ms", args->exposure_ms,
+                  "Video: exposure time; timestamps are exposure starts, samples are taken at mid-exposure")
+      ->check(CLI::Range(0.0, 1000.0));
   det->excludes(pos);
   lv->excludes(det)->excludes(pos);
   lv->needs(rv);
@@ -86,31 +93,44 @@ void RegisterExtractDataset(CLI::App& app, Runner& runner) {
         auto calib = LoadStereoCalibration(args->stereo);
         if (!calib) return Fail(cmd, calib.error());
         if (!args->left_video.empty()) {
-          // TODO(lead): wire spinstrike_vision's BallDetector here once the vision branch is
-          // merged: a DetectionProvider that reads both videos (and --timestamps), detects
-          // the ball in each pair and fails when the videos differ in length; then
-          // TriangulateDetections(...) as for the CSV.
-          return Fail(cmd, Error{args->left_video +
-                                 ": video input needs the ball detector (spinstrike_vision), which this build "
-                                 "does not include; detect first and pass --detections"});
+          StereoVideoOptions video;
+          video.left = args->left_video;
+          video.right = args->right_video;
+          video.timestamps = args->timestamps;
+          video.exposure_ms = args->exposure_ms;
+          if (!args->detector.empty()) {
+            auto det_config = LoadDetectorConfig(args->detector);
+            if (!det_config) return Fail(cmd, det_config.error());
+            video.detector = *det_config;
+          }
+          auto provider = OpenStereoVideo(video);
+          if (!provider) return Fail(cmd, provider.error());
+          auto s = TriangulateDetections(args->left_video, std::move(*provider), *calib, options.stereo);
+          if (!s) return Fail(cmd, s.error());
+          source = std::move(*s);
+          input = args->left_video;
+        } else {
+          auto s = OpenDetectionsLog(args->detections, *calib, options.stereo);
+          if (!s) return Fail(cmd, s.error());
+          source = std::move(*s);
+          input = args->detections;
         }
-        auto s = OpenDetectionsLog(args->detections, *calib, options.stereo);
-        if (!s) return Fail(cmd, s.error());
-        source = std::move(*s);
-        input = args->detections;
       }
       Progress progress("extracting frames", args->common.quiet);
-      const long long total = !args->common.quiet && ::isatty(2) ? CountLines(input) - 1 : 0;
+      const std::string counted = args->left_video.empty() ? input : args->timestamps;
+      const long long total = !args->common.quiet && ::isatty(2) && !counted.empty() ? CountLines(counted) - 1 : 0;
       auto result = ExtractDataset(*source, options,
                                    [&progress, total](long long frames) { progress.Update(frames, total); });
       progress.Done();
       if (!result) return Fail(cmd, result.error());
       if (Status st = WriteDataset(args->out, result->dataset); !st) return Fail(cmd, st.error());
+      const std::string points_path = DatasetPointsPath(args->out);
+      if (Status st = WriteThrowPoints(points_path, result->points); !st) return Fail(cmd, st.error());
       if (!args->report.empty()) {
         if (Status st = WriteExtractionReport(args->report, *result, options, input); !st) return Fail(cmd, st.error());
       }
       std::cout << result->summary.FullReport();
-      std::cout << "wrote: " << args->out;
+      std::cout << "wrote: " << args->out << " " << points_path;
       if (!args->report.empty()) std::cout << " " << JoinPath(args->report, "extraction.md");
       std::cout << std::endl;
       return kExitOk;

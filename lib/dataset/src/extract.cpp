@@ -350,6 +350,9 @@ Result<ExtractionResult> ExtractDataset(SampleSource& source, const ExtractionOp
                  label_rms,
                  static_cast<double>(hi - lo + 1)};
     ds.rows.push_back(std::move(row));
+    auto& kept_points = result.points[id];
+    kept_points.reserve(pts.size());
+    for (const TrackPoint& p : pts) kept_points.push_back({p.t_ms, p.x_cm, p.y_cm, p.z_cm});
     ++sum.kept;
     ++sum.spin_counts[ToString(spin.spin)];
     if (plotted[ToString(spin.spin)] < o.plot_throws) {

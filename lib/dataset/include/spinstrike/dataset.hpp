@@ -21,6 +21,7 @@
 #include "spinstrike/features.hpp"
 #include "spinstrike/io.hpp"
 #include "spinstrike/stereo.hpp"
+#include "spinstrike/vision.hpp"
 
 namespace spinstrike {
 
@@ -113,6 +114,22 @@ Result<std::unique_ptr<SampleSource>> TriangulateDetections(std::string name, De
 Result<std::unique_ptr<SampleSource>> OpenDetectionsLog(const std::string& path, const StereoCalibration& calib,
                                                         const TriangulationOptions& options);
 
+// Stereo video: two video files (any container OpenCV's FFmpeg backend reads) or two
+// folders of images (sorted by name), one frame pair at a time, the ball found in each
+// image by spinstrike/vision.hpp's tracker (one per camera).
+struct StereoVideoOptions {
+  std::string left, right;   // video files or image folders
+  std::string timestamps;    // CSV frame,t_ms, one row per frame pair; empty: the video's fps
+  DetectorConfig detector;
+  // Timestamps are exposure starts; a blurred ball's centre is where it was at mid-exposure,
+  // so sample times are t_ms + exposure_ms / 2 (0 for a timestamp already at mid-exposure).
+  double exposure_ms = 0.0;
+  std::function<void(long long frames)> progress;  // after every frame pair
+};
+// Errors name the file: unreadable video or folder, an empty folder, an image that does not
+// decode, videos (or timestamps) of different lengths, an image folder without timestamps.
+Result<DetectionProvider> OpenStereoVideo(const StereoVideoOptions& options);
+
 // ---------------------------------------------------------------------------------------
 // Extraction
 
@@ -154,6 +171,7 @@ struct ExtractionSummary {
 
 struct ExtractionResult {
   Dataset dataset;  // required columns + ExtraDatasetColumns()
+  ThrowPoints points;  // the measured points of every kept throw (the dataset's _points.csv)
   ExtractionSummary summary;
 };
 

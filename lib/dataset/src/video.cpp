@@ -1,0 +1,160 @@
+// Stereo video input of extract-dataset: frame pairs -> ball detections.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "spinstrike/dataset.hpp"
+
+namespace spinstrike {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Frames of one camera: a video file or a sorted folder of images.
+class FrameReader {
+ public:
+  static Result<std::shared_ptr<FrameReader>> Open(const std::string& path) {
+    auto r = std::make_shared<FrameReader>();
+    r->path_ = path;
+    std::error_code ec;
+    if (fs::is_directory(path, ec)) {
+      for (const auto& e : fs::directory_iterator(path, ec)) {
+        std::string ext = e.path().extension().string();
+        std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+        if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp" || ext == ".tif" || ext == ".tiff")
+          r->files_.push_back(e.path().string());
+      }
+      std::sort(r->files_.begin(), r->files_.end());
+      if (r->files_.empty()) return Error{path + ": folder holds no images (.png, .jpg, .bmp, .tif)"};
+      r->folder_ = true;
+      return r;
+    }
+    if (!r->capture_.open(path, cv::CAP_FFMPEG) && !r->capture_.open(path))
+      return Error{path + ": cannot open as a video (or image folder)"};
+    r->fps_ = r->capture_.get(cv::CAP_PROP_FPS);
+    return r;
+  }
+
+  // Next frame into `image`: true, false at the end, or an Error naming the image.
+  Result<bool> Next(cv::Mat& image) {
+    if (folder_) {
+      if (index_ >= files_.size()) return false;
+      const std::string& file = files_[index_++];
+      image = cv::imread(file, cv::IMREAD_COLOR);
+      if (image.empty()) return Error{file + ": not a decodable image"};
+      return true;
+    }
+    if (!capture_.read(image) || image.empty()) return false;
+    ++index_;
+    return true;
+  }
+
+  bool folder() const { return folder_; }
+  double fps() const { return fps_; }
+  long long frames_read() const { return static_cast<long long>(index_); }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  bool folder_ = false;
+  std::vector<std::string> files_;
+  size_t index_ = 0;
+  cv::VideoCapture capture_;
+  double fps_ = 0.0;
+};
+
+struct VideoState {
+  std::shared_ptr<FrameReader> left, right;
+  std::unique_ptr<CsvReader> stamps;
+  int stamp_frame = -1, stamp_t = -1;
+  BallTracker left_tracker, right_tracker;
+  cv::Mat left_image, right_image;
+  double period_ms = 0.0, half_exposure_ms = 0.0;
+  std::function<void(long long)> progress;
+  VideoState(const DetectorConfig& c) : left_tracker(c), right_tracker(c) {}
+};
+
+}  // namespace
+
+Result<DetectionProvider> OpenStereoVideo(const StereoVideoOptions& o) {
+  if (Status v = o.detector.Validate(); !v) return Error{"detector config: " + v.error().message};
+  if (!(o.exposure_ms >= 0.0 && o.exposure_ms < 1000.0)) return Error{"--exposure-ms: expected 0..1000 ms"};
+  auto left = FrameReader::Open(o.left);
+  if (!left) return left.error();
+  auto right = FrameReader::Open(o.right);
+  if (!right) return right.error();
+  auto state = std::make_shared<VideoState>(o.detector);
+  state->left = *left;
+  state->right = *right;
+  state->half_exposure_ms = 0.5 * o.exposure_ms;
+  state->progress = o.progress;
+  if (!o.timestamps.empty()) {
+    auto stamps = CsvReader::Open(o.timestamps, {"frame", "t_ms"});
+    if (!stamps) return stamps.error();
+    state->stamps = std::make_unique<CsvReader>(std::move(*stamps));
+    state->stamp_frame = state->stamps->Column("frame");
+    state->stamp_t = state->stamps->Column("t_ms");
+  } else {
+    if ((*left)->folder()) return Error{o.left + ": an image folder needs --timestamps (frame,t_ms)"};
+    const double fps = (*left)->fps();
+    if (!(fps > 0.0 && fps < 100000.0))
+      return Error{o.left + ": the video does not state its frame rate; pass --timestamps (frame,t_ms)"};
+    state->period_ms = 1000.0 / fps;
+  }
+
+  return DetectionProvider([state](DetectionFrame* f) -> Result<bool> {
+    auto l = state->left->Next(state->left_image);
+    if (!l) return l.error();
+    auto r = state->right->Next(state->right_image);
+    if (!r) return r.error();
+    if (*l != *r) {
+      const auto& shorter = *l ? *state->right : *state->left;
+      const auto& longer = *l ? *state->left : *state->right;
+      return Error{shorter.path() + ": ended after " + std::to_string(shorter.frames_read()) + " frames, but " +
+                   longer.path() + " has more (the two videos differ in length)"};
+    }
+    long long index = state->left->frames_read() - 1;
+    if (state->stamps) {
+      auto more = state->stamps->Next();
+      if (!more) return more.error();
+      if (*more != *l) {
+        return Error{state->stamps->file() + ": " +
+                     (*l ? std::string("has fewer rows than the videos have frames (") +
+                               std::to_string(state->left->frames_read()) + ")"
+                         : std::string("has more rows than the videos have frames (") +
+                               std::to_string(state->left->frames_read()) + ")")};
+      }
+      if (!*l) return false;
+      auto frame = state->stamps->FiniteNumber(state->stamp_frame);
+      if (!frame) return frame.error();
+      auto t = state->stamps->FiniteNumber(state->stamp_t);
+      if (!t) return t.error();
+      f->frame = static_cast<long long>(*frame);
+      f->t_ms = *t + state->half_exposure_ms;
+    } else {
+      if (!*l) return false;
+      f->frame = index;
+      f->t_ms = static_cast<double>(index) * state->period_ms + state->half_exposure_ms;
+    }
+    if (state->left_image.size() != state->right_image.size())
+      return Error{state->right->path() + ": frame " + std::to_string(index) + " is " +
+                   std::to_string(state->right_image.cols) + "x" + std::to_string(state->right_image.rows) +
+                   ", the left one " + std::to_string(state->left_image.cols) + "x" +
+                   std::to_string(state->left_image.rows)};
+    const Detection dl = state->left_tracker.Track(state->left_image, f->t_ms);
+    const Detection dr = state->right_tracker.Track(state->right_image, f->t_ms);
+    constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+    f->lu = dl.found ? dl.u_px : kNaN;
+    f->lv = dl.found ? dl.v_px : kNaN;
+    f->ru = dr.found ? dr.u_px : kNaN;
+    f->rv = dr.found ? dr.v_px : kNaN;
+    f->where = "video frame " + std::to_string(index);
+    if (state->progress) state->progress(index + 1);
+    return true;
+  });
+}
+
+}  // namespace spinstrike
