@@ -1,0 +1,356 @@
+// Ceres fits through the flight + bounce model: one flight's state and spin (the 11-point
+// reference fit), and k_D, k_M, e, mu from many logged flights (fit-physics).
+#include <ceres/ceres.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "spinstrike/fit.hpp"
+
+namespace spinstrike {
+namespace {
+
+// Residual of one measured axis with the Huber loss folded in: r'^2 = huber(r) * 2.
+double HuberResidual(double r, double delta) {
+  const double a = std::abs(r);
+  if (a <= delta) return r;
+  return std::copysign(std::sqrt(2.0 * delta * a - delta * delta), r);
+}
+
+struct FlightResidual {
+  PhysicsParams base;
+  std::vector<MeasuredPoint> points;
+  double sd_cm = 0.3;
+  double kw_prior_sd = 0.5;
+  Eigen::Vector3d kw_prior = Eigen::Vector3d::Zero();
+  double step_ms = 4.0;
+  bool operator()(double const* const* params, double* residuals) const {
+    const double* th = params[0];
+    PhysicsParams ph = base;
+    if (!(ph.ball.k_magnus_per_rad > 0.0)) ph.ball.k_magnus_per_rad = 1.0;
+    BallState s;
+    s.p_m = {th[0], th[1], th[2]};
+    s.v_mps = {th[3], th[4], th[5]};
+    s.w_radps = Eigen::Vector3d(th[6], th[7], th[8]) / ph.ball.k_magnus_per_rad;
+    const int n = static_cast<int>(points.size());
+    std::vector<double> t(static_cast<size_t>(n));
+    std::vector<Eigen::Vector3d> p(static_cast<size_t>(n));
+    for (int i = 0; i < n; ++i) t[static_cast<size_t>(i)] = points[static_cast<size_t>(i)].t_ms;
+    if (!PositionsAt(ph, s, t[0], t.data(), n, p.data(), BounceMode::kNone, step_ms)) return false;
+    for (int i = 0; i < n; ++i) {
+      const MeasuredPoint& m = points[static_cast<size_t>(i)];
+      residuals[3 * i + 0] = (p[static_cast<size_t>(i)].x() - m.x_cm) / sd_cm;
+      residuals[3 * i + 1] = (p[static_cast<size_t>(i)].y() - m.y_cm) / sd_cm;
+      residuals[3 * i + 2] = (p[static_cast<size_t>(i)].z() - m.z_cm) / sd_cm;
+    }
+    for (int k = 0; k < 3; ++k) residuals[3 * n + k] = (th[6 + k] - kw_prior[k]) / kw_prior_sd;
+    return true;
+  }
+};
+
+// A whole logged flight with its bounce: params = state at the first point (6), spin w
+// [rad/s] (3), globals (k_D, k_M, e, mu).
+struct LoggedFlightResidual {
+  PhysicsParams base;
+  std::vector<MeasuredPoint> points;
+  double huber_cm = 1.0;
+  double step_ms = 1.0;
+  bool operator()(double const* const* params, double* residuals) const {
+    const double* st = params[0];
+    const double* w = params[1];
+    const double* g = params[2];
+    PhysicsParams ph = base;
+    ph.ball.k_drag_per_m = g[0];
+    ph.ball.k_magnus_per_rad = g[1];
+    ph.table.restitution = g[2];
+    ph.table.friction = g[3];
+    BallState s;
+    s.p_m = {st[0], st[1], st[2]};
+    s.v_mps = {st[3], st[4], st[5]};
+    s.w_radps = {w[0], w[1], w[2]};
+    const int n = static_cast<int>(points.size());
+    std::vector<double> t(static_cast<size_t>(n));
+    std::vector<Eigen::Vector3d> p(static_cast<size_t>(n));
+    for (int i = 0; i < n; ++i) t[static_cast<size_t>(i)] = points[static_cast<size_t>(i)].t_ms;
+    if (!PositionsAt(ph, s, t[0], t.data(), n, p.data(), BounceMode::kInfinitePlane, step_ms)) return false;
+    for (int i = 0; i < n; ++i) {
+      const MeasuredPoint& m = points[static_cast<size_t>(i)];
+      residuals[3 * i + 0] = HuberResidual(p[static_cast<size_t>(i)].x() - m.x_cm, huber_cm);
+      residuals[3 * i + 1] = HuberResidual(p[static_cast<size_t>(i)].y() - m.y_cm, huber_cm);
+      residuals[3 * i + 2] = HuberResidual(p[static_cast<size_t>(i)].z() - m.z_cm, huber_cm);
+    }
+    return true;
+  }
+};
+
+// Weak prior on a flight's spin (the component along the velocity is barely observable).
+struct SpinPrior {
+  double sd_rad_s;
+  template <typename T>
+  bool operator()(const T* w, T* r) const {
+    for (int k = 0; k < 3; ++k) r[k] = w[k] / T(sd_rad_s);
+    return true;
+  }
+};
+
+BallState Backward(const BallModel& ball, BallState s, double dt_s) {
+  const int steps = std::max(1, static_cast<int>(std::ceil(dt_s / 1e-3)));
+  for (int i = 0; i < steps; ++i) s = Rk4Step(ball, s, -dt_s / steps);
+  return s;
+}
+
+std::string Num(double v, int decimals) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+}  // namespace
+
+FlightEstimate FitFlightCeres(const PhysicsParams& physics, const std::vector<MeasuredPoint>& points,
+                              const EstimatorOptions& options) {
+  FlightEstimate seed = EstimateFlight(physics, points.data(), static_cast<int>(points.size()), [&] {
+    EstimatorOptions o = options;
+    o.max_iterations = 1;  // only for the initial guess
+    return o;
+  }());
+  FlightEstimate out;
+  if (!seed.ok) return out;
+  // Initial state at the first point from the one-iteration estimate.
+  BallState s0 = Backward(physics.ball, seed.state, MsToS(points.back().t_ms - points.front().t_ms));
+  double theta[9] = {s0.p_m.x(), s0.p_m.y(), s0.p_m.z(), s0.v_mps.x(), s0.v_mps.y(), s0.v_mps.z(),
+                     seed.kw_per_s.x(), seed.kw_per_s.y(), seed.kw_per_s.z()};
+  auto* functor = new FlightResidual{physics, points, options.position_sd_cm, options.kw_prior_sd_per_s,
+                                     options.kw_prior_per_s, options.step_ms};
+  auto* cost = new ceres::DynamicNumericDiffCostFunction<FlightResidual, ceres::CENTRAL>(functor);
+  cost->AddParameterBlock(9);
+  cost->SetNumResiduals(3 * static_cast<int>(points.size()) + 3);
+  ceres::Problem problem;
+  problem.AddResidualBlock(cost, nullptr, theta);
+  if (!options.fit_spin) problem.SetManifold(theta, new ceres::SubsetManifold(9, {6, 7, 8}));
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = 50;
+  so.logging_type = ceres::SILENT;
+  so.function_tolerance = 1e-12;
+  so.parameter_tolerance = 1e-12;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  if (!summary.IsSolutionUsable()) return out;
+  PhysicsParams ph = physics;
+  BallState s;
+  s.p_m = {theta[0], theta[1], theta[2]};
+  s.v_mps = {theta[3], theta[4], theta[5]};
+  out.kw_per_s = {theta[6], theta[7], theta[8]};
+  const double k_m = ph.ball.k_magnus_per_rad > 0 ? ph.ball.k_magnus_per_rad : 1.0;
+  ph.ball.k_magnus_per_rad = k_m;
+  s.w_radps = out.kw_per_s / k_m;
+  out.state = Advance(ph, s, points.back().t_ms - points.front().t_ms, BounceMode::kNone, options.step_ms);
+  out.t_ms = points.back().t_ms;
+  out.points = static_cast<int>(points.size());
+  out.iterations = static_cast<int>(summary.iterations.size());
+  std::vector<double> res(3 * points.size() + 3);
+  double const* blocks[] = {theta};
+  (*functor)(blocks, res.data());
+  double ss = 0;
+  for (size_t i = 0; i < 3 * points.size(); ++i) ss += res[i] * res[i];
+  out.rms_cm = std::sqrt(ss / static_cast<double>(points.size())) * options.position_sd_cm;
+  out.ok = true;
+  return out;
+}
+
+Result<std::vector<LoggedFlight>> ReadFlights(const std::string& positions_csv, const std::string& throws_csv,
+                                              double gap_ms, int min_points) {
+  auto r = CsvReader::Open(positions_csv, {"t_ms", "x_cm", "y_cm", "z_cm"});
+  if (!r) return r.error();
+  std::vector<MeasuredPoint> all;
+  const int ct = r->Column("t_ms"), cx = r->Column("x_cm"), cy = r->Column("y_cm"), cz = r->Column("z_cm");
+  while (true) {
+    auto more = r->Next();
+    if (!more) return more.error();
+    if (!*more) break;
+    double v[4];
+    const int cols[4] = {ct, cx, cy, cz};
+    bool finite = true;
+    for (int k = 0; k < 4; ++k) {
+      auto n = r->Number(cols[k]);
+      if (!n) return n.error();
+      v[k] = *n;
+      finite = finite && std::isfinite(v[k]);
+    }
+    if (!finite) continue;
+    if (!all.empty() && !(v[0] > all.back().t_ms))
+      return Error{positions_csv + ":" + std::to_string(r->line()) + ": column 't_ms': time does not increase"};
+    all.push_back({v[0], v[1], v[2], v[3]});
+  }
+  std::vector<LoggedFlight> flights;
+  if (!throws_csv.empty()) {
+    auto t = CsvReader::Open(throws_csv, {"throw", "spin", "t_first_ms", "t_last_ms"});
+    if (!t) return t.error();
+    while (true) {
+      auto more = t->Next();
+      if (!more) return more.error();
+      if (!*more) break;
+      auto id = t->FiniteNumber(t->Column("throw"));
+      auto t0 = t->FiniteNumber(t->Column("t_first_ms"));
+      auto t1 = t->FiniteNumber(t->Column("t_last_ms"));
+      if (!id) return id.error();
+      if (!t0) return t0.error();
+      if (!t1) return t1.error();
+      LoggedFlight f;
+      f.id = static_cast<int>(*id);
+      f.spin = t->Text(t->Column("spin"));
+      for (const auto& p : all)
+        if (p.t_ms >= *t0 - 1e-6 && p.t_ms <= *t1 + 1e-6) f.points.push_back(p);
+      if (static_cast<int>(f.points.size()) >= min_points) flights.push_back(std::move(f));
+    }
+  } else {
+    LoggedFlight cur;
+    for (size_t i = 0; i < all.size(); ++i) {
+      if (!cur.points.empty() && all[i].t_ms - cur.points.back().t_ms > gap_ms) {
+        if (static_cast<int>(cur.points.size()) >= min_points) flights.push_back(cur);
+        cur = LoggedFlight{};
+      }
+      if (cur.points.empty()) cur.id = static_cast<int>(flights.size()) + 1;
+      cur.points.push_back(all[i]);
+    }
+    if (static_cast<int>(cur.points.size()) >= min_points) flights.push_back(cur);
+  }
+  if (flights.empty())
+    return Error{positions_csv + ": no flight with at least " + std::to_string(min_points) + " points"};
+  return flights;
+}
+
+std::string PhysicsFitOptions::Validate() const {
+  if (!(huber_cm > 0)) return "huber_cm must be > 0";
+  if (!(max_flight_ms > 100)) return "max_flight_ms must be > 100";
+  if (!(step_ms > 0 && step_ms <= 5)) return "step_ms must be in (0, 5]";
+  if (max_iterations < 1) return "max_iterations must be >= 1";
+  return {};
+}
+
+std::string PhysicsFitSummary::BriefReport() const {
+  const PhysicsParams& p = result.physics;
+  return "fit-physics on " + std::to_string(flights_used) + " flights (" + std::to_string(result.points) +
+         " points, rms " + Num(rms_cm, 2) + " cm): k_D " + Num(p.ball.k_drag_per_m, 4) + " +- " +
+         Num(result.k_drag_sd, 4) + " 1/m, k_M " + Num(p.ball.k_magnus_per_rad, 5) + " +- " +
+         Num(result.k_magnus_sd, 5) + " 1/rad, e " + Num(p.table.restitution, 3) + " +- " +
+         Num(result.restitution_sd, 3) + ", mu " + Num(p.table.friction, 3) + " +- " + Num(result.friction_sd, 3);
+}
+
+std::string PhysicsFitSummary::FullReport() const {
+  std::ostringstream ss;
+  ss << BriefReport() << "\n";
+  ss << "flights dropped: " << flights_dropped << "\n";
+  for (const auto& n : notes) ss << "  " << n << "\n";
+  return ss.str();
+}
+
+Result<PhysicsFitSummary> FitPhysics(const std::vector<LoggedFlight>& flights, const PhysicsFitOptions& o) {
+  if (std::string why = o.Validate(); !why.empty()) return Error{"fit-physics: " + why};
+  PhysicsFitSummary summary;
+  double globals[4] = {o.initial.ball.k_drag_per_m, o.initial.ball.k_magnus_per_rad, o.initial.table.restitution,
+                       o.initial.table.friction};
+  const double k_m0 = o.initial.ball.k_magnus_per_rad > 0 ? o.initial.ball.k_magnus_per_rad : 0.002;
+  struct FlightParams {
+    double state[6];
+    double w[3];
+  };
+  std::vector<FlightParams> params(flights.size());
+  ceres::Problem problem;
+  std::vector<const LoggedFlight*> used;
+  int total_points = 0;
+  for (size_t f = 0; f < flights.size(); ++f) {
+    const LoggedFlight& fl = flights[f];
+    std::vector<MeasuredPoint> pts;
+    for (const auto& p : fl.points)
+      if (p.t_ms - fl.points.front().t_ms <= o.max_flight_ms) pts.push_back(p);
+    // The bounce: the lowest point, with enough points on both sides.
+    size_t kmin = 0;
+    for (size_t i = 1; i < pts.size(); ++i)
+      if (pts[i].z_cm < pts[kmin].z_cm) kmin = i;
+    const std::string name = "flight " + std::to_string(fl.id);
+    if (kmin < 6 || kmin + 6 > pts.size() || pts[kmin].z_cm > 10.0) {
+      summary.notes.push_back(name + ": no bounce with 6 points on both sides");
+      ++summary.flights_dropped;
+      continue;
+    }
+    // Initial state from the pre-bounce points (the lowest few excluded).
+    const int n_pre = static_cast<int>(kmin) - 2;
+    EstimatorOptions eo;
+    eo.kw_prior_sd_per_s = 1.0;
+    const FlightEstimate est = EstimateFlight(o.initial, pts.data(), std::min(n_pre, kMaxEstimatorPoints), eo);
+    if (!est.ok) {
+      summary.notes.push_back(name + ": the pre-bounce flight fit failed");
+      ++summary.flights_dropped;
+      continue;
+    }
+    BallState s0 = est.state;
+    s0.w_radps = est.kw_per_s / k_m0;
+    s0 = Backward(o.initial.ball, s0, MsToS(est.t_ms - pts.front().t_ms));
+    FlightParams& fp = params[f];
+    for (int k = 0; k < 3; ++k) {
+      fp.state[k] = s0.p_m[k];
+      fp.state[3 + k] = s0.v_mps[k];
+      fp.w[k] = est.kw_per_s[k] / k_m0;
+    }
+    auto* functor = new LoggedFlightResidual{o.initial, pts, o.huber_cm, o.step_ms};
+    auto* cost = new ceres::DynamicNumericDiffCostFunction<LoggedFlightResidual, ceres::FORWARD>(functor);
+    cost->AddParameterBlock(6);
+    cost->AddParameterBlock(3);
+    cost->AddParameterBlock(4);
+    cost->SetNumResiduals(3 * static_cast<int>(pts.size()));
+    problem.AddResidualBlock(cost, nullptr, fp.state, fp.w, globals);
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<SpinPrior, 3, 3>(new SpinPrior{1000.0}), nullptr, fp.w);
+    used.push_back(&fl);
+    total_points += static_cast<int>(pts.size());
+  }
+  if (used.empty()) return Error{"fit-physics: no usable flight (each needs points before and after one bounce)"};
+  const double lo[4] = {0.0, 0.0, 0.5, 0.0}, hi[4] = {0.5, 0.01, 1.0, 1.0};
+  for (int k = 0; k < 4; ++k) {
+    problem.SetParameterLowerBound(globals, k, lo[k]);
+    problem.SetParameterUpperBound(globals, k, hi[k]);
+  }
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_SCHUR;
+  so.max_num_iterations = o.max_iterations;
+  so.logging_type = ceres::SILENT;
+  so.num_threads = 2;
+  ceres::Solver::Summary cs;
+  ceres::Solve(so, &problem, &cs);
+  if (!cs.IsSolutionUsable()) return Error{"fit-physics: the solver failed: " + cs.message};
+  const int n_res = 3 * total_points;
+  const int n_par = 9 * static_cast<int>(used.size()) + 4;
+  const double sigma2 = 2.0 * cs.final_cost / std::max(1, n_res - n_par);
+  PhysicsFile& r = summary.result;
+  r.physics = o.initial;
+  r.physics.ball.k_drag_per_m = globals[0];
+  r.physics.ball.k_magnus_per_rad = globals[1];
+  r.physics.table.restitution = globals[2];
+  r.physics.table.friction = globals[3];
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  co.null_space_rank = -1;
+  ceres::Covariance cov(co);
+  std::vector<std::pair<const double*, const double*>> blocks = {{globals, globals}};
+  double c[16];
+  if (cov.Compute(blocks, &problem) && cov.GetCovarianceBlock(globals, globals, c)) {
+    r.k_drag_sd = std::sqrt(std::max(0.0, c[0] * sigma2));
+    r.k_magnus_sd = std::sqrt(std::max(0.0, c[5] * sigma2));
+    r.restitution_sd = std::sqrt(std::max(0.0, c[10] * sigma2));
+    r.friction_sd = std::sqrt(std::max(0.0, c[15] * sigma2));
+  } else {
+    summary.notes.push_back("covariance of k_D, k_M, e, mu not computable (degenerate)");
+  }
+  r.flights = static_cast<int>(used.size());
+  r.points = total_points;
+  summary.flights_used = r.flights;
+  summary.rms_cm = std::sqrt(2.0 * cs.final_cost / std::max(1, total_points));
+  r.rms_cm = summary.rms_cm;
+  summary.notes.push_back("ceres: " + cs.BriefReport());
+  return summary;
+}
+
+}  // namespace spinstrike

@@ -1,0 +1,270 @@
+// spinstrike/predict.hpp — where and when a served ball crosses the robot's hitting plane
+// y = y_hp: the paper's predictors (Eq. 6 for x_hp, the linear Eq. 7/8 for z_hp and T_h per
+// spin class), a physics predictor (drag + Magnus flight fitted to the measured points,
+// propagated through the Nakashima bounce), a hybrid (linear models on physics-informed
+// features) and a progressive-refinement predictor that updates with every later point
+// until a commit deadline before contact.
+//
+// Runtime library: Eigen only (the robot links it). Units at this interface are those of
+// the dataset (cm, cm/s, cm/s^2, ms); physics parameters are SI (spinstrike/physics.hpp).
+// Evaluation functions are noexcept and allocate nothing; LinearModel/Regressors allocate
+// only when built or loaded. Models and file keys: docs/predict.md.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <string>
+#include <vector>
+
+#include "spinstrike/base.hpp"
+#include "spinstrike/physics.hpp"
+
+namespace spinstrike {
+
+// ---------------------------------------------------------------------------------------
+// Spin classes and point-11 features
+
+enum class SpinClass { kTop = 0, kBack = 1, kNone = 2 };
+inline constexpr int kSpinClassCount = 3;
+const char* ToString(SpinClass spin);  // "top", "back", "none"
+// False for anything but top/back/none.
+bool SpinClassFromString(const std::string& text, SpinClass* spin);
+
+// The dataset's point-11 features of one throw (INTERFACES.md): points 2 and 11, velocity
+// and the Magnus part of the vertical acceleration at point 11 (cm, cm/s, cm/s^2).
+struct PointFeatures {
+  double x2 = 0, y2 = 0, z2 = 0;
+  double x11 = 0, y11 = 0, z11 = 0;
+  double vx11 = 0, vy11 = 0, vz11 = 0;
+  double az11 = 0, az_vy11 = 0;  // az_vy11 = az11 / vy11 [1/s]
+};
+
+// The paper's Eq. 6: the straight line in the X-Y plane through points 2 and 11, evaluated
+// at y = y_hp_cm. NaN when y11 == y2. Real-time safe.
+double PaperXhp(const PointFeatures& f, double y_hp_cm) noexcept;
+
+// Inputs a linear model can use. The first eight are dataset columns; the rest come from
+// the physics estimate at point 11 (PhysicsPrediction).
+enum class Feature {
+  kZ11, kY11, kVz11, kVy11, kAzVy11, kX11, kVx11, kAz11,
+  kXEq6,      // Eq. 6 x_hp [cm]
+  kXPhys,     // physics x_hp [cm]
+  kZPhys,     // physics z_hp [cm]
+  kTPhys,     // physics T_h [ms]
+  kKwx,       // fitted k_M w, x component [1/s] (top/backspin axis)
+  kKwy,       // y component [1/s]
+  kKwz,       // z component [1/s] (sidespin)
+  kCount
+};
+inline constexpr int kFeatureCount = static_cast<int>(Feature::kCount);
+// Names as in files: z11, y11, vz11, vy11, az_vy11, x11, vx11, az11, x_eq6, x_phys, z_phys,
+// t_phys_ms, kwx, kwy, kwz.
+const char* ToString(Feature feature);
+bool FeatureFromString(const std::string& text, Feature* feature);
+// Whether a feature needs the physics estimate (and so the measured points).
+bool IsPhysicsFeature(Feature feature);
+
+// Every feature's value for one throw; NaN where unknown.
+using FeatureVector = std::array<double, kFeatureCount>;
+
+// A linear model y = coef[0] + sum_i coef[i+1] * x[features[i]]. Invariant (checked by
+// Valid()): coef.size() == features.size() + 1; se empty or the same size as coef.
+struct LinearModel {
+  std::vector<Feature> features;
+  std::vector<double> coef;  // bias first
+  std::vector<double> se;    // standard errors of coef (empty: unknown)
+  bool Valid() const;
+  bool empty() const { return coef.empty(); }
+  // NaN if any used feature is NaN. Real-time safe.
+  double Evaluate(const FeatureVector& x) const noexcept;
+};
+
+// The paper's feature set of Eq. 7/8: z11, y11, vz11, vy11, az11/vy11.
+const std::vector<Feature>& PaperFeatures();
+
+// ---------------------------------------------------------------------------------------
+// Physics parameters and the flight propagator
+
+struct PhysicsParams {
+  BallModel ball;       // k_D, k_M, radius, gravity (SI)
+  SurfaceModel table;   // e, mu
+  TableGeometry geometry;
+};
+
+// Where the propagated flight crosses y = y_hp moving toward -Y.
+struct PlaneCrossing {
+  bool ok = false;       // false: fell off, stopped, or took longer than the limit
+  double x_cm = 0, z_cm = 0;
+  double t_ms = 0;       // on the clock of the start state
+  int bounces = 0;       // table bounces on the way
+  double t_bounce_ms = 0;  // first bounce (valid when bounces > 0)
+  BallState after_bounce;  // SI, right after the first bounce (valid when bounces > 0)
+  BallState at_plane;    // SI
+};
+
+// Propagates a ball state (SI, at time t_ms) through drag + Magnus flight and Nakashima
+// table bounces (inside the table outline) until it crosses y = y_hp_cm. Uses RK4 steps of
+// at most step_ms with bounce and plane crossing located by bisection to 1e-7 s.
+// Real-time safe: no allocation; ~0.6 s of flight costs about 1000 flight evaluations.
+PlaneCrossing PropagateToPlane(const PhysicsParams& physics, const BallState& start, double t_ms, double y_hp_cm,
+                               double step_ms = 1.0, double max_duration_ms = 2000.0) noexcept;
+
+// Which table contacts a propagation applies: none (a flight segment), inside the table
+// outline, or anywhere on the plane z = 0 (real logs whose table outline is uncertain).
+enum class BounceMode { kNone, kTable, kInfinitePlane };
+
+// Positions (cm) of the flight from `start` (SI, at t0_ms) at non-decreasing times
+// t_ms[0..n) >= t0_ms, with bounces as `mode` says. Writes n positions. Real-time safe.
+// Returns false on non-finite states or times before t0_ms.
+bool PositionsAt(const PhysicsParams& physics, const BallState& start, double t0_ms, const double* t_ms, int n,
+                 Eigen::Vector3d* p_cm, BounceMode mode, double step_ms = 2.0) noexcept;
+// The state dt_ms later (dt_ms >= 0), with bounces as `mode` says. Real-time safe.
+BallState Advance(const PhysicsParams& physics, const BallState& start, double dt_ms, BounceMode mode,
+                  double step_ms = 2.0) noexcept;
+
+// ---------------------------------------------------------------------------------------
+// State estimation from measured points (runtime, Eigen only)
+
+struct MeasuredPoint {
+  double t_ms = 0, x_cm = 0, y_cm = 0, z_cm = 0;
+};
+
+// A flight segment (no bounce inside) fitted with the drag + Magnus model: the state at
+// the segment's last point and the spin term kw = k_M * w.
+struct FlightEstimate {
+  bool ok = false;
+  BallState state;           // SI, at t_ms; w_radps = kw / k_M
+  double t_ms = 0;
+  Eigen::Vector3d kw_per_s = Eigen::Vector3d::Zero();  // k_M * w [1/s]
+  double rms_cm = 0;         // residual RMS of the measured points
+  int points = 0, iterations = 0;
+};
+
+// Options of EstimateFlight. Validate() names the violated constraint.
+struct EstimatorOptions {
+  double position_sd_cm = 0.3;     // expected measurement noise (weights the prior)
+  double kw_prior_sd_per_s = 0.5;  // prior sd of each kw component around kw_prior
+  Eigen::Vector3d kw_prior_per_s = Eigen::Vector3d::Zero();
+  bool fit_spin = true;            // false: kw is fixed at kw_prior
+  int max_iterations = 8;
+  double step_ms = 4.0;            // RK4 step of the model
+  // Empty when valid, else the first violated constraint.
+  std::string Validate() const;
+};
+
+inline constexpr int kMaxEstimatorPoints = 128;
+
+// Gauss-Newton (Levenberg-damped, Eigen LDLT, fixed-size) fit of initial position,
+// velocity and kw to points[0..n) (3 <= n <= kMaxEstimatorPoints, time order, no bounce).
+// Initial guess from a per-axis quadratic fit. Real-time safe (no allocation).
+FlightEstimate EstimateFlight(const PhysicsParams& physics, const MeasuredPoint* points, int n,
+                              const EstimatorOptions& options) noexcept;
+
+// ---------------------------------------------------------------------------------------
+// Predictors
+
+enum class PredictorKind { kPaper, kPhysics, kHybrid };
+const char* ToString(PredictorKind kind);  // "paper", "physics", "hybrid"
+bool PredictorKindFromString(const std::string& text, PredictorKind* kind);
+
+// Linear models of one spin class. Paper: z_hp and t_h (Eq. 7/8); x_hp is Eq. 6. Hybrid:
+// z_hp, t_h and x_hp on physics-informed features (empty when not fitted).
+struct ClassModels {
+  LinearModel paper_z_hp, paper_t_h;
+  LinearModel hybrid_z_hp, hybrid_t_h, hybrid_x_hp;
+};
+
+// Options of the progressive refinement.
+struct RefineOptions {
+  double deadline_ms = 100.0;      // commit when predicted contact is this close
+  int min_post_bounce_points = 3;  // post-bounce points before the post-bounce fit is used
+  double bounce_guard_ms = 8.0;    // points this close to the predicted bounce are skipped
+  std::string Validate() const;
+};
+
+// Everything a predictor needs (regressors.yml, docs/predict.md).
+struct Regressors {
+  double y_hp_cm = table::kDefaultHittingPlaneYCm;
+  int feature_point = 11;          // the paper's point 11
+  PredictorKind primary = PredictorKind::kPaper;  // fills x_hp, z_hp, t_h_ms
+  SpinClass none_uses = SpinClass::kTop;  // models used for spin "none" unless it has its own
+  std::array<ClassModels, kSpinClassCount> models;
+  std::array<bool, kSpinClassCount> has_class{{false, false, false}};
+  PhysicsParams physics;
+  EstimatorOptions estimator;
+  RefineOptions refine;
+  // The class whose models serve `spin` (none -> none_uses when it has no models).
+  SpinClass ModelClass(SpinClass spin) const;
+  bool HasHybrid() const;
+};
+
+// One prediction: x, z on the hitting plane and T_h from the feature point (ms).
+struct Prediction {
+  bool ok = false;
+  double x_hp_cm = 0, z_hp_cm = 0, t_h_ms = 0;
+};
+
+// The physics estimate at the feature point: fitted flight of points 1..11 and its
+// propagation to the plane; also fills the physics features of `x`.
+struct PhysicsPrediction {
+  Prediction prediction;
+  FlightEstimate flight;
+  PlaneCrossing crossing;
+};
+// points: the throw's measured points in order (at least feature_point of them); t_h
+// counts from points[feature_point-1]. Real-time safe.
+PhysicsPrediction PredictPhysics(const Regressors& regs, const MeasuredPoint* points, int n) noexcept;
+
+// The features of a throw: dataset values plus, when `physics` is given and ok, the physics
+// ones (NaN otherwise).
+FeatureVector MakeFeatures(const PointFeatures& f, double y_hp_cm, const PhysicsPrediction* physics) noexcept;
+
+// Paper predictor: Eq. 6 and the class's paper models. Real-time safe.
+Prediction PredictPaper(const Regressors& regs, SpinClass spin, const FeatureVector& x) noexcept;
+// Hybrid predictor: the class's hybrid models (not ok when absent or features NaN).
+Prediction PredictHybrid(const Regressors& regs, SpinClass spin, const FeatureVector& x) noexcept;
+
+// Progressive refinement for one throw. Feed points in time order with AddPoint(); from the
+// feature point on it predicts, refitting the flight with every point: before the bounce all
+// points so far (pre-bounce fit, propagated through the bounce), after it the post-bounce
+// points (kw carried through the bounce model as the prior). It commits, and ignores
+// further points, once the predicted contact is within refine.deadline_ms of the latest
+// point. Invariant: points are stored in time order, at most kMaxEstimatorPoints. Runtime:
+// AddPoint is noexcept and allocates nothing.
+class RefiningPredictor {
+ public:
+  RefiningPredictor(const Regressors& regs, SpinClass spin) noexcept;
+  void Reset() noexcept;
+  // Adds a measured point; returns the current prediction, ok from the feature point on.
+  // Right after adding the feature point the caller may install its own point-11
+  // prediction (e.g. the hybrid's) with SetFeaturePointPrediction; later points refit.
+  struct Update {
+    bool ok = false;
+    Prediction prediction;  // t_h_ms from the feature point
+    double t_contact_ms = 0;  // predicted absolute contact time
+    double t_latest_ms = 0;   // time of the latest point
+    bool post_bounce = false;  // the post-bounce fit was used
+    bool committed = false;
+  };
+  Update AddPoint(const MeasuredPoint& point) noexcept;
+  void SetFeaturePointPrediction(const Prediction& p) noexcept;
+  bool committed() const { return committed_; }
+  // The committed prediction, or the latest one if the deadline never came.
+  const Update& latest() const { return latest_; }
+
+ private:
+  Update Predict() noexcept;
+  const Regressors* regs_;
+  SpinClass spin_;
+  std::array<MeasuredPoint, kMaxEstimatorPoints> points_{};
+  int n_ = 0;
+  double t_feature_ms_ = 0;
+  bool committed_ = false;
+  bool have_feature_prediction_ = false;
+  Prediction feature_prediction_;
+  FlightEstimate pre_;  // latest pre-bounce fit
+  double t_bounce_ms_ = 0;
+  Update latest_;
+};
+
+}  // namespace spinstrike
