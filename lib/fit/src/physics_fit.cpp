@@ -74,7 +74,7 @@ struct LoggedFlightResidual {
     std::vector<double> t(static_cast<size_t>(n));
     std::vector<Eigen::Vector3d> p(static_cast<size_t>(n));
     for (int i = 0; i < n; ++i) t[static_cast<size_t>(i)] = points[static_cast<size_t>(i)].t_ms;
-    if (!PositionsAt(ph, s, t[0], t.data(), n, p.data(), BounceMode::kInfinitePlane, step_ms)) return false;
+    if (!PositionsAt(ph, s, t[0], t.data(), n, p.data(), BounceMode::kTable, step_ms)) return false;
     for (int i = 0; i < n; ++i) {
       const MeasuredPoint& m = points[static_cast<size_t>(i)];
       residuals[3 * i + 0] = HuberResidual(p[static_cast<size_t>(i)].x() - m.x_cm, huber_cm);
@@ -267,15 +267,22 @@ Result<PhysicsFitSummary> FitPhysics(const std::vector<LoggedFlight>& flights, c
     std::vector<MeasuredPoint> pts;
     for (const auto& p : fl.points)
       if (p.t_ms - fl.points.front().t_ms <= o.max_flight_ms) pts.push_back(p);
-    // The bounce: the lowest point, with enough points on both sides.
+    // The bounce: the lowest point over the table (a ball past the end line falls lower),
+    // with enough points on both sides.
+    const double length_cm = MToCm(o.initial.geometry.length_m);
     size_t kmin = 0;
     for (size_t i = 1; i < pts.size(); ++i)
-      if (pts[i].z_cm < pts[kmin].z_cm) kmin = i;
+      if (pts[i].y_cm > 0 && pts[i].y_cm < length_cm && (pts[kmin].y_cm <= 0 || pts[i].z_cm < pts[kmin].z_cm)) kmin = i;
     const std::string name = "flight " + std::to_string(fl.id);
-    if (kmin < 6 || kmin + 6 > pts.size() || pts[kmin].z_cm > 10.0) {
-      summary.notes.push_back(name + ": no bounce with 6 points on both sides");
+    if (kmin < 6 || pts[kmin].z_cm > 10.0) {
+      summary.notes.push_back(name + ": no bounce with 6 points before it");
       ++summary.flights_dropped;
       continue;
+    }
+    if (kmin + 6 > pts.size()) {
+      // The log ends at the bounce: the pre-bounce part still informs k_D and k_M.
+      pts.resize(kmin - 2);
+      summary.notes.push_back(name + ": fewer than 6 points after the bounce, pre-bounce part used");
     }
     // Initial state from the pre-bounce points (the lowest few excluded).
     const int n_pre = static_cast<int>(kmin) - 2;
@@ -297,7 +304,7 @@ Result<PhysicsFitSummary> FitPhysics(const std::vector<LoggedFlight>& flights, c
       fp.w[k] = est.kw_per_s[k] / k_m0;
     }
     auto* functor = new LoggedFlightResidual{o.initial, pts, o.huber_cm, o.step_ms};
-    auto* cost = new ceres::DynamicNumericDiffCostFunction<LoggedFlightResidual, ceres::FORWARD>(functor);
+    auto* cost = new ceres::DynamicNumericDiffCostFunction<LoggedFlightResidual, ceres::CENTRAL>(functor);
     cost->AddParameterBlock(6);
     cost->AddParameterBlock(3);
     cost->AddParameterBlock(4);

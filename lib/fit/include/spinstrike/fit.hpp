@@ -151,7 +151,9 @@ struct PhysicsFitSummary {
 
 // Fits k_D, k_M, e and mu jointly with every flight's initial state and spin (rad/s)
 // through drag + Magnus flight and the Nakashima bounce, with a Huber loss on the point
-// residuals. A flight is used when it has points before and after exactly one bounce.
+// residuals. Bounces count inside the table outline only (a ball past the end line falls
+// on). A flight is used when its lowest point over the table has 6 points before it; with
+// fewer than 6 after it only the pre-bounce part is used (drag and Magnus only).
 // Errors: no usable flight, invalid options.
 Result<PhysicsFitSummary> FitPhysics(const std::vector<LoggedFlight>& flights, const PhysicsFitOptions& options);
 

@@ -1,0 +1,120 @@
+// regressors.yml / physics.yml: the paper's Eq. 9-12 file, round trips and bad files.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "spinstrike/fit.hpp"
+
+namespace spinstrike {
+namespace {
+
+const std::string kPaperFile = std::string(SPINSTRIKE_SOURCE_DIR) + "/configs/paper-regressors.yml";
+
+std::string Temp(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("spinstrike_fit_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return (dir / name).string();
+}
+
+std::string PaperText() { return *ReadFile(kPaperFile); }
+
+FeatureVector Features(double z11, double y11, double vz11, double vy11, double az_vy11) {
+  PointFeatures f;
+  f.x2 = 1.0;
+  f.y2 = 290.0;
+  f.x11 = 4.0;
+  f.y11 = y11;
+  f.z11 = z11;
+  f.vz11 = vz11;
+  f.vy11 = vy11;
+  f.az_vy11 = az_vy11;
+  f.az11 = az_vy11 * vy11;
+  return MakeFeatures(f, -42.0, nullptr);
+}
+
+TEST(PaperRegressors, ReproduceHandComputedValuesOfEquationsNineToTwelve) {
+  auto file = LoadRegressors(kPaperFile);
+  ASSERT_TRUE(file.ok()) << file.error().message;
+  EXPECT_EQ(file->regs.primary, PredictorKind::kPaper);
+  EXPECT_DOUBLE_EQ(file->regs.y_hp_cm, -42.0);
+  // Hand-computed from the paper's printed coefficients.
+  const Prediction top = PredictPaper(file->regs, SpinClass::kTop, Features(45, 195, -60, -560, 0.8));
+  ASSERT_TRUE(top.ok);
+  EXPECT_NEAR(top.z_hp_cm, 44.6451, 1e-9);   // Eq. 9
+  EXPECT_NEAR(top.t_h_ms, 654.7768, 1e-9);   // Eq. 11
+  EXPECT_NEAR(top.x_hp_cm, 4.0 + 3.0 / (195.0 - 290.0) * (-42.0 - 195.0), 1e-12);  // Eq. 6
+  const Prediction back = PredictPaper(file->regs, SpinClass::kBack, Features(45, 195, -60, -560, -0.4));
+  EXPECT_NEAR(back.z_hp_cm, 26.422, 1e-9);   // Eq. 10
+  EXPECT_NEAR(back.t_h_ms, 881.1734, 1e-9);  // Eq. 12
+  // Spin "none" uses the topspin models (documented choice).
+  const Prediction none = PredictPaper(file->regs, SpinClass::kNone, Features(45, 195, -60, -560, 0.8));
+  EXPECT_DOUBLE_EQ(none.z_hp_cm, top.z_hp_cm);
+}
+
+TEST(RegressorsFile, RoundTripsThroughSaveAndLoad) {
+  auto file = LoadRegressors(kPaperFile);
+  ASSERT_TRUE(file.ok());
+  file->split["top_test"] = {3, 5, 8};
+  file->scores["top.paper.z_hp"].test = {3, 1.5, 2.0};
+  const std::string path = Temp("roundtrip.yml");
+  ASSERT_TRUE(SaveRegressors(path, *file).ok());
+  auto back = LoadRegressors(path);
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_EQ(back->regs.models[0].paper_t_h.coef, file->regs.models[0].paper_t_h.coef);
+  EXPECT_EQ(back->split["top_test"], (std::vector<int>{3, 5, 8}));
+  EXPECT_DOUBLE_EQ(back->scores["top.paper.z_hp"].test.mae, 1.5);
+}
+
+void ExpectLoadError(const std::string& text, const std::string& name, const std::string& expected) {
+  const std::string path = Temp(name);
+  ASSERT_TRUE(WriteFileAtomically(path, text).ok());
+  auto f = LoadRegressors(path);
+  ASSERT_FALSE(f.ok()) << name;
+  EXPECT_NE(f.error().message.find(path), std::string::npos) << f.error().message;
+  EXPECT_NE(f.error().message.find(expected), std::string::npos) << f.error().message;
+}
+
+TEST(RegressorsFile, RejectsAnotherVersionOrFormatNamingTheKey) {
+  std::string t = PaperText();
+  t.replace(t.find("version: 1"), 10, "version: 2");
+  ExpectLoadError(t, "v2.yml", "key 'version': unsupported version 2");
+  t = PaperText();
+  t.replace(t.find("format: spinstrike-regressors"), 29, "format: spinstrike-fuzzy");
+  ExpectLoadError(t, "fuzzy.yml", "key 'format': expected 'spinstrike-regressors'");
+}
+
+TEST(RegressorsFile, RejectsUnknownFeaturesWrongCoefficientCountsAndMissingClasses) {
+  std::string t = PaperText();
+  t.replace(t.find("az_vy11 ]"), 9, "az_vz11 ]");
+  ExpectLoadError(t, "feature.yml", "models.top.paper.z_hp.features: unknown feature 'az_vz11'");
+  t = PaperText();
+  t.replace(t.find(", -0.379 ]"), 10, " ]");
+  ExpectLoadError(t, "coef.yml", "models.top.paper.z_hp.coef: expected 6 numbers");
+  t = PaperText();
+  t = t.substr(0, t.find("  back:"));
+  ExpectLoadError(t, "noback.yml", "models.back: missing");
+  t = PaperText() + "typo_key: 1\n";
+  ExpectLoadError(t, "typo.yml", "typo_key: unknown key");
+}
+
+TEST(PhysicsFile, RoundTripsAndRejectsOutOfRangeConstants) {
+  PhysicsFile f;
+  f.physics.ball.k_drag_per_m = 0.13;
+  f.physics.table.restitution = 0.91;
+  f.flights = 12;
+  const std::string path = Temp("physics.yml");
+  ASSERT_TRUE(SavePhysics(path, f).ok());
+  auto back = LoadPhysics(path);
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_DOUBLE_EQ(back->physics.ball.k_drag_per_m, 0.13);
+  EXPECT_EQ(back->flights, 12);
+  std::string t = *ReadFile(path);
+  t.replace(t.find("restitution: "), 13, "restitution: 1.5 #");
+  ASSERT_TRUE(WriteFileAtomically(path, t).ok());
+  auto bad = LoadPhysics(path);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("physics.restitution: expected (0, 1]"), std::string::npos) << bad.error().message;
+}
+
+}  // namespace
+}  // namespace spinstrike

@@ -1,0 +1,139 @@
+// fit-regressors, evaluate-dataset and fit-physics as a user runs them: outputs, exit codes
+// and one-line errors naming the file and key.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <filesystem>
+
+#include "sim_dataset.hpp"
+#include "spinstrike/fit.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using spinstrike::ReadFile;
+
+struct RunResult {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string Temp(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("spinstrike_fitcli_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return (dir / name).string();
+}
+
+RunResult Spinstrike(const std::string& args) {
+  const std::string out = Temp("stdout"), err = Temp("stderr");
+  const std::string cmd = std::string(SPINSTRIKE_BINARY) + " " + args + " >" + out + " 2>" + err + " </dev/null";
+  const int status = std::system(cmd.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, *ReadFile(out), *ReadFile(err)};
+}
+
+const std::string& Dataset() {
+  static const std::string path = [] {
+    auto ds = spinstrike::testing::SimulatePaperDataset(SPINSTRIKE_SOURCE_DIR, Temp("sim"), 120, 31);
+    EXPECT_TRUE(ds.ok());
+    return ds->dataset.path;
+  }();
+  return path;
+}
+
+TEST(FitRegressorsCli, WritesRegressorsAndAReportThenEvaluateWritesPredictions) {
+  const std::string regs = Temp("regressors.yml"), pred = Temp("pred.csv"), rep = Temp("report");
+  RunResult r = Spinstrike("fit-regressors --dataset " + Dataset() + " --out " + regs + " --report " + rep + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("top.hybrid.z_hp: test mean |error|"), std::string::npos) << r.out;
+  auto file = spinstrike::LoadRegressors(regs);
+  ASSERT_TRUE(file.ok()) << file.error().message;
+  EXPECT_EQ(file->dataset_hash, spinstrike::HashFile(Dataset()));
+  EXPECT_TRUE(fs::exists(rep + "/fit-regressors.md"));
+  r = Spinstrike("evaluate-dataset --dataset " + Dataset() + " --regressors " + regs + " --predictions " + pred + " --report " +
+          rep + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string csv = *ReadFile(pred);
+  EXPECT_EQ(csv.rfind("throw,spin,spin_pred,spin_physics,x_hp,z_hp,t_h_ms,tilt_deg,err_x_cm,err_z_cm,err_t_ms,x_hp_paper", 0),
+            0u)
+      << csv.substr(0, 200);
+  EXPECT_NE(csv.find("t_h_ms_refined"), std::string::npos);
+  const std::string md = *ReadFile(rep + "/evaluate-dataset.md");
+  EXPECT_NE(md.find("Sun et al. 2024"), std::string::npos);
+  EXPECT_NE(md.find("Spin classification"), std::string::npos);
+  EXPECT_TRUE(fs::exists(rep + "/refine_err_vs_ttc.png"));
+  EXPECT_TRUE(fs::exists(rep + "/z_pred_vs_actual.png"));
+}
+
+TEST(EvaluateDatasetCli, RunsThePapersEquationsFromTheShippedConfig) {
+  const std::string pred = Temp("paper_pred.csv");
+  const RunResult r = Spinstrike("evaluate-dataset --dataset " + Dataset() + " --regressors " + SPINSTRIKE_SOURCE_DIR +
+                          "/configs/paper-regressors.yml --predictions " + pred + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("all throws unseen"), std::string::npos);
+}
+
+TEST(FitRegressorsCli, BadInputsExitOneWithALineNamingFileAndField) {
+  // NaN feature in the dataset.
+  std::string text = *ReadFile(Dataset());
+  const size_t line2 = text.find('\n') + 1;
+  std::string row = text.substr(line2, text.find('\n', line2) - line2);
+  std::vector<std::string> fields;
+  size_t start = 0;
+  for (size_t c; (c = row.find(',', start)) != std::string::npos; start = c + 1) fields.push_back(row.substr(start, c - start));
+  const std::string nan_ds = Temp("nan.csv");
+  std::string bad_row;
+  for (size_t i = 0; i < fields.size(); ++i) bad_row += (i == 9 ? std::string("nan") : fields[i]) + ",";
+  bad_row += row.substr(start);
+  std::string bad = text;
+  bad.replace(line2, row.size(), bad_row);
+  ASSERT_TRUE(spinstrike::WriteFileAtomically(nan_ds, bad).ok());
+  RunResult r = Spinstrike("fit-regressors --dataset " + nan_ds + " --out " + Temp("never.yml") + " --no-hybrid");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find(nan_ds + ":2"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("z11"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(Temp("never.yml")));
+  // Unknown feature requested.
+  r = Spinstrike("fit-regressors --dataset " + Dataset() + " --out " + Temp("never.yml") + " --features z11,spin_rate");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("unknown dataset feature 'spin_rate'"), std::string::npos) << r.err;
+  // Too few throws of a class.
+  r = Spinstrike("fit-regressors --dataset " + Dataset() + " --out " + Temp("never.yml") + " --min-throws 500");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("fewer than the 500 needed"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
+  // A regressors file of another version.
+  std::string yml = *ReadFile(std::string(SPINSTRIKE_SOURCE_DIR) + "/configs/paper-regressors.yml");
+  yml.replace(yml.find("version: 1"), 10, "version: 7");
+  const std::string v7 = Temp("v7.yml");
+  ASSERT_TRUE(spinstrike::WriteFileAtomically(v7, yml).ok());
+  r = Spinstrike("evaluate-dataset --dataset " + Dataset() + " --regressors " + v7 + " --predictions " + Temp("never.csv"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.err, "spinstrike evaluate-dataset: error: " + v7 +
+                       ": key 'version': unsupported version 7 (this build reads 1)\n");
+  EXPECT_FALSE(fs::exists(Temp("never.csv")));
+  // Missing points file for the hybrid fit.
+  const std::string lonely = Temp("lonely.csv");
+  ASSERT_TRUE(spinstrike::WriteFileAtomically(lonely, text).ok());
+  r = Spinstrike("fit-regressors --dataset " + lonely + " --out " + Temp("never.yml"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("lonely_points.csv"), std::string::npos) << r.err;
+}
+
+TEST(FitPhysicsCli, FitsTheSimulatorsConstantsFromItsPositionsLog) {
+  Dataset();  // simulates into Temp("sim")
+  const std::string out = Temp("physics.yml");
+  const RunResult r = Spinstrike("fit-physics --positions " + Temp("sim") + "/positions.csv --out " + out + " --every 2 --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto f = spinstrike::LoadPhysics(out);
+  ASSERT_TRUE(f.ok()) << f.error().message;
+  // configs/paper-scenario.yml: k_D 0.14, k_M 0.002, e 0.9, mu 0.25.
+  EXPECT_NEAR(f->physics.ball.k_drag_per_m, 0.14, 0.005);
+  EXPECT_NEAR(f->physics.ball.k_magnus_per_rad, 0.002, 0.0002);
+  EXPECT_NEAR(f->physics.table.restitution, 0.9, 0.01);
+  EXPECT_NEAR(f->physics.table.friction, 0.25, 0.02);
+  const RunResult missing = Spinstrike("fit-physics --positions /nonexistent.csv --out " + out);
+  EXPECT_EQ(missing.code, 1);
+  EXPECT_NE(missing.err.find("/nonexistent.csv"), std::string::npos);
+}
+
+}  // namespace

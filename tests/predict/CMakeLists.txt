@@ -1,0 +1,1 @@
+spinstrike_test(predict_test SOURCES predict_test.cpp refine_test.cpp LIBS spinstrike_predict spinstrike_physics)
