@@ -121,8 +121,14 @@ TEST(FitRegressorsCli, BadInputsExitOneWithALineNamingFileAndField) {
 
 TEST(FitPhysicsCli, FitsTheSimulatorsConstantsFromItsPositionsLog) {
   Dataset();  // simulates into Temp("sim")
+  // The first ~30 throws of the log keep the test fast.
+  const std::string log = *ReadFile(Temp("sim") + "/positions.csv");
+  size_t cut = 0;
+  for (int lines = 0; lines < 3000 && cut != std::string::npos; ++lines) cut = log.find('\n', cut + 1);
+  const std::string head = Temp("positions_head.csv");
+  ASSERT_TRUE(spinstrike::WriteFileAtomically(head, log.substr(0, cut + 1)).ok());
   const std::string out = Temp("physics.yml");
-  const RunResult r = Spinstrike("fit-physics --positions " + Temp("sim") + "/positions.csv --out " + out + " --every 2 --quiet");
+  const RunResult r = Spinstrike("fit-physics --positions " + head + " --out " + out + " --quiet");
   ASSERT_EQ(r.code, 0) << r.err;
   auto f = spinstrike::LoadPhysics(out);
   ASSERT_TRUE(f.ok()) << f.error().message;
