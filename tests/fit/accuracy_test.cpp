@@ -1,4 +1,4 @@
-// The accuracy goals on simulator ground truth (slow: opt-in). Fit on one seed,
+// The accuracy goals on simulator ground truth (~3 s). Fit on one seed,
 // evaluate on another never used in development (seed 9001), >= 100 test throws per class.
 #include <gtest/gtest.h>
 
