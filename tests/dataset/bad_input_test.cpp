@@ -180,7 +180,7 @@ TEST(BadInputCli, UsageErrorsExitTwo) {
   EXPECT_EQ(help.code, 0);
 }
 
-TEST(BadInputCli, VideoInputSaysWhatIsMissing) {
+TEST(BadInputCli, AVideoThatIsNotAVideoIsNamed) {
   const std::string v = Write("left.avi", "x");
   const std::string stereo = Dir() + "/s.yml";
   auto s = LoadScenario(std::string(SPINSTRIKE_SOURCE_DIR) + "/configs/paper-scenario.yml");
@@ -189,7 +189,7 @@ TEST(BadInputCli, VideoInputSaysWhatIsMissing) {
   const CliRun r = Spinstrike("extract-dataset --left-video " + v + " --right-video " + v + " --stereo " + stereo +
                            " --out " + Dir() + "/v.csv");
   EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.err.find("ball detector"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(v + ": cannot open as a video"), std::string::npos) << r.err;
 }
 
 }  // namespace

@@ -96,8 +96,8 @@ Result<RegressorsFile> FitRegressors(const Dataset& ds, const ThrowPoints* point
   int physics_failed = 0;
   std::vector<MeasuredPoint> mp;
   for (const DatasetRow& row : ds.rows) {
-    SpinClass spin;
-    SpinClassFromString(row.spin, &spin);
+    SpinClass spin = SpinClass::kNone;
+    SpinClassFromString(row.spin, &spin);  // ReadDataset accepts only top, back and none
     const PointFeatures f{row.x2,   row.y2,   row.z2,   row.x11,  row.y11,    row.z11,
                           row.vx11, row.vy11, row.vz11, row.az11, row.az_vy11};
     Sample s;

@@ -12,25 +12,6 @@ constexpr const char* kFeatureNames[kFeatureCount] = {"z11",    "y11",    "vz11"
                                                       "z_phys", "t_phys_ms", "kwx", "kwy", "kwz"};
 }  // namespace
 
-const char* ToString(SpinClass spin) {
-  switch (spin) {
-    case SpinClass::kTop: return "top";
-    case SpinClass::kBack: return "back";
-    case SpinClass::kNone: return "none";
-  }
-  return "none";
-}
-
-bool SpinClassFromString(const std::string& text, SpinClass* spin) {
-  for (SpinClass s : {SpinClass::kTop, SpinClass::kBack, SpinClass::kNone}) {
-    if (text == ToString(s)) {
-      *spin = s;
-      return true;
-    }
-  }
-  return false;
-}
-
 const char* ToString(Feature feature) {
   const int i = static_cast<int>(feature);
   return i >= 0 && i < kFeatureCount ? kFeatureNames[i] : "?";

@@ -24,11 +24,10 @@ namespace spinstrike {
 // ---------------------------------------------------------------------------------------
 // Spin classes and point-11 features
 
-enum class SpinClass { kTop = 0, kBack = 1, kNone = 2 };
+// SpinClass (kTop = 0, kBack = 1, kNone = 2), ToString and SpinClassFromString come from
+// spinstrike/base.hpp; the models are indexed by the class.
 inline constexpr int kSpinClassCount = 3;
-const char* ToString(SpinClass spin);  // "top", "back", "none"
-// False for anything but top/back/none.
-bool SpinClassFromString(const std::string& text, SpinClass* spin);
+static_assert(static_cast<int>(SpinClass::kNone) == 2, "models are indexed by SpinClass");
 
 // The dataset's point-11 features of one throw (INTERFACES.md): points 2 and 11, velocity
 // and the Magnus part of the vertical acceleration at point 11 (cm, cm/s, cm/s^2).
