@@ -1,17 +1,45 @@
 // spinstrike simulate — the paper's rig in software: launcher, flight, stereo logs, truth.
 #include <iostream>
+#include <memory>
 
 #include "cli.hpp"
+#include "spinstrike/io.hpp"
+#include "spinstrike/report.hpp"
 #include "spinstrike/sim.hpp"
+#include "spinstrike/strike.hpp"
 
 namespace spinstrike::cli {
 namespace {
+
+// The predictor of the closed loop — the one place where the real predictors plug in.
+// Today: the "truth + error" predictor (docs/strike.md) with the error sizes of the
+// folder's strike.yml (paper-sized by default). The real one reads params.dir's
+// regressors.yml (and stereo.yml for pixels) and predicts from `observed`.
+StrikePredictor MakeStrikePredictor(const ParamsFolder& params, const Scenario& scenario, std::uint64_t seed) {
+  auto rng = std::make_shared<Rng>(seed ^ 0x5DEECE66DULL);
+  const PredictionErrors errors = params.strike.errors;
+  const BallModel ball = scenario.ball;
+  return [rng, errors, ball](const SimulatedThrow& th, const std::vector<ThrowPoint>& observed) {
+    return PredictTruthPlusError(th, observed, ball, errors, *rng);
+  };
+}
+
+// The judge's physics: the scenario's ball and table (the truth), the folder's racket.
+StrikeModel StrikeModelFor(const ParamsFolder& params, const Scenario& scenario) {
+  StrikeModel m = params.strike.model;
+  m.ball = scenario.ball;
+  m.table = scenario.table;
+  m.geometry = scenario.geometry;
+  return m;
+}
 
 void RegisterSimulate(CLI::App& app, Runner& runner) {
   struct Args {
     std::string config, out;
     long long seed = -1;
     int throws = -1;
+    std::string params;
+    bool strike = false;
     CommonOptions common;
   };
   auto args = std::make_shared<Args>();
@@ -20,6 +48,10 @@ void RegisterSimulate(CLI::App& app, Runner& runner) {
       "Simulate launcher serves, ball flight (drag + Magnus, Nakashima bounce) and the 60 fps stereo rig.\n"
       "Writes into --out: detections.csv, positions.csv, truth.csv (per throw), truth_frames.csv,\n"
       "stereo.yml (the true rig) and summary.md; prints kept/rejected counts per reason.\n"
+      "With --params DIR --strike (closed loop): every kept throw is predicted, the fuzzy tilt and the\n"
+      "swing are planned from the folder's fuzzy.yml, robot.yml (and strike.yml), the racket meets the true\n"
+      "ball, and --out also gets strikes.csv (one row per throw) and strikes.md (success per launch angle\n"
+      "and spin type like the paper's Table 5, with failure reasons), which is printed too.\n"
       "Example: spinstrike simulate --config configs/paper-scenario.yml --out out/sim --throws 300 --seed 1");
   sub->add_option("--config", args->config, "Scenario file (YAML, format spinstrike-scenario)")
       ->required()
@@ -28,11 +60,26 @@ void RegisterSimulate(CLI::App& app, Runner& runner) {
   sub->add_option("--seed", args->seed, "Random seed (overrides the scenario's)")->check(CLI::NonNegativeNumber);
   sub->add_option("--throws", args->throws, "Number of kept throws (overrides the scenario's)")
       ->check(CLI::Range(1, 1000000));
+  CLI::Option* params = sub->add_option("--params", args->params,
+                                        "Parameter folder (fuzzy.yml, robot.yml, optional strike.yml; docs/strike.md)");
+  CLI::Option* strike = sub->add_flag("--strike", args->strike, "Closed loop: strike every kept throw (needs --params)");
+  strike->needs(params);
+  params->needs(strike);
   AddCommonOptions(*sub, args->common);
   sub->callback([args, &runner] {
     runner = [args]() -> int {
       auto scenario = LoadScenario(args->config);
       if (!scenario) return Fail("simulate", scenario.error());
+      std::unique_ptr<ClosedLoopStriker> striker;
+      if (args->strike) {
+        auto folder = LoadParamsFolder(args->params);
+        if (!folder) return Fail("simulate", folder.error());
+        const std::uint64_t seed = args->seed >= 0 ? static_cast<std::uint64_t>(args->seed) : scenario->seed;
+        auto s = ClosedLoopStriker::Create(*folder, StrikeModelFor(*folder, *scenario),
+                                           MakeStrikePredictor(*folder, *scenario, seed));
+        if (!s) return Fail("simulate", s.error());
+        striker = std::make_unique<ClosedLoopStriker>(std::move(*s));
+      }
       SimulationOptions opt;
       opt.out_dir = args->out;
       opt.throws = args->throws;
@@ -40,10 +87,30 @@ void RegisterSimulate(CLI::App& app, Runner& runner) {
       opt.command_line = CommandLine();
       Progress progress("simulating", args->common.quiet);
       opt.progress = [&progress](int kept, int wanted) { progress.Update(kept, wanted); };
+      if (striker) {
+        opt.on_throw = [&striker](const SimulatedThrow& th, const std::vector<ThrowPoint>& observed) {
+          striker->Strike(th, observed);
+          return Status::Ok();
+        };
+      }
       auto summary = RunSimulation(*scenario, opt);
       progress.Done();
       if (!summary) return Fail("simulate", summary.error());
       std::cout << summary->FullReport();
+      if (striker) {
+        const std::string csv = JoinPath(args->out, "strikes.csv"), md = JoinPath(args->out, "strikes.md");
+        if (Status st = striker->WriteCsv(csv); !st) return Fail("simulate", st.error());
+        report::Markdown doc;
+        doc.Heading(1, "Closed-loop strikes");
+        doc.Paragraph("Command: `" + CommandLine() + "`. Predictor: truth + error (docs/strike.md); parameters from `" +
+                      args->params + "`.");
+        doc.Paragraph(striker->table().BriefReport());
+        std::cout << striker->table().BriefReport() << "\n" << striker->table().Markdown();
+        const std::string text = doc.text() + striker->table().Markdown();
+        if (Status st = WriteFileAtomically(md, text); !st) return Fail("simulate", st.error());
+        summary->files.push_back(csv);
+        summary->files.push_back(md);
+      }
       std::cout << "wrote:";
       for (const auto& f : summary->files) std::cout << " " << f;
       std::cout << std::endl;

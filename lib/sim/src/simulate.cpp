@@ -148,6 +148,7 @@ Result<SimulationSummary> RunSimulation(const Scenario& scenario_in, const Simul
   long long frame = 0;  // next frame to write
   double t_cursor_ms = 0.0;
 
+  std::vector<ThrowPoint> observed;  // positions of the throw in flight, for on_throw
   auto frame_time = [period_ms](long long k) { return static_cast<double>(k) * period_ms; };
 
   // Writes frames [frame, until) with the given throw in flight (or none).
@@ -178,6 +179,7 @@ Result<SimulationSummary> RunSimulation(const Scenario& scenario_in, const Simul
       Eigen::Vector3d xw(kNaN, kNaN, kNaN);
       if (dl.valid && dr.valid && !Triangulate(calib, dl, dr, &xw)) xw.setConstant(kNaN);
       pos_csv->Row({frame, tl, xw.x(), xw.y(), xw.z()});
+      if (ball != nullptr && options.on_throw && xw.allFinite()) observed.push_back({tl, xw.x(), xw.y(), xw.z()});
       summary.left_detections += dl.valid;
       summary.right_detections += dr.valid;
       summary.false_detections += fake_l + fake_r;
@@ -239,7 +241,11 @@ Result<SimulationSummary> RunSimulation(const Scenario& scenario_in, const Simul
         const long long first = static_cast<long long>(std::ceil(t_launch / period_ms));
         const long long last = static_cast<long long>(std::floor(th.t_end_ms() / period_ms));
         if (Status st = write_frames(first, nullptr); !st) return st.error();
+        observed.clear();
         if (Status st = write_frames(last + 1, &th); !st) return st.error();
+        if (options.on_throw) {
+          if (Status st = options.on_throw(th, observed); !st) return st.error();
+        }
         t_cursor_ms = th.t_end_ms();
 
         const BallState& L = th.launch;

@@ -209,6 +209,11 @@ struct SimulationOptions {
   std::function<void(int kept, int wanted)> progress;  // called after every kept throw
   // Called for every frame of the log in order (rendering); an Error stops the run.
   std::function<Status(const FrameTruth&)> on_frame;
+  // Called for every kept throw after its frames are written, with the positions the log
+  // holds for the frames it was in flight (both cameras detected something and it
+  // triangulated; false detections included), in time order; an Error stops the run.
+  // The closed-loop strike simulation runs here.
+  std::function<Status(const SimulatedThrow&, const std::vector<ThrowPoint>&)> on_throw;
 };
 
 struct SpinSummary {

@@ -1,0 +1,255 @@
+// spinstrike/strike.hpp — the strike judge: where the swinging racket meets the true ball,
+// the racket impact (mirror law with friction, PHYSICS.md), the return flight and its
+// verdict (ok, miss, net, long, wide); the ideal tilt of a throw; and the closed loop that
+// runs prediction -> fuzzy tilt -> PlanStrike -> judge on simulated throws.
+//
+// Clocks: a FlightPath runs on its own clock in seconds (the simulator's log clock); a
+// StrikePlan's times are in ms on the predictors' clock, which counts from point 11. The
+// judge takes `plan_t0_ms`, the path-clock time (ms) of the plan clock's zero.
+// Units: cm, cm/s, ms, deg in names that say so; BallState is SI (spinstrike/physics.hpp).
+//
+// Targets: spinstrike_strike (judge and ideal tilt: physics + kinematics, Eigen and
+// header-only Boost.Math; no OpenCV, no Ceres) and spinstrike_strike_sim (strike.yml, the
+// parameter folder and the closed loop on simulated throws; offline, links sim and io).
+// docs/strike.md has the models, the verdict rules and the measured tables.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <functional>
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "spinstrike/base.hpp"
+#include "spinstrike/fuzzy.hpp"
+#include "spinstrike/kinematics.hpp"
+#include "spinstrike/physics.hpp"
+
+namespace spinstrike {
+
+// Everything the judge needs besides the robot: the ball and table (normally the
+// scenario's), the racket blade and its rubber. restitution/friction of the racket are
+// calibration parameters (PHYSICS.md: e_r 0.7-0.9, mu_r 0.3-0.6 unsourced).
+struct StrikeModel {
+  BallModel ball;
+  SurfaceModel table{0.90, 0.25};
+  TableGeometry geometry;
+  double racket_radius_cm = 7.5;        // blade modelled as a flat disc around the racket centre
+  SurfaceModel racket{0.78, 0.40};      // e_r, mu_r
+  double contact_scan_ms = 0.25;        // bracketing step of the contact search
+  double return_max_ms = 3000.0;        // longest return flight integrated
+  double return_step_ms = 0.5;          // RK4 step of the return flight
+};
+
+// Every violated constraint, each naming its strike.yml key. Empty when valid.
+std::vector<std::string> ValidateStrikeModel(const StrikeModel& model);
+
+// The verdict of one strike (INTERFACES.md strikes.csv `reason`).
+enum class StrikeReason { kOk = 0, kMiss, kNet, kLong, kWide };
+const char* ToString(StrikeReason reason) noexcept;  // ok, miss, net, long, wide
+bool StrikeReasonFromString(const std::string& text, StrikeReason* reason) noexcept;
+
+struct StrikeJudgement {
+  StrikeReason reason = StrikeReason::kMiss;
+  bool success() const noexcept { return reason == StrikeReason::kOk; }
+  // Contact (valid when reason != kMiss).
+  bool contact = false;
+  double t_contact_ms = 0.0;           // path clock
+  Eigen::Vector3d ball_at_contact_cm = Eigen::Vector3d::Zero();
+  double contact_offset_cm = 0.0;      // distance on the face from the racket centre to the touch point
+  BallState after;                     // ball right after the impact (SI)
+  double impact_alpha = 0.0;           // tangential impulse ratio of the impact
+  // Return flight: first point where the ball's bottom comes down to table height
+  // (z = 0), on or off the table; NaN when the ball never gets there (or a miss).
+  double land_x_cm = std::numeric_limits<double>::quiet_NaN();
+  double land_y_cm = std::numeric_limits<double>::quiet_NaN();
+  bool crossed_net_plane = false;      // the centre reached y = 137 cm before landing
+  double net_clearance_cm = std::numeric_limits<double>::quiet_NaN();  // ball bottom minus net top at the net plane
+  // Miss only: the smallest distance from the ball centre to the blade disc over the scan.
+  double miss_distance_cm = std::numeric_limits<double>::quiet_NaN();
+};
+
+// Judges one strike. The contact is the first time in the swing at which the ball's
+// sphere reaches the racket face from the front — the root in time of (ball centre -
+// racket centre) . n - r_ball, bracketed by a scan at contact_scan_ms and refined by TOMS
+// 748 — with the touch point inside the blade disc. The racket velocity at the touch
+// point includes the swing's rotation (omega = phi_dot e_z about the Joint-1 axis). The
+// ball then leaves with SurfaceImpact(racket) and flies toward +Y (FlightPath, net and
+// hitting plane disabled; the net is judged here). Verdict, in this order:
+//   miss  no contact with the blade during the swing (or the plan failed);
+//   net   the ball does not pass the net: its bottom is below the net top between the
+//         posts at the net plane, or it comes down to table height at y <= 137 cm
+//         (own half, short of the table, or moving back toward -Y);
+//   long  it comes down beyond the far end line (y > 274 cm) or never comes down;
+//   wide  it comes down in (137, 274] cm but outside |x| <= 76.25 cm;
+//   ok    otherwise: the first table contact is inside the opponent's half.
+// Offline/planning use (allocates the return flight).
+StrikeJudgement JudgeStrike(const StrikeModel& model, const RobotParams& robot, const StrikePlan& plan,
+                            double plan_t0_ms, const FlightPath& incoming);
+
+// The aim of a return and how finely the ideal tilt is searched. The tilt sets the
+// return's length (y); its direction across the table (x) follows from the swing timing,
+// so only target_y_cm is aimed for (target_x_cm is reported against).
+struct IdealTiltOptions {
+  double target_x_cm = 0.0;
+  // Middle of the window a fast, flat drive can land in: it clears the net only when it
+  // lands beyond ~200 cm (docs/strike.md), and the end line is at 274 cm.
+  double target_y_cm = 235.0;
+  double scan_step_deg = 2.0;   // bracketing grid over the robot's tilt limits
+  int brent_bits = 30;          // root/minimum precision in bits
+};
+
+struct IdealTilt {
+  bool found = false;           // some tilt in the limits makes contact and lands
+  double tilt_deg = 0.0;
+  double landing_error_cm = std::numeric_limits<double>::infinity();  // |land_y - target_y|
+  StrikeJudgement judgement;    // at tilt_deg
+  int judgements = 0;           // strike simulations spent
+};
+
+// The tilt in [robot.tilt_min_deg, robot.tilt_max_deg] whose return comes down at
+// target_y_cm, for a strike planned at the given (true) contact point and time (plan
+// clock). A grid from the most closed to the most open face brackets the first upward
+// crossing of the target by the landing point (the drive, not the lob that opening the
+// face further produces), TOMS 748 refines the root. Without a crossing, Brent's method
+// minimises the squared landing error around the best grid node. found == false when no
+// tilt makes contact (or the plan fails).
+IdealTilt FindIdealTilt(const StrikeModel& model, const RobotParams& robot, const FlightPath& incoming,
+                        double x_hp_cm, double z_hp_cm, double t_h_ms, double plan_t0_ms,
+                        const IdealTiltOptions& options);
+
+// A ball state known at one time (e.g. truth.csv at the hitting plane) turned into a
+// FlightPath covering [t_s - before_s, t_s + after_s]: RK4 backwards, then forwards.
+FlightPath FlightAround(const BallModel& ball, const SurfaceModel& table, const TableGeometry& geometry,
+                        const BallState& state, double t_s, double before_s = 0.06, double after_s = 0.15);
+
+// ---------------------------------------------------------------------------------------
+// Prediction seam. What the strike planner needs from the predictors, on the plan clock.
+
+struct ContactPrediction {
+  bool valid = false;
+  SpinClass spin = SpinClass::kTop;
+  double x_hp_cm = 0.0, z_hp_cm = 0.0;
+  double t_h_ms = 0.0;          // from point 11 (INTERFACES.md T_h)
+  double spin_per_s = 0.0;      // |a_z / v_y| as the controller takes it
+  double t_origin_ms = 0.0;     // log-clock time of point 11: the plan clock's zero
+  std::string why_invalid;      // e.g. "fewer than 11 points"
+};
+
+// Sizes of the "truth + error" predictor's Gaussian errors. Defaults: the paper's test
+// standard deviations (Tables 3 and 4): z 3.29 / 3.70 cm, T_h 8.24 / 15.66 ms (top / back);
+// x the same as z (the paper prints no x figure); spin strength 0.10 1/s (PHYSICS.md:
+// a quadratic fit over 11 samples at 60 fps with ~3 mm noise).
+struct PredictionErrors {
+  double x_sd_cm_top = 3.29, x_sd_cm_back = 3.70;
+  double z_sd_cm_top = 3.29, z_sd_cm_back = 3.70;
+  double t_sd_ms_top = 8.24, t_sd_ms_back = 15.66;
+  double spin_sd_per_s = 0.10;
+  double misclassify_prob = 0.0;  // chance the spin class is reported wrong
+};
+
+// ---------------------------------------------------------------------------------------
+// Offline: strike.yml, the parameter folder, the closed loop (link spinstrike_strike_sim).
+
+class Rng;              // spinstrike/sim.hpp
+struct SimulatedThrow;  // spinstrike/sim.hpp
+struct ThrowPoint;      // spinstrike/io.hpp
+
+inline constexpr const char* kStrikeFormat = "spinstrike-strike";
+inline constexpr int kStrikeVersion = 1;
+
+// strike.yml: racket (radius, restitution, friction), contact scan step, ideal-tilt
+// target, and the truth+error predictor's error sizes. Ball and table come from the
+// scenario (simulate) or the defaults (tune-fuzzy without --scenario).
+struct StrikeConfig {
+  StrikeModel model;
+  IdealTiltOptions ideal;
+  PredictionErrors errors;
+};
+Result<StrikeConfig> LoadStrikeConfig(const std::string& path);
+
+// A --params folder: fuzzy.yml and robot.yml are required; strike.yml is optional (the
+// built-in defaults, equal to configs/strike.yml, otherwise); regressors.yml and
+// stereo.yml are recognised (for the predictors) and not read here. Any other *.yml or
+// *.yaml file is an error naming it (a typo such as fuzy.yml must not be ignored).
+struct ParamsFolder {
+  std::string dir;
+  FuzzyParams fuzzy;
+  RobotParams robot;
+  StrikeConfig strike;
+  bool has_strike_file = false;
+  std::vector<std::string> files;  // the files read, for provenance
+};
+Result<ParamsFolder> LoadParamsFolder(const std::string& dir);
+
+// The "truth + error" predictor: the simulator's true hitting-plane crossing and T_h plus
+// Gaussian errors of the given sizes, the spin class from the truth (flipped with
+// misclassify_prob) and the spin strength |a_z/v_y| of the true Magnus acceleration at
+// point 11, plus noise. Point 11 is the 11th observed (triangulated) point of the throw;
+// invalid when there are fewer than 11 or the ball never reaches the plane.
+ContactPrediction PredictTruthPlusError(const SimulatedThrow& ball, const std::vector<ThrowPoint>& observed,
+                                        const BallModel& model, const PredictionErrors& errors, Rng& rng);
+
+// Time (ms, log clock) of the 11th observed point, NaN when there are fewer.
+double Point11TimeMs(const std::vector<ThrowPoint>& observed);
+
+// One strikes.csv row (INTERFACES.md) and what led to it.
+struct StrikeRecord {
+  int throw_id = 0;
+  std::string spin;          // top / back / none (the truth)
+  double launch_deg = 0.0;
+  ContactPrediction prediction;
+  double tilt_deg = std::numeric_limits<double>::quiet_NaN();
+  std::string plan_status;   // "ok" or the kinematics/fuzzy status that stopped the plan
+  StrikeJudgement judgement;
+  double contact_err_cm = std::numeric_limits<double>::quiet_NaN();  // |predicted - true| (x, z) on the plane
+  double t_err_ms = std::numeric_limits<double>::quiet_NaN();        // predicted - true T_h
+};
+
+// Success per spin type and launch angle, like the paper's Table 5, with failure reasons.
+struct StrikeTable {
+  struct Cell {
+    int success = 0, failed = 0;
+    std::map<std::string, int> reasons;  // failure reason -> count
+  };
+  std::map<std::string, std::map<double, Cell>> by_spin_angle;  // spin -> launch_deg -> cell
+  std::map<std::string, Cell> by_spin;                          // totals
+  void Add(const StrikeRecord& record);
+  std::string Markdown() const;  // one table, rows per spin and angle plus totals
+  std::string BriefReport() const;  // "top 85.3 % (128/150), back ..."
+};
+
+// Prediction from one simulated throw and its observed points (the seam where the real
+// predictors plug in).
+using StrikePredictor =
+    std::function<ContactPrediction(const SimulatedThrow& ball, const std::vector<ThrowPoint>& observed)>;
+
+// The closed loop on simulated throws: prediction -> fuzzy tilt -> PlanStrike -> judge.
+// Invariant: the controller was built from params.fuzzy (Create checks).
+class ClosedLoopStriker {
+ public:
+  static Result<ClosedLoopStriker> Create(const ParamsFolder& params, const StrikeModel& model,
+                                          StrikePredictor predictor);
+  // Strikes one throw and records it. Throws that are not top/back are recorded as
+  // misses with plan_status "no spin class".
+  const StrikeRecord& Strike(const SimulatedThrow& ball, const std::vector<ThrowPoint>& observed);
+  const std::vector<StrikeRecord>& records() const { return records_; }
+  const StrikeTable& table() const { return table_; }
+  // strikes.csv: throw,spin,launch_deg,success,reason,contact_err_cm,t_err_ms,land_x_cm,
+  // land_y_cm then tilt_deg,x_hp,z_hp,t_h_ms,spin_per_s,plan_status (written atomically).
+  Status WriteCsv(const std::string& path) const;
+
+ private:
+  ClosedLoopStriker(const ParamsFolder& params, const StrikeModel& model, TiltController controller,
+                    StrikePredictor predictor);
+  StrikeModel model_;
+  RobotParams robot_;
+  TiltController controller_;
+  StrikePredictor predictor_;
+  std::vector<StrikeRecord> records_;
+  StrikeTable table_;
+};
+
+}  // namespace spinstrike
