@@ -1,0 +1,119 @@
+// spinstrike tune-fuzzy — fit the tilt controllers' membership sets to ideal tilts.
+#include <filesystem>
+#include <iostream>
+
+#include "cli.hpp"
+#include "spinstrike/io.hpp"
+#include "spinstrike/sim.hpp"
+#include "spinstrike/strike.hpp"
+#include "spinstrike/tune.hpp"
+
+namespace spinstrike::cli {
+namespace {
+
+// The controller inputs of a training throw — where the real predictors plug in (their
+// z_hp from regressors.yml instead of the measured crossing height). Today: the dataset's
+// z_hit and |az_vy11|.
+TuningInputs MakeTuningInputs() {
+  return [](const DatasetRow& row, double* z_hp_cm, double* spin_per_s) {
+    *z_hp_cm = row.z_hit;
+    *spin_per_s = std::abs(row.az_vy11);
+  };
+}
+
+void RegisterTuneFuzzy(CLI::App& app, Runner& runner) {
+  struct Args {
+    std::string dataset, out, report, truth, scenario, strike;
+    std::string robot = "configs/robot.yml", fuzzy = "configs/fuzzy-default.yml";
+    TuneOptions tune;
+    long long seed = 1;
+    CommonOptions common;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* sub = app.add_subcommand(
+      "tune-fuzzy",
+      "Tune the membership sets of both racket-tilt controllers to the ideal tilts of training throws.\n"
+      "For every top/back throw of --dataset the ideal tilt (the return lands on the target) is found in\n"
+      "the strike simulation with the true ball at the hitting plane (--truth truth.csv of simulate, or\n"
+      "the dataset's columns vx_hit_cm_s..wz_hit_rad_s); Ceres fits the sets (rules unchanged) on a\n"
+      "training split; held-out tilt error and strike success before/after are printed; --out gets the\n"
+      "tuned fuzzy.yml with provenance, --report a Markdown report with plots.\n"
+      "Example: spinstrike tune-fuzzy --dataset out/dataset.csv --truth out/sim/truth.csv --out fuzzy.yml --report reports/tune");
+  sub->add_option("--dataset", args->dataset, "Dataset CSV (INTERFACES.md)")->required();
+  sub->add_option("--out", args->out, "Tuned fuzzy.yml to write")->required();
+  sub->add_option("--truth", args->truth, "truth.csv of spinstrike simulate (ball state at the plane per throw)");
+  sub->add_option("--robot", args->robot, "robot.yml")->capture_default_str();
+  sub->add_option("--fuzzy", args->fuzzy, "Start fuzzy.yml")->capture_default_str();
+  sub->add_option("--strike", args->strike, "strike.yml (racket model and target; built-in defaults otherwise)");
+  sub->add_option("--scenario", args->scenario, "Scenario file whose ball and table model to use (defaults otherwise)");
+  sub->add_option("--report", args->report, "Report folder (Markdown + PNG plots)");
+  sub->add_option("--seed", args->seed, "Seed of the train/held-out split")->check(CLI::NonNegativeNumber)->capture_default_str();
+  sub->add_option("--holdout", args->tune.holdout_fraction, "Share of throws held out")
+      ->check(CLI::Range(0.01, 0.99))
+      ->capture_default_str();
+  sub->add_option("--iterations", args->tune.max_iterations, "Ceres iterations at most")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
+  sub->add_option("--prior-weight", args->tune.prior_weight, "Pull toward the start sets (deg per logit)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  AddCommonOptions(*sub, args->common);
+  sub->callback([args, &runner] {
+    runner = [args]() -> int {
+      const char* cmd = "tune-fuzzy";
+      auto dataset = ReadDataset(args->dataset);
+      if (!dataset) return Fail(cmd, dataset.error());
+      auto robot = LoadRobotParams(args->robot);
+      if (!robot) return Fail(cmd, robot.error());
+      auto start = LoadFuzzyParams(args->fuzzy);
+      if (!start) return Fail(cmd, start.error());
+      StrikeConfig strike;
+      if (!args->strike.empty()) {
+        auto s = LoadStrikeConfig(args->strike);
+        if (!s) return Fail(cmd, s.error());
+        strike = *s;
+      }
+      if (!args->scenario.empty()) {
+        auto sc = LoadScenario(args->scenario);
+        if (!sc) return Fail(cmd, sc.error());
+        strike.model.ball = sc->ball;
+        strike.model.table = sc->table;
+        strike.model.geometry = sc->geometry;
+      }
+      auto states = args->truth.empty() ? DatasetPlaneStates(*dataset, robot->hitting_plane_y_cm)
+                                        : ReadTruthPlaneStates(args->truth, robot->hitting_plane_y_cm);
+      if (!states) return Fail(cmd, states.error());
+      Progress progress("ideal tilts", args->common.quiet);
+      SampleBuildSummary built;
+      auto samples = BuildTuningSamples(*dataset, *states, strike.model, *robot, strike.ideal, MakeTuningInputs(),
+                                        &built, 30.0, 5.0,
+                                        [&progress](int done, int total) { progress.Update(done, total); });
+      progress.Done();
+      if (!samples) return Fail(cmd, samples.error());
+      std::cout << "ideal tilts: " << built.used << " of " << built.rows << " throws (no spin class "
+                << built.no_spin_class << ", no plane state within 30 ms " << built.no_plane_state
+                << ", no tilt landing within 5 cm of the target " << built.no_ideal << ")\n";
+      args->tune.seed = static_cast<std::uint64_t>(args->seed);
+      auto summary = TuneFuzzy(*start, *samples, strike.model, *robot, args->tune);
+      if (!summary) return Fail(cmd, Error{args->dataset + ": " + summary.error().message});
+      std::vector<std::string> inputs = {args->dataset, args->robot, args->fuzzy};
+      for (const std::string* p : {&args->truth, &args->strike, &args->scenario})
+        if (!p->empty()) inputs.push_back(*p);
+      if (Status st = SaveFuzzyParams(args->out, summary->tuned, CommandLine(), inputs); !st) return Fail(cmd, st.error());
+      if (!args->report.empty()) {
+        if (Status st = WriteTuneReport(args->report, *summary, *samples, CommandLine()); !st)
+          return Fail(cmd, st.error());
+      }
+      std::cout << summary->BriefReport() << "\n" << summary->FullReport();
+      std::cout << "wrote: " << args->out;
+      if (!args->report.empty()) std::cout << " " << JoinPath(args->report, "tune-fuzzy.md");
+      std::cout << std::endl;
+      return kExitOk;
+    };
+  });
+}
+
+const bool kRegistered = AddCommand(50, RegisterTuneFuzzy);
+
+}  // namespace
+}  // namespace spinstrike::cli

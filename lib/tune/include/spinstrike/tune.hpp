@@ -1,0 +1,129 @@
+// spinstrike/tune.hpp — `spinstrike tune-fuzzy`: ideal tilts from the strike simulation and
+// the membership sets of both tilt controllers fitted to them with Ceres.
+//
+// Method (docs/strike.md): every training throw gets its IDEAL tilt (FindIdealTilt with
+// the true contact point and time, so it isolates the racket-angle question); the
+// controller's inputs are what the runtime would see (contact height and |a_z/v_y|). The
+// sets of every variable are re-parameterised as a Ruspini partition of its universe by
+// 9 positive gaps (softmax of 9 logits), which keeps the sets ordered, overlapping,
+// covering and shouldered by construction; Ceres (Levenberg-Marquardt, central numeric
+// differences: the exact centroid is piecewise smooth) minimises the Huber-robust sum of
+// (controller tilt - ideal tilt)^2 plus a weak prior toward the start, over the shared
+// z_hp sets and each class's spin and tilt sets (45 parameters). Rules stay verbatim.
+//
+// Target spinstrike_tune: offline (Ceres, OpenCV through io, PLplot through report).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "spinstrike/base.hpp"
+#include "spinstrike/fuzzy.hpp"
+#include "spinstrike/io.hpp"
+#include "spinstrike/kinematics.hpp"
+#include "spinstrike/physics.hpp"
+#include "spinstrike/strike.hpp"
+
+namespace spinstrike {
+
+// The ball at the hitting plane of one throw, as truth.csv (simulate) holds it, or as a
+// real dataset's extra columns give it (see ReadPlaneStates). Units cm, cm/s, rad/s, ms.
+struct PlaneState {
+  int throw_id = 0;
+  std::string spin;             // top / back / none
+  double t_hit_abs_ms = 0.0;    // log clock
+  Eigen::Vector3d p_cm = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_cm_s = Eigen::Vector3d::Zero();
+  Eigen::Vector3d w_rad_s = Eigen::Vector3d::Zero();
+  BallState ToBallState() const;  // SI
+};
+
+// truth.csv of `spinstrike simulate` (columns throw, spin, x_hit, z_hit, t_hit_abs_ms,
+// vx/vy/vz_hit_cm_s, wx/wy/wz_hit_rad_s; y is the hitting plane y_hp_cm). Errors name the
+// file, line and column (missing columns, non-finite values).
+Result<std::vector<PlaneState>> ReadTruthPlaneStates(const std::string& path, double y_hp_cm);
+
+// Real data: the dataset's own extra columns vx_hit_cm_s, vy_hit_cm_s, vz_hit_cm_s,
+// wx_hit_rad_s, wy_hit_rad_s, wz_hit_rad_s (a spin estimate at the plane) with its x_hit,
+// z_hit and t11_ms + t_hit_ms. An Error names the dataset and the missing columns.
+Result<std::vector<PlaneState>> DatasetPlaneStates(const Dataset& dataset, double y_hp_cm);
+
+// One training/evaluation throw.
+struct TuningSample {
+  int throw_id = 0;
+  SpinClass spin = SpinClass::kTop;   // the dataset's class (the controller the runtime would use)
+  double z_hp_cm = 0.0;               // controller input 1
+  double spin_per_s = 0.0;            // controller input 2, |a_z/v_y|
+  double ideal_tilt_deg = 0.0;
+  double ideal_landing_error_cm = 0.0;
+  bool held_out = false;
+  // To strike it again: the true incoming flight and plan.
+  FlightPath incoming;
+  double x_true_cm = 0.0, z_true_cm = 0.0, t_h_ms = 0.0, plan_t0_ms = 0.0;
+};
+
+// The controller's inputs for one dataset row: today the row's measured crossing height
+// z_hit and |az_vy11| (what a perfect contact predictor would feed the controller); the
+// real predictors (regressors.yml) replace this.
+using TuningInputs = std::function<void(const DatasetRow& row, double* z_hp_cm, double* spin_per_s)>;
+
+struct SampleBuildSummary {
+  int rows = 0, used = 0;
+  int no_spin_class = 0;    // spin "none"
+  int no_plane_state = 0;   // no truth throw within max_match_ms of the row's crossing
+  int no_ideal = 0;         // no tilt lands within max_ideal_error_cm of the target
+};
+
+// Ideal tilts for every top/back row of a dataset, its ball state at the plane matched by
+// time (t11_ms + t_hit_ms vs t_hit_abs_ms, nearest within max_match_ms).
+Result<std::vector<TuningSample>> BuildTuningSamples(const Dataset& dataset, const std::vector<PlaneState>& states,
+                                                     const StrikeModel& model, const RobotParams& robot,
+                                                     const IdealTiltOptions& ideal, const TuningInputs& inputs,
+                                                     SampleBuildSummary* summary, double max_match_ms = 30.0,
+                                                     double max_ideal_error_cm = 5.0,
+                                                     const std::function<void(int, int)>& progress = {});
+
+struct TuneOptions {
+  double holdout_fraction = 0.3;  // share of each class held out (deterministic from seed)
+  std::uint64_t seed = 1;
+  double huber_deg = 2.0;         // robust loss scale
+  double prior_weight = 0.05;     // deg per unit logit change, pulls toward the start
+  int max_iterations = 100;
+  double output_margin_deg = 3.0; // output universes widened to cover the ideal tilts +- this
+};
+// Every violated constraint, naming the option. Empty when valid.
+std::vector<std::string> ValidateTuneOptions(const TuneOptions& options);
+
+// Before/after figures of one spin class on the held-out throws.
+struct ClassFigures {
+  int train = 0, held_out = 0;
+  double mae_train_before_deg = 0, mae_train_after_deg = 0;
+  double mae_held_before_deg = 0, mae_held_after_deg = 0;
+  int success_before = 0, success_after = 0, success_ideal = 0;  // held-out strikes with true contact
+};
+
+struct TuneSummary {
+  FuzzyParams start, tuned;
+  ClassFigures top, back;
+  std::string solver_report;  // ceres BriefReport
+  int iterations = 0;
+  std::vector<double> err_before_top, err_after_top, err_before_back, err_after_back;  // held-out tilt errors
+  std::string BriefReport() const;
+  std::string FullReport() const;  // Markdown tables
+};
+
+// Tunes the sets (rules unchanged) on the training throws, evaluates both on the held-out
+// ones (tilt error, and success when struck with the true contact point and time).
+// Errors: invalid options, a class with fewer than 5 training throws, Ceres failing.
+Result<TuneSummary> TuneFuzzy(const FuzzyParams& start, std::vector<TuningSample>& samples, const StrikeModel& model,
+                              const RobotParams& robot, const TuneOptions& options);
+
+// The tuning report: Markdown with the tables and PNG plots (membership functions before
+// and after, control surfaces as line families, held-out tilt error histograms).
+Status WriteTuneReport(const std::string& dir, const TuneSummary& summary, const std::vector<TuningSample>& samples,
+                       const std::string& command);
+
+}  // namespace spinstrike

@@ -1,0 +1,412 @@
+// tune-fuzzy: ideal tilts and the Ceres fit of the membership sets (spinstrike_tune).
+#include <ceres/ceres.h>
+#include <ceres/normal_prior.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+
+#include "spinstrike/tune.hpp"
+
+namespace spinstrike {
+namespace {
+
+constexpr int kGaps = 9;  // a 5-set Ruspini partition has 8 interior break points
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string Fmt(double v, int decimals) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+// --- The partition parameterisation ---------------------------------------------------
+// Universe order U0..U4 (U0 at the minimum). Label order may run against it (descending
+// variables). U0 = [min, min, p1, p2], Uk = [p(2k-1), p(2k), p(2k+1), p(2k+2)],
+// U4 = [p7, p8, max, max]; gaps g_i = (max - min) softmax(theta)_i, p_k = min + sum g.
+bool Descending(const FuzzyVariable& v) { return v.sets[0].Centre() > v.sets[kFuzzySets - 1].Centre(); }
+
+const MembershipSet& InUniverseOrder(const FuzzyVariable& v, int k) {
+  return v.sets[static_cast<size_t>(Descending(v) ? kFuzzySets - 1 - k : k)];
+}
+
+// Logits of the start sets, projected onto a partition (exact for a Ruspini start).
+std::array<double, kGaps> StartLogits(const FuzzyVariable& v) {
+  std::array<double, kGaps + 1> p{};
+  p[0] = v.min;
+  for (int k = 0; k < 4; ++k) {
+    p[static_cast<size_t>(2 * k + 1)] = InUniverseOrder(v, k).c;
+    p[static_cast<size_t>(2 * k + 2)] = InUniverseOrder(v, k).d;
+  }
+  p[kGaps] = v.max;
+  std::array<double, kGaps> theta{};
+  const double floor = 1e-3 * (v.max - v.min);
+  for (int i = 0; i < kGaps; ++i) {
+    const double g = std::max(floor, p[static_cast<size_t>(i + 1)] - p[static_cast<size_t>(i)]);
+    theta[static_cast<size_t>(i)] = std::log(g / (v.max - v.min));
+  }
+  return theta;
+}
+
+// Fills v.sets from logits (v.min, v.max and the label direction kept).
+void ApplyLogits(const double* theta, bool descending, FuzzyVariable& v) {
+  double m = theta[0];
+  for (int i = 1; i < kGaps; ++i) m = std::max(m, theta[i]);
+  double e[kGaps], sum = 0.0;
+  for (int i = 0; i < kGaps; ++i) sum += (e[i] = std::exp(theta[i] - m));
+  double p[kGaps + 1];
+  p[0] = v.min;
+  for (int i = 0; i < kGaps; ++i) p[i + 1] = std::min(v.max, p[i] + (v.max - v.min) * e[i] / sum);
+  p[kGaps] = v.max;
+  std::array<MembershipSet, kFuzzySets> u;
+  u[0] = {v.min, v.min, p[1], p[2]};
+  u[1] = {p[1], p[2], p[3], p[4]};
+  u[2] = {p[3], p[4], p[5], p[6]};
+  u[3] = {p[5], p[6], p[7], p[8]};
+  u[4] = {p[7], p[8], v.max, v.max};
+  for (int k = 0; k < kFuzzySets; ++k)
+    v.sets[static_cast<size_t>(descending ? kFuzzySets - 1 - k : k)] = u[static_cast<size_t>(k)];
+}
+
+// The five parameter blocks: z (shared), top spin, top tilt, back spin, back tilt.
+struct Blocks {
+  std::array<double, kGaps> z, top_spin, top_tilt, back_spin, back_tilt;
+  bool desc_z, desc_ts, desc_tt, desc_bs, desc_bt;
+};
+
+FuzzyParams ParamsFrom(const FuzzyParams& base, const double* z, const double* spin, const double* tilt, SpinClass c,
+                       const Blocks& b) {
+  FuzzyParams p = base;
+  ApplyLogits(z, b.desc_z, p.z_hp_cm);
+  SpinController& ctl = p.For(c);
+  ApplyLogits(spin, c == SpinClass::kTop ? b.desc_ts : b.desc_bs, ctl.spin_per_s);
+  ApplyLogits(tilt, c == SpinClass::kTop ? b.desc_tt : b.desc_bt, ctl.tilt_deg);
+  return p;
+}
+
+// Residual of one throw: controller tilt - ideal tilt (deg).
+struct TiltResidual {
+  const FuzzyParams* base;
+  const Blocks* blocks;
+  SpinClass spin;
+  double z, s, ideal;
+  bool operator()(double const* const* x, double* residual) const {
+    const FuzzyParams p = ParamsFrom(*base, x[0], x[1], x[2], spin, *blocks);
+    auto ctl = TiltController::Create(p);
+    if (!ctl) return false;
+    const TiltResult r = ctl->Evaluate(spin, z, s);
+    if (r.status != TiltStatus::kOk) return false;
+    residual[0] = r.tilt_deg - ideal;
+    return true;
+  }
+};
+
+double Tilt(const TiltController& c, const TuningSample& s) { return c.Evaluate(s.spin, s.z_hp_cm, s.spin_per_s).tilt_deg; }
+
+bool StruckOk(const TuningSample& s, double tilt, const StrikeModel& model, const RobotParams& robot) {
+  const StrikePlan plan = PlanStrike(robot, s.x_true_cm, s.z_true_cm, s.t_h_ms, tilt);
+  return JudgeStrike(model, robot, plan, s.plan_t0_ms, s.incoming).success();
+}
+
+std::uint64_t SplitMix(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ULL;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
+  return x ^ (x >> 31);
+}
+
+// Widens a class's output universe to cover its training ideal tilts +- margin (within
+// the robot's limits), growing the end shoulders; sets inside stay where they are.
+void WidenOutput(FuzzyVariable& out, double lo_needed, double hi_needed, const RobotParams& robot) {
+  const double lo = std::max(robot.tilt_min_deg, std::min(out.min, lo_needed));
+  const double hi = std::min(robot.tilt_max_deg, std::max(out.max, hi_needed));
+  for (auto& s : out.sets) {
+    if (s.a == out.min) s.a = lo;
+    if (s.b == out.min) s.b = lo;
+    if (s.c == out.max) s.c = hi;
+    if (s.d == out.max) s.d = hi;
+  }
+  out.min = lo;
+  out.max = hi;
+}
+
+}  // namespace
+
+BallState PlaneState::ToBallState() const {
+  BallState b;
+  b.p_m = CmToM(1.0) * p_cm;
+  b.v_mps = CmToM(1.0) * v_cm_s;
+  b.w_radps = w_rad_s;
+  return b;
+}
+
+Result<std::vector<PlaneState>> ReadTruthPlaneStates(const std::string& path, double y_hp_cm) {
+  const std::vector<std::string> cols = {"throw",       "spin",        "x_hit",       "z_hit",
+                                         "t_hit_abs_ms", "vx_hit_cm_s", "vy_hit_cm_s", "vz_hit_cm_s",
+                                         "wx_hit_rad_s", "wy_hit_rad_s", "wz_hit_rad_s"};
+  auto csv = CsvReader::Open(path, cols);
+  if (!csv) return csv.error();
+  std::vector<PlaneState> out;
+  while (true) {
+    auto more = csv->Next();
+    if (!more) return more.error();
+    if (!*more) break;
+    double v[11];
+    for (size_t i = 2; i < cols.size(); ++i) {
+      auto x = csv->FiniteNumber(csv->Column(cols[i]));
+      if (!x) return x.error();
+      v[i] = *x;
+    }
+    auto id = csv->FiniteNumber(csv->Column("throw"));
+    if (!id) return id.error();
+    PlaneState s;
+    s.throw_id = static_cast<int>(*id);
+    s.spin = csv->Text(csv->Column("spin"));
+    s.p_cm = {v[2], y_hp_cm, v[3]};
+    s.t_hit_abs_ms = v[4];
+    s.v_cm_s = {v[5], v[6], v[7]};
+    s.w_rad_s = {v[8], v[9], v[10]};
+    out.push_back(s);
+  }
+  if (out.empty()) return Error{path + ": no throws"};
+  return out;
+}
+
+Result<std::vector<PlaneState>> DatasetPlaneStates(const Dataset& ds, double y_hp_cm) {
+  const std::vector<std::string> need = {"vx_hit_cm_s", "vy_hit_cm_s", "vz_hit_cm_s",
+                                         "wx_hit_rad_s", "wy_hit_rad_s", "wz_hit_rad_s"};
+  std::string missing;
+  for (const auto& c : need)
+    if (std::find(ds.extra_columns.begin(), ds.extra_columns.end(), c) == ds.extra_columns.end())
+      missing += (missing.empty() ? "" : ", ") + c;
+  if (!missing.empty())
+    return Error{ds.path + ": no ball state at the hitting plane: pass --truth truth.csv (simulated data) or add the "
+                           "columns " + missing + " (velocity and spin at the plane) to the dataset"};
+  std::vector<PlaneState> out;
+  for (size_t i = 0; i < ds.rows.size(); ++i) {
+    const DatasetRow& r = ds.rows[i];
+    double v[6];
+    for (size_t k = 0; k < need.size(); ++k) {
+      v[k] = ds.Extra(r, need[k]);
+      if (!std::isfinite(v[k]))
+        return Error{ds.path + ": line " + std::to_string(i + 2) + ": column " + need[k] + ": expected a finite number"};
+    }
+    PlaneState s;
+    s.throw_id = r.throw_id;
+    s.spin = r.spin;
+    s.t_hit_abs_ms = r.t11_ms + r.t_hit_ms;
+    s.p_cm = {r.x_hit, y_hp_cm, r.z_hit};
+    s.v_cm_s = {v[0], v[1], v[2]};
+    s.w_rad_s = {v[3], v[4], v[5]};
+    out.push_back(s);
+  }
+  return out;
+}
+
+Result<std::vector<TuningSample>> BuildTuningSamples(const Dataset& ds, const std::vector<PlaneState>& states,
+                                                     const StrikeModel& model, const RobotParams& robot,
+                                                     const IdealTiltOptions& ideal, const TuningInputs& inputs,
+                                                     SampleBuildSummary* summary, double max_match_ms,
+                                                     double max_ideal_error_cm,
+                                                     const std::function<void(int, int)>& progress) {
+  SampleBuildSummary sum;
+  std::vector<TuningSample> out;
+  std::vector<PlaneState> sorted = states;
+  std::sort(sorted.begin(), sorted.end(),
+            [](const PlaneState& a, const PlaneState& b) { return a.t_hit_abs_ms < b.t_hit_abs_ms; });
+  int done = 0;
+  for (const DatasetRow& row : ds.rows) {
+    ++sum.rows;
+    if (progress) progress(++done, static_cast<int>(ds.rows.size()));
+    if (row.spin != "top" && row.spin != "back") {
+      ++sum.no_spin_class;
+      continue;
+    }
+    const double t_cross = row.t11_ms + row.t_hit_ms;
+    auto it = std::lower_bound(sorted.begin(), sorted.end(), t_cross,
+                               [](const PlaneState& s, double t) { return s.t_hit_abs_ms < t; });
+    const PlaneState* match = nullptr;
+    for (auto c : {it, it == sorted.begin() ? it : std::prev(it)}) {
+      if (c == sorted.end()) continue;
+      if (std::abs(c->t_hit_abs_ms - t_cross) <= max_match_ms &&
+          (match == nullptr || std::abs(c->t_hit_abs_ms - t_cross) < std::abs(match->t_hit_abs_ms - t_cross)))
+        match = &*c;
+    }
+    if (match == nullptr) {
+      ++sum.no_plane_state;
+      continue;
+    }
+    TuningSample s;
+    s.throw_id = row.throw_id;
+    s.spin = row.spin == "top" ? SpinClass::kTop : SpinClass::kBack;
+    inputs(row, &s.z_hp_cm, &s.spin_per_s);
+    if (!std::isfinite(s.z_hp_cm) || !std::isfinite(s.spin_per_s))
+      return Error{ds.path + ": throw " + std::to_string(row.throw_id) + ": controller inputs are not finite"};
+    s.incoming = FlightAround(model.ball, model.table, model.geometry, match->ToBallState(),
+                              MsToS(match->t_hit_abs_ms));
+    s.x_true_cm = match->p_cm.x();
+    s.z_true_cm = match->p_cm.z();
+    s.plan_t0_ms = row.t11_ms;
+    s.t_h_ms = match->t_hit_abs_ms - row.t11_ms;
+    const IdealTilt it_ideal =
+        FindIdealTilt(model, robot, s.incoming, s.x_true_cm, s.z_true_cm, s.t_h_ms, s.plan_t0_ms, ideal);
+    if (!it_ideal.found || it_ideal.landing_error_cm > max_ideal_error_cm) {
+      ++sum.no_ideal;
+      continue;
+    }
+    s.ideal_tilt_deg = it_ideal.tilt_deg;
+    s.ideal_landing_error_cm = it_ideal.landing_error_cm;
+    out.push_back(std::move(s));
+    ++sum.used;
+  }
+  if (summary != nullptr) *summary = sum;
+  return out;
+}
+
+std::vector<std::string> ValidateTuneOptions(const TuneOptions& o) {
+  std::vector<std::string> out;
+  if (!(o.holdout_fraction > 0.0 && o.holdout_fraction < 1.0)) out.push_back("--holdout: expected a fraction in (0, 1)");
+  if (!(o.huber_deg > 0.0)) out.push_back("--huber-deg: expected > 0");
+  if (!(o.prior_weight >= 0.0)) out.push_back("--prior-weight: expected >= 0");
+  if (o.max_iterations < 1) out.push_back("--iterations: expected >= 1");
+  if (!(o.output_margin_deg >= 0.0)) out.push_back("output margin: expected >= 0");
+  return out;
+}
+
+Result<TuneSummary> TuneFuzzy(const FuzzyParams& start, std::vector<TuningSample>& samples, const StrikeModel& model,
+                              const RobotParams& robot, const TuneOptions& opt) {
+  if (auto v = ValidateTuneOptions(opt); !v.empty()) return Error{v.front()};
+  if (auto v = ValidateFuzzyParams(start); !v.empty()) return Error{"start fuzzy sets: " + v.front()};
+  // Held-out split per class, deterministic from the seed.
+  for (SpinClass c : {SpinClass::kTop, SpinClass::kBack}) {
+    std::vector<std::pair<std::uint64_t, TuningSample*>> keyed;
+    for (auto& s : samples)
+      if (s.spin == c) keyed.emplace_back(SplitMix(opt.seed ^ SplitMix(static_cast<std::uint64_t>(s.throw_id))), &s);
+    std::sort(keyed.begin(), keyed.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    const size_t held = static_cast<size_t>(std::lround(opt.holdout_fraction * static_cast<double>(keyed.size())));
+    for (size_t i = 0; i < keyed.size(); ++i) keyed[i].second->held_out = i < held;
+    const size_t train = keyed.size() - held;
+    if (train < 5 || held < 1)
+      return Error{std::string("tune-fuzzy: only ") + std::to_string(train) + " training and " + std::to_string(held) +
+                   " held-out " + ToString(c) + "spin throws with an ideal tilt; at least 5 and 1 are needed"};
+  }
+
+  // Start point: output universes widened to reach the training ideal tilts.
+  FuzzyParams base = start;
+  for (SpinClass c : {SpinClass::kTop, SpinClass::kBack}) {
+    double lo = 1e300, hi = -1e300;
+    for (const auto& s : samples)
+      if (s.spin == c && !s.held_out) {
+        lo = std::min(lo, s.ideal_tilt_deg - opt.output_margin_deg);
+        hi = std::max(hi, s.ideal_tilt_deg + opt.output_margin_deg);
+      }
+    WidenOutput(base.For(c).tilt_deg, lo, hi, robot);
+  }
+  Blocks b;
+  b.desc_z = Descending(base.z_hp_cm);
+  b.desc_ts = Descending(base.top.spin_per_s);
+  b.desc_tt = Descending(base.top.tilt_deg);
+  b.desc_bs = Descending(base.back.spin_per_s);
+  b.desc_bt = Descending(base.back.tilt_deg);
+  b.z = StartLogits(base.z_hp_cm);
+  b.top_spin = StartLogits(base.top.spin_per_s);
+  b.top_tilt = StartLogits(base.top.tilt_deg);
+  b.back_spin = StartLogits(base.back.spin_per_s);
+  b.back_tilt = StartLogits(base.back.tilt_deg);
+  const Blocks b0 = b;
+
+  ceres::Problem problem;
+  for (const auto& s : samples) {
+    if (s.held_out) continue;
+    auto* cost = new ceres::DynamicNumericDiffCostFunction<TiltResidual, ceres::CENTRAL>(
+        new TiltResidual{&base, &b, s.spin, s.z_hp_cm, s.spin_per_s, s.ideal_tilt_deg});
+    for (int k = 0; k < 3; ++k) cost->AddParameterBlock(kGaps);
+    cost->SetNumResiduals(1);
+    const bool top = s.spin == SpinClass::kTop;
+    problem.AddResidualBlock(cost, new ceres::HuberLoss(opt.huber_deg),
+                             {b.z.data(), top ? b.top_spin.data() : b.back_spin.data(),
+                              top ? b.top_tilt.data() : b.back_tilt.data()});
+  }
+  if (opt.prior_weight > 0.0) {
+    const Eigen::MatrixXd A = opt.prior_weight * Eigen::MatrixXd::Identity(kGaps, kGaps);
+    for (auto [block, block0] : {std::pair{b.z.data(), b0.z.data()}, {b.top_spin.data(), b0.top_spin.data()},
+                                 {b.top_tilt.data(), b0.top_tilt.data()}, {b.back_spin.data(), b0.back_spin.data()},
+                                 {b.back_tilt.data(), b0.back_tilt.data()}}) {
+      const Eigen::VectorXd mean = Eigen::Map<const Eigen::VectorXd>(block0, kGaps);
+      problem.AddResidualBlock(new ceres::NormalPrior(A, mean), nullptr, block);
+    }
+  }
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = opt.max_iterations;
+  so.logging_type = ceres::SILENT;
+  so.num_threads = 1;
+  ceres::Solver::Summary cs;
+  ceres::Solve(so, &problem, &cs);
+  if (cs.termination_type == ceres::FAILURE) return Error{"tune-fuzzy: Ceres failed: " + cs.message};
+
+  TuneSummary sum;
+  sum.start = start;
+  sum.tuned = ParamsFrom(base, b.z.data(), b.top_spin.data(), b.top_tilt.data(), SpinClass::kTop, b);
+  sum.tuned = ParamsFrom(sum.tuned, b.z.data(), b.back_spin.data(), b.back_tilt.data(), SpinClass::kBack, b);
+  sum.solver_report = cs.BriefReport();
+  sum.iterations = static_cast<int>(cs.iterations.size());
+  auto before = TiltController::Create(start);
+  auto after = TiltController::Create(sum.tuned);
+  if (!before) return before.error();
+  if (!after) return Error{"tune-fuzzy: tuned sets are invalid: " + after.error().message};
+  for (const auto& s : samples) {
+    ClassFigures& f = s.spin == SpinClass::kTop ? sum.top : sum.back;
+    const double eb = Tilt(*before, s) - s.ideal_tilt_deg, ea = Tilt(*after, s) - s.ideal_tilt_deg;
+    if (!s.held_out) {
+      ++f.train;
+      f.mae_train_before_deg += std::abs(eb);
+      f.mae_train_after_deg += std::abs(ea);
+      continue;
+    }
+    ++f.held_out;
+    f.mae_held_before_deg += std::abs(eb);
+    f.mae_held_after_deg += std::abs(ea);
+    (s.spin == SpinClass::kTop ? sum.err_before_top : sum.err_before_back).push_back(eb);
+    (s.spin == SpinClass::kTop ? sum.err_after_top : sum.err_after_back).push_back(ea);
+    f.success_before += StruckOk(s, Tilt(*before, s), model, robot);
+    f.success_after += StruckOk(s, Tilt(*after, s), model, robot);
+    f.success_ideal += StruckOk(s, s.ideal_tilt_deg, model, robot);
+  }
+  for (ClassFigures* f : {&sum.top, &sum.back}) {
+    f->mae_train_before_deg /= std::max(1, f->train);
+    f->mae_train_after_deg /= std::max(1, f->train);
+    f->mae_held_before_deg /= std::max(1, f->held_out);
+    f->mae_held_after_deg /= std::max(1, f->held_out);
+  }
+  return sum;
+}
+
+std::string TuneSummary::BriefReport() const {
+  std::ostringstream ss;
+  ss << "tuned on " << top.train << " top + " << back.train << " back throws; held-out tilt error: top "
+     << Fmt(top.mae_held_before_deg, 2) << " -> " << Fmt(top.mae_held_after_deg, 2) << " deg, back "
+     << Fmt(back.mae_held_before_deg, 2) << " -> " << Fmt(back.mae_held_after_deg, 2) << " deg; held-out success: top "
+     << top.success_before << " -> " << top.success_after << " of " << top.held_out << ", back " << back.success_before
+     << " -> " << back.success_after << " of " << back.held_out;
+  return ss.str();
+}
+
+std::string TuneSummary::FullReport() const {
+  std::ostringstream ss;
+  auto pct = [](int n, int d) { return d > 0 ? Fmt(100.0 * n / d, 1) : std::string("—"); };
+  ss << "| spin | train | held out | tilt MAE train before/after (deg) | tilt MAE held-out before/after (deg) | "
+        "held-out success before | after | at the ideal tilt |\n|---|---|---|---|---|---|---|---|\n";
+  for (const auto& [name, f] : {std::pair{"top", &top}, {"back", &back}}) {
+    ss << "| " << name << " | " << f->train << " | " << f->held_out << " | " << Fmt(f->mae_train_before_deg, 2) << " / "
+       << Fmt(f->mae_train_after_deg, 2) << " | " << Fmt(f->mae_held_before_deg, 2) << " / "
+       << Fmt(f->mae_held_after_deg, 2) << " | " << pct(f->success_before, f->held_out) << " % | "
+       << pct(f->success_after, f->held_out) << " % | " << pct(f->success_ideal, f->held_out) << " % |\n";
+  }
+  ss << "\nCeres: " << solver_report << "\n";
+  return ss.str();
+}
+
+}  // namespace spinstrike

@@ -1,0 +1,83 @@
+// spinstrike tune-fuzzy as a user runs it: files written, bad inputs exit 1 naming them.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <filesystem>
+
+#include "sim_dataset.hpp"
+#include "spinstrike/fuzzy.hpp"
+
+namespace spinstrike {
+namespace {
+
+struct RunResult {
+  int code = -1;
+  std::string out, err;
+};
+
+RunResult Spinstrike(const std::string& args) {
+  const std::string out = test::TempPath("stdout"), err = test::TempPath("stderr");
+  const std::string cmd = "cd " + test::kSource + " && " + std::string(SPINSTRIKE_BINARY) + " " + args + " >" + out +
+                          " 2>" + err + " </dev/null";
+  const int status = std::system(cmd.c_str());
+  RunResult r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = *ReadFile(out);
+  r.err = *ReadFile(err);
+  return r;
+}
+
+const test::SimulatedData& Data() {
+  static const test::SimulatedData data = test::SimulateDataset("tune-cli", 40, 31);
+  return data;
+}
+
+TEST(TuneFuzzyCommand, WritesALoadableFuzzyFileWithProvenanceAndAReport) {
+  const std::string out = test::TempPath("tuned.yml"), report = test::TempPath("report");
+  const RunResult r = Spinstrike("tune-fuzzy --dataset " + Data().dataset_csv + " --truth " + Data().truth_csv +
+                                 " --out " + out + " --report " + report + " --scenario configs/paper-scenario.yml --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("held-out tilt error"), std::string::npos) << r.out;
+  auto tuned = LoadFuzzyParams(out);
+  ASSERT_TRUE(tuned.ok()) << tuned.error().message;
+  const std::string text = *ReadFile(out);
+  EXPECT_NE(text.find("tune-fuzzy"), std::string::npos);       // the command
+  EXPECT_NE(text.find(Data().truth_csv), std::string::npos);   // an input
+  EXPECT_TRUE(std::filesystem::exists(report + "/tune-fuzzy.md"));
+  EXPECT_TRUE(std::filesystem::exists(report + "/surface_topspin.png"));
+  EXPECT_TRUE(std::filesystem::exists(report + "/membership_backspin_tilt.png"));
+  EXPECT_TRUE(std::filesystem::exists(report + "/tilt_error_backspin.png"));
+}
+
+TEST(TuneFuzzyCommand, WithoutTruthOrPlaneColumnsExitsOneSayingWhatIsNeeded) {
+  const std::string out = test::TempPath("never.yml");
+  const RunResult r = Spinstrike("tune-fuzzy --dataset " + Data().dataset_csv + " --out " + out);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find(Data().dataset_csv + ": no ball state at the hitting plane: pass --truth"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(TuneFuzzyCommand, MissingFilesExitOneNamingThem) {
+  const std::string out = test::TempPath("never2.yml");
+  RunResult r = Spinstrike("tune-fuzzy --dataset /nonexistent/d.csv --truth " + Data().truth_csv + " --out " + out);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("/nonexistent/d.csv"), std::string::npos) << r.err;
+  r = Spinstrike("tune-fuzzy --dataset " + Data().dataset_csv + " --truth " + Data().truth_csv +
+                 " --fuzzy /nonexistent/f.yml --out " + out);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("/nonexistent/f.yml"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(TuneFuzzyCommand, HelpAndBadUsage) {
+  const RunResult help = Spinstrike("tune-fuzzy --help");
+  EXPECT_EQ(help.code, 0);
+  EXPECT_NE(help.out.find("--truth"), std::string::npos);
+  EXPECT_NE(help.out.find("--quiet"), std::string::npos);
+  EXPECT_EQ(Spinstrike("tune-fuzzy --out x.yml").code, 2);
+  EXPECT_EQ(Spinstrike("tune-fuzzy --dataset a --out b --holdout 3").code, 2);
+}
+
+}  // namespace
+}  // namespace spinstrike

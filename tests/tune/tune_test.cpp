@@ -1,0 +1,99 @@
+// tune-fuzzy's library: plane states, ideal-tilt samples, and the fit reducing the
+// held-out tilt error against ideal tilts the fit never saw.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sim_dataset.hpp"
+#include "spinstrike/tune.hpp"
+
+namespace spinstrike {
+namespace {
+
+TuningInputs MeasuredInputs() {
+  return [](const DatasetRow& row, double* z, double* s) {
+    *z = row.z_hit;
+    *s = std::abs(row.az_vy11);
+  };
+}
+
+TEST(TuneFuzzy, TuningReducesTheHeldOutTiltErrorOnSimulatedThrows) {
+  const auto data = test::SimulateDataset("tune-lib", 90, 21);
+  auto ds = ReadDataset(data.dataset_csv);
+  ASSERT_TRUE(ds.ok()) << ds.error().message;
+  const RobotParams robot = test::Robot();
+  auto states = ReadTruthPlaneStates(data.truth_csv, robot.hitting_plane_y_cm);
+  ASSERT_TRUE(states.ok()) << states.error().message;
+  const StrikeModel model = test::ModelFor(test::PaperScenario());
+  SampleBuildSummary built;
+  auto samples = BuildTuningSamples(*ds, *states, model, robot, IdealTiltOptions{}, MeasuredInputs(), &built);
+  ASSERT_TRUE(samples.ok()) << samples.error().message;
+  EXPECT_EQ(built.no_plane_state, 0);
+  EXPECT_GE(built.used, 80);
+  // Every sample's ideal tilt really lands on the target when struck (ground truth check).
+  for (const auto& s : *samples) EXPECT_LT(s.ideal_landing_error_cm, 1.0) << s.throw_id;
+
+  TuneOptions opt;
+  auto sum = TuneFuzzy(test::DefaultFuzzy(), *samples, model, robot, opt);
+  ASSERT_TRUE(sum.ok()) << sum.error().message;
+  EXPECT_TRUE(ValidateFuzzyParams(sum->tuned).empty());
+  for (const ClassFigures* f : {&sum->top, &sum->back}) {
+    EXPECT_GT(f->held_out, 5);
+    EXPECT_LT(f->mae_held_after_deg, 0.6 * f->mae_held_before_deg) << sum->FullReport();
+    EXPECT_LT(f->mae_held_after_deg, 3.0) << sum->FullReport();
+    EXPECT_GE(f->success_after, f->success_before) << sum->FullReport();
+  }
+  // The rule tables are not touched.
+  EXPECT_EQ(sum->tuned.top.rules, PaperRuleTable(SpinClass::kTop));
+  EXPECT_EQ(sum->tuned.back.rules, PaperRuleTable(SpinClass::kBack));
+  // The same seed gives the same split and the same fit.
+  auto again = TuneFuzzy(test::DefaultFuzzy(), *samples, model, robot, opt);
+  ASSERT_TRUE(again.ok());
+  EXPECT_DOUBLE_EQ(again->top.mae_held_after_deg, sum->top.mae_held_after_deg);
+}
+
+TEST(TuneFuzzy, TooFewThrowsOrBadOptionsAreClearErrors) {
+  std::vector<TuningSample> none;
+  const StrikeModel model;
+  auto r = TuneFuzzy(test::DefaultFuzzy(), none, model, test::Robot(), TuneOptions{});
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("at least 5"), std::string::npos) << r.error().message;
+  TuneOptions bad;
+  bad.holdout_fraction = 1.5;
+  auto b = TuneFuzzy(test::DefaultFuzzy(), none, model, test::Robot(), bad);
+  ASSERT_FALSE(b.ok());
+  EXPECT_NE(b.error().message.find("--holdout"), std::string::npos);
+}
+
+TEST(PlaneStates, TruthWithANanOrAMissingColumnIsAnErrorNamingFileAndColumn) {
+  const auto data = test::SimulateDataset("tune-nan", 3, 4);
+  std::string text = *ReadFile(data.truth_csv);
+  // Blank the first row's vy_hit_cm_s (column 25, 0-based 24).
+  const size_t line2 = text.find('\n') + 1;
+  size_t pos = line2;
+  for (int k = 0; k < 24; ++k) pos = text.find(',', pos) + 1;
+  text.replace(pos, text.find(',', pos) - pos, "nan");
+  const std::string bad = test::TempPath("nan-truth.csv");
+  ASSERT_TRUE(WriteFileAtomically(bad, text).ok());
+  auto s = ReadTruthPlaneStates(bad, -42.0);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().message.find(bad), std::string::npos) << s.error().message;
+  EXPECT_NE(s.error().message.find("vy_hit_cm_s"), std::string::npos) << s.error().message;
+
+  auto missing = ReadTruthPlaneStates(data.dataset_csv, -42.0);  // a dataset is not a truth file
+  ASSERT_FALSE(missing.ok());
+  EXPECT_NE(missing.error().message.find("t_hit_abs_ms"), std::string::npos) << missing.error().message;
+}
+
+TEST(PlaneStates, ADatasetWithoutPlaneColumnsSaysWhatIsNeeded) {
+  const auto data = test::SimulateDataset("tune-nocols", 3, 5);
+  auto ds = ReadDataset(data.dataset_csv);
+  ASSERT_TRUE(ds.ok());
+  auto s = DatasetPlaneStates(*ds, -42.0);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().message.find("--truth"), std::string::npos) << s.error().message;
+  EXPECT_NE(s.error().message.find("wz_hit_rad_s"), std::string::npos) << s.error().message;
+}
+
+}  // namespace
+}  // namespace spinstrike
