@@ -98,8 +98,19 @@ StrikeJudgement JudgeStrike(const StrikeModel& model, const RobotParams& robot, 
   FaceGap g0 = gap(t0);
   bool found = false;
   double t_contact = 0.0;
+  // Far from the racket no contact is possible for a while: the ball centre must come
+  // within blade radius + ball radius of the racket centre, and the two close at most at
+  // |v_ball| + the fastest blade point's speed. Those stretches are stepped over.
+  const double reach_cm = radius + MToCm(model.ball.radius_m);
+  const double blade_speed_cm_ms = 1e-3 * DegToRad(plan.swing.peak_speed_deg_s()) * (plan.swing_radius_cm + radius);
+  auto safe_step = [&](double t) {
+    const BallState b = incoming.StateAt(MsToS(t));
+    const double dist = (MToCm(1.0) * b.p_m - RacketAt(robot, plan, t - plan_t0_ms).centre_cm).norm();
+    const double close_cm_ms = 1e-1 * b.v_mps.norm() + blade_speed_cm_ms;
+    return std::max(model.contact_scan_ms, 0.8 * (dist - reach_cm) / close_cm_ms);
+  };
   while (t0 < t_end && !found) {
-    const double t1 = std::min(t_end, t0 + model.contact_scan_ms);
+    const double t1 = std::min(t_end, t0 + safe_step(t0));
     const FaceGap g1 = gap(t1);
     // Distance from the ball centre to the blade disc, for a miss's report.
     const double out_of_disc = std::max(0.0, g1.lateral_cm - radius);
