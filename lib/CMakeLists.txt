@@ -3,8 +3,9 @@
 # PRIVATE links; together they are the architecture:
 #   Eigen only (the robot links these):  base, physics, features, predict, fuzzy,
 #                                        kinematics, runtime
-#   OpenCV:                              io, vision, render, sim, dataset, report
-#   Ceres + OpenCV (offline fitting):    calib, fit, strike
+#   Eigen + header-only Boost.Math:      strike (the strike judge is physics)
+#   OpenCV:                              io, vision, render, sim, dataset, report, strike_sim
+#   Ceres + OpenCV (offline fitting):    calib, fit, tune
 # A library that the spinstrike executable needs appends itself to the global property
 # SPINSTRIKE_APP_LIBS.
 file(GLOB SPINSTRIKE_LIB_DIRS CONFIGURE_DEPENDS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} *)
