@@ -1,17 +1,60 @@
 #!/usr/bin/env bash
-# The main command: installs what is missing, builds, and runs the pipeline on simulated
-# data with the built-in defaults. Outputs go to out/ (data) and reports/ (reports).
+# The main command: installs what is missing, builds, and runs the whole pipeline on
+# simulated data with the built-in defaults:
+#   simulate -> stereo-calibrate -> extract-dataset -> fit-physics -> fit-regressors
+#   -> tune-fuzzy -> evaluate-dataset -> closed-loop strikes
+# Data go to out/ (or $SPINSTRIKE_OUT), reports to reports/ (or $SPINSTRIKE_REPORTS).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
 scripts/build.sh
 BIN="${SPINSTRIKE_BUILD_DIR:-build}/apps/spinstrike/spinstrike"
 OUT="${SPINSTRIKE_OUT:-out}"
-mkdir -p "$OUT" reports
+REP="${SPINSTRIKE_REPORTS:-reports}"
+THROWS="${SPINSTRIKE_THROWS:-600}"
+mkdir -p "$OUT" "$REP"
+step() { echo; echo "== $*"; }
 
-echo "== simulate: the paper's scenario, 300 throws"
-"$BIN" simulate --config configs/paper-scenario.yml --out "$OUT/sim" --throws 300 --seed 1
-cp "$OUT/sim/summary.md" reports/simulation.md
+step "simulate: the paper's scenario, $THROWS throws, 2 of them rendered as stereo video, 16 chessboard pairs"
+"$BIN" simulate --config configs/paper-scenario.yml --out "$OUT/sim" --throws "$THROWS" --seed 1 \
+  --render video --render-throws 2 --chessboards 16 --world-board --world-square-cm 8 --quiet
+cp "$OUT/sim/summary.md" "$REP/simulation.md"
+
+step "stereo-calibrate: the simulated rig from its rendered chessboards (world frame from the board on the table)"
+"$BIN" stereo-calibrate --list "$OUT/sim/chessboards/stereo_calib.xml" --board-cols 9 --board-rows 6 --square-cm 4 \
+  --world-left "$OUT/sim/chessboards/world_left.png" --world-right "$OUT/sim/chessboards/world_right.png" \
+  --world-square-cm 8 --world-origin-cm=-32,50 --world-yaw-deg 0 --out "$OUT/params/stereo.yml" --report "$REP/calibration" --quiet
+
+step "extract-dataset: the rendered stereo video (detector + triangulation with the calibration just computed)"
+"$BIN" extract-dataset --left-video "$OUT/sim/left.avi" --right-video "$OUT/sim/right.avi" \
+  --timestamps "$OUT/sim/frames.csv" --exposure-ms 4 --detector configs/detector.yml \
+  --stereo "$OUT/params/stereo.yml" --out "$OUT/video-dataset.csv" --quiet
+
+step "extract-dataset: the whole detections log with the same calibration"
+"$BIN" extract-dataset --detections "$OUT/sim/detections.csv" --stereo "$OUT/params/stereo.yml" \
+  --out "$OUT/dataset.csv" --report "$REP/extraction" --quiet
+
+step "fit-physics: k_D, k_M, e, mu from the 88 real MPI launcher flights"
+"$BIN" fit-physics --positions data/real/mpi-launcher/positions.csv --throws data/real/mpi-launcher/throws.csv \
+  --out "$OUT/physics-real.yml" --report "$REP/physics-real" --quiet
+
+step "fit-regressors: the paper's Eq. 6-8 per spin class, physics and hybrid predictors"
+"$BIN" fit-regressors --dataset "$OUT/dataset.csv" --out "$OUT/params/regressors.yml" --report "$REP/fit" --quiet
+
+step "tune-fuzzy: membership functions against ideal tilts from the strike simulation"
+cp configs/robot.yml "$OUT/params/robot.yml"
+cp configs/strike.yml "$OUT/params/strike.yml"
+"$BIN" tune-fuzzy --dataset "$OUT/dataset.csv" --truth "$OUT/sim/truth.csv" --scenario configs/paper-scenario.yml \
+  --out "$OUT/params/fuzzy.yml" --report "$REP/tune" --quiet
+
+step "evaluate-dataset: errors of every predictor next to the paper's Tables 3-4"
+"$BIN" evaluate-dataset --dataset "$OUT/dataset.csv" --regressors "$OUT/params/regressors.yml" \
+  --fuzzy "$OUT/params/fuzzy.yml" --predictions "$OUT/predictions.csv" --report "$REP/evaluation" --quiet
+
+step "simulate --strike: the closed loop on fresh throws (seed 2), the paper's Table 5 analogue"
+"$BIN" simulate --config configs/paper-scenario.yml --out "$OUT/strike" --throws 300 --seed 2 \
+  --params "$OUT/params" --strike --quiet
+cp "$OUT/strike/strikes.md" "$REP/strikes.md"
 
 echo
-echo "pipeline done: data in $OUT/, reports in reports/"
+echo "pipeline done: data in $OUT/, parameter files in $OUT/params/, reports in $REP/"

@@ -20,6 +20,7 @@ struct StereoCalibrateArgs {
   std::string world_left, world_right;
   std::vector<double> world_origin{0.0, 0.0};
   double world_yaw_deg = 0.0;
+  double world_square_cm = 0.0;  // 0: the calibration board's square size
   CommonOptions common;
 };
 
@@ -76,6 +77,8 @@ int Run(const StereoCalibrateArgs& a) {
   if (!a.list.empty()) inputs.push_back(a.list);
   for (const auto& p : *pairs) inputs.push_back(p.left), inputs.push_back(p.right);
   if (!a.world_left.empty()) {
+    calib::Board world_board = board;  // same corner grid; the square size may differ
+    if (a.world_square_cm > 0.0) world_board.square_cm = a.world_square_cm;
     calib::BoardDetection det[2];
     const std::string files[2] = {a.world_left, a.world_right};
     for (int k = 0; k < 2; ++k) {
@@ -83,13 +86,13 @@ int Run(const StereoCalibrateArgs& a) {
       if (!image) return Fail(kCmd, image.error());
       if (image->size() != detections->image_size)
         return Fail(kCmd, Error{files[k] + ": world board image size differs from the calibration images'"});
-      det[k] = calib::DetectBoard(*image, board, dopt);
+      det[k] = calib::DetectBoard(*image, world_board, dopt);
       if (!det[k].found) return Fail(kCmd, Error{files[k] + ": no " + board_name + " chessboard found (world board)"});
       inputs.push_back(files[k]);
     }
     calib::WorldBoard placement{a.world_origin[0], a.world_origin[1], a.world_yaw_deg};
     double rms = 0.0;
-    if (auto s = calib::SetWorldFrame(cal, board, det[0].corners, det[1].corners, placement, &rms); !s)
+    if (auto s = calib::SetWorldFrame(cal, world_board, det[0].corners, det[1].corners, placement, &rms); !s)
       return Fail(kCmd, Error{a.world_left + ": " + s.error().message});
     std::ostringstream o;
     o.precision(4);
@@ -174,6 +177,10 @@ void RegisterStereoCalibrate(CLI::App& app, Runner& runner) {
   sub->add_option("--world-origin-cm", args->world_origin, "World X,Y (cm) of the table board's origin corner")
       ->expected(2)
       ->delimiter(',')
+      ->needs(wl);
+  sub->add_option("--world-square-cm", args->world_square_cm,
+                  "Square size of the table board if it differs from --square-cm (same inner-corner grid)")
+      ->check(CLI::PositiveNumber)
       ->needs(wl);
   sub->add_option("--world-yaw-deg", args->world_yaw_deg, "Angle from world +X to the board's +x (cols) axis")->needs(wl);
   AddCommonOptions(*sub, args->common);
