@@ -9,6 +9,7 @@ PACKAGES=(
   libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev libfccp-dev
   libfuzzylite-dev fuzzylite opencv-doc
   libplplot-dev plplot-driver-cairo
+  clang libclang-rt-14-dev
   libboost-dev
 )
 

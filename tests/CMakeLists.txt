@@ -1,4 +1,7 @@
 find_package(GTest REQUIRED)
+# OFF lets a build of selected test binaries (the sanitizer stage of scripts/test.sh) skip
+# the executable and the libraries only it needs.
+option(SPINSTRIKE_TESTS_NEED_APP "Test binaries depend on the spinstrike executable" ON)
 include(GoogleTest)
 
 # spinstrike_test(NAME SOURCES ... LIBS ... [LABELS ...]): one GoogleTest binary per
@@ -10,7 +13,9 @@ function(spinstrike_test name)
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main spinstrike_warnings)
   target_compile_definitions(${name} PRIVATE SPINSTRIKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              SPINSTRIKE_BINARY="$<TARGET_FILE:spinstrike>")
-  add_dependencies(${name} spinstrike)
+  if(SPINSTRIKE_TESTS_NEED_APP)
+    add_dependencies(${name} spinstrike)  # tests that run the executable find it built
+  endif()
   if(NOT T_LABELS)
     set(T_LABELS unit)
   endif()

@@ -7,7 +7,9 @@ endif()
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "SPINSTRIKE_FUZZ needs clang++ (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
 endif()
-set(SPINSTRIKE_FUZZ_SECONDS 20 CACHE STRING "Seconds per fuzz target in the test run")
+# The test run is deterministic (fixed seed and number of runs) so CI cannot fail at random;
+# long runs for finding new crashes are separate (see above).
+set(SPINSTRIKE_FUZZ_RUNS 200 CACHE STRING "Inputs per fuzz target in the test run")
 function(spinstrike_fuzzer name)
   cmake_parse_arguments(F "" "CORPUS" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${F_SOURCES})
@@ -19,7 +21,7 @@ function(spinstrike_fuzzer name)
   set(scratch ${CMAKE_CURRENT_BINARY_DIR}/corpus-${name})
   file(MAKE_DIRECTORY ${scratch})
   add_test(NAME Fuzz.${name}
-    COMMAND ${name} -max_total_time=${SPINSTRIKE_FUZZ_SECONDS} -rss_limit_mb=2048 -timeout=10
+    COMMAND ${name} -runs=${SPINSTRIKE_FUZZ_RUNS} -seed=1 -rss_limit_mb=2048 -timeout=10
             -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/crash-${name}- ${scratch}
             ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${F_CORPUS})
   set_tests_properties(Fuzz.${name} PROPERTIES LABELS fuzz TIMEOUT 600)
