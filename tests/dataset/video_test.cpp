@@ -116,7 +116,7 @@ TEST(VIDEO_SUITE, TrackerFindsTheBallInNearlyEveryVisibleFrameNearTheProjectedTr
   const std::string dir = Rendered();
   const Table truth = ReadTable(dir + "/render_truth.csv");
   const size_t n = truth.at("frame").size();
-  ASSERT_GT(n, 100u);
+  ASSERT_GT(n, 50u * kThrows);
   std::vector<bool> both(n);
   for (size_t i = 0; i < n; ++i) both[i] = std::isfinite(truth.at("lu")[i]) && std::isfinite(truth.at("ru")[i]);
   CameraFigures all;
