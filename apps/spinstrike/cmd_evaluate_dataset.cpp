@@ -1,9 +1,11 @@
 // spinstrike evaluate-dataset — every predictor on every throw: predictions CSV + report.
 #include <cmath>
 #include <iostream>
+#include <optional>
 
 #include "cli.hpp"
 #include "spinstrike/fit.hpp"
+#include "spinstrike/fuzzy.hpp"
 
 namespace spinstrike::cli {
 namespace {
@@ -26,7 +28,7 @@ void RegisterEvaluateDataset(CLI::App& app, Runner& runner) {
   sub->add_option("--dataset", args->dataset, "Dataset CSV (its _points.csv is read too)")->required();
   sub->add_option("--regressors", args->regressors, "regressors.yml (fit-regressors or configs/paper-regressors.yml)")
       ->required();
-  sub->add_option("--fuzzy", args->fuzzy, "fuzzy.yml (tilt_deg; not yet wired: column left empty)");
+  sub->add_option("--fuzzy", args->fuzzy, "fuzzy.yml: tilt_deg from the primary z_hp and |az_vy11| (empty without it)");
   sub->add_option("--predictions", args->predictions, "Predictions CSV to write")->required();
   sub->add_option("--report", args->report, "Folder for the evaluation report (Markdown + PNG)");
   sub->add_flag("--no-refine", args->no_refine, "Skip the progressive refinement");
@@ -36,11 +38,15 @@ void RegisterEvaluateDataset(CLI::App& app, Runner& runner) {
       const std::string cmd = "evaluate-dataset";
       auto regs = LoadRegressors(args->regressors);
       if (!regs) return Fail(cmd, regs.error());
+      // tilt_deg: the fuzzy controller on the primary prediction's z_hp and |az_vy11|, per
+      // the dataset's (predicted) spin class; empty without --fuzzy or for spin none.
+      std::optional<TiltController> controller;
       if (!args->fuzzy.empty()) {
-        // HOOK(fuzzy): when the fuzzy controller (branch `control`) lands, load fuzzy.yml here
-        // and fill tilt_deg from (z_hp, az_vy11) per spin class. Until then tilt_deg is empty.
-        if (!ReadFile(args->fuzzy)) return Fail(cmd, Error{args->fuzzy + ": file not found"});
-        if (!args->common.quiet) std::cerr << "evaluate-dataset: note: tilt_deg left empty (no fuzzy controller in this build)\n";
+        auto fuzzy = LoadFuzzyParams(args->fuzzy);
+        if (!fuzzy) return Fail(cmd, fuzzy.error());
+        auto c = TiltController::Create(*fuzzy);
+        if (!c) return Fail(cmd, Error{args->fuzzy + ": " + c.error().message});
+        controller = std::move(*c);
       }
       auto ds = ReadDataset(args->dataset);
       if (!ds) return Fail(cmd, ds.error());
@@ -68,10 +74,16 @@ void RegisterEvaluateDataset(CLI::App& app, Runner& runner) {
       auto csv = CsvWriter::Open(args->predictions, header, 8);
       if (!csv) return Fail(cmd, csv.error());
       const double nan = std::nan("");
-      for (const auto& e : *evals) {
+      for (size_t k = 0; k < evals->size(); ++k) {
+        const ThrowEvaluation& e = (*evals)[k];
         const Prediction& p = e.primary;
+        double tilt = nan;
+        if (controller && p.ok && e.spin_pred != SpinClass::kNone) {
+          const TiltResult t = controller->Evaluate(e.spin_pred, p.z_hp_cm, std::abs(ds->rows[k].az_vy11));
+          if (t.status == TiltStatus::kOk) tilt = t.tilt_deg;
+        }
         std::vector<CsvWriter::Field> row = {e.throw_id, ToString(e.spin), ToString(e.spin_pred), ToString(e.spin_physics),
-                                             p.ok ? p.x_hp_cm : nan, p.ok ? p.z_hp_cm : nan, p.ok ? p.t_h_ms : nan, nan,
+                                             p.ok ? p.x_hp_cm : nan, p.ok ? p.z_hp_cm : nan, p.ok ? p.t_h_ms : nan, tilt,
                                              p.ok ? p.x_hp_cm - e.x_hit : nan, p.ok ? p.z_hp_cm - e.z_hit : nan,
                                              p.ok ? p.t_h_ms - e.t_hit_ms : nan};
         for (const auto& name : predictors) {

@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "cli.hpp"
+#include "spinstrike/fit.hpp"
 #include "spinstrike/render.hpp"
 #include "spinstrike/io.hpp"
 #include "spinstrike/report.hpp"
@@ -12,17 +13,35 @@
 namespace spinstrike::cli {
 namespace {
 
-// The predictor of the closed loop — the one place where the real predictors plug in.
-// Today: the "truth + error" predictor (docs/strike.md) with the error sizes of the
-// folder's strike.yml (paper-sized by default). The real one reads params.dir's
-// regressors.yml (and stereo.yml for pixels) and predicts from `observed`.
-StrikePredictor MakeStrikePredictor(const ParamsFolder& params, const Scenario& scenario, std::uint64_t seed) {
-  auto rng = std::make_shared<Rng>(seed ^ 0x5DEECE66DULL);
-  const PredictionErrors errors = params.strike.errors;
-  const BallModel ball = scenario.ball;
-  return [rng, errors, ball](const SimulatedThrow& th, const std::vector<ThrowPoint>& observed) {
-    return PredictTruthPlusError(th, observed, ball, errors, *rng);
-  };
+// The predictor of the closed loop. "truth-error": the truth + error stand-in
+// (docs/strike.md) with the error sizes of the folder's strike.yml. Otherwise the real
+// runtime predictor (PredictFromObserved) with the folder's regressors.yml, on the points
+// the rig triangulated for the throw (already in the world frame, so stereo.yml is not
+// needed here).
+Result<StrikePredictor> MakeStrikePredictor(const ParamsFolder& params, const Scenario& scenario, std::uint64_t seed,
+                                            const std::string& predictor) {
+  if (predictor == "truth-error") {
+    auto rng = std::make_shared<Rng>(seed ^ 0x5DEECE66DULL);
+    const PredictionErrors errors = params.strike.errors;
+    const BallModel ball = scenario.ball;
+    return StrikePredictor([rng, errors, ball](const SimulatedThrow& th, const std::vector<ThrowPoint>& observed) {
+      return PredictTruthPlusError(th, observed, ball, errors, *rng);
+    });
+  }
+  ObservedPredictor kind = ObservedPredictor::kRefined;
+  if (!ObservedPredictorFromString(predictor, &kind)) return Error{"--predictor: unknown predictor '" + predictor + "'"};
+  const std::string path = JoinPath(params.dir, "regressors.yml");
+  if (!ReadFile(path))
+    return Error{path + ": file not found (--predictor " + predictor +
+                 " needs the folder's regressors.yml from fit-regressors; --predictor truth-error does not)"};
+  auto file = LoadRegressors(path);
+  if (!file) return file.error();
+  if (kind == ObservedPredictor::kHybrid && !file->regs.HasHybrid())
+    return Error{path + ": models: no hybrid models (fit-regressors without --hybrid?) for --predictor hybrid"};
+  auto regs = std::make_shared<const Regressors>(file->regs);
+  return StrikePredictor([regs, kind](const SimulatedThrow&, const std::vector<ThrowPoint>& observed) {
+    return PredictFromObserved(*regs, kind, observed);
+  });
 }
 
 // The judge's physics: the scenario's ball and table (the truth), the folder's racket.
@@ -46,6 +65,7 @@ void RegisterSimulate(CLI::App& app, Runner& runner) {
     int render_motion_samples = RenderOptions{}.motion_samples;
     ChessboardOptions boards;
     std::string params;
+    std::string predictor = "refined";
     bool strike = false;
     CommonOptions common;
   };
@@ -91,6 +111,11 @@ void RegisterSimulate(CLI::App& app, Runner& runner) {
   CLI::Option* params = sub->add_option("--params", args->params,
                                         "Parameter folder (fuzzy.yml, robot.yml, optional strike.yml; docs/strike.md)");
   CLI::Option* strike = sub->add_flag("--strike", args->strike, "Closed loop: strike every kept throw (needs --params)");
+  sub->add_option("--predictor", args->predictor,
+                  "Closed-loop predictor: refined (default, the best; commits refine.deadline_ms before contact),\n"
+                  "hybrid, physics, paper (all need PARAMS/regressors.yml) or truth-error (the stand-in)")
+      ->check(CLI::IsMember({"refined", "hybrid", "physics", "paper", "truth-error"}))
+      ->capture_default_str();
   strike->needs(params);
   params->needs(strike);
   AddCommonOptions(*sub, args->common);
@@ -103,8 +128,9 @@ void RegisterSimulate(CLI::App& app, Runner& runner) {
         auto folder = LoadParamsFolder(args->params);
         if (!folder) return Fail("simulate", folder.error());
         const std::uint64_t seed = args->seed >= 0 ? static_cast<std::uint64_t>(args->seed) : scenario->seed;
-        auto s = ClosedLoopStriker::Create(*folder, StrikeModelFor(*folder, *scenario),
-                                           MakeStrikePredictor(*folder, *scenario, seed));
+        auto predictor = MakeStrikePredictor(*folder, *scenario, seed, args->predictor);
+        if (!predictor) return Fail("simulate", predictor.error());
+        auto s = ClosedLoopStriker::Create(*folder, StrikeModelFor(*folder, *scenario), std::move(*predictor));
         if (!s) return Fail("simulate", s.error());
         striker = std::make_unique<ClosedLoopStriker>(std::move(*s));
       }
@@ -165,8 +191,10 @@ void RegisterSimulate(CLI::App& app, Runner& runner) {
         if (Status st = striker->WriteCsv(csv); !st) return Fail("simulate", st.error());
         report::Markdown doc;
         doc.Heading(1, "Closed-loop strikes");
-        doc.Paragraph("Command: `" + CommandLine() + "`. Predictor: truth + error (docs/strike.md); parameters from `" +
-                      args->params + "`.");
+        doc.Paragraph("Command: `" + CommandLine() + "`. Predictor: " +
+                      (args->predictor == "truth-error" ? std::string("truth + error (docs/strike.md)")
+                                                        : args->predictor + " (regressors.yml)") +
+                      "; parameters from `" + args->params + "`.");
         doc.Paragraph(striker->table().BriefReport());
         std::cout << striker->table().BriefReport() << "\n" << striker->table().Markdown();
         const std::string text = doc.text() + striker->table().Markdown();

@@ -11,8 +11,10 @@ target_link_libraries(spinstrike_strike PUBLIC spinstrike_physics spinstrike_kin
 
 # spinstrike_strike_sim: strike.yml, the --params folder and the closed loop on simulated
 # throws (offline: OpenCV FileStorage through io, the simulator's throws).
-add_library(spinstrike_strike_sim src/strike_file.cpp src/closed_loop.cpp)
+add_library(spinstrike_strike_sim src/strike_file.cpp src/closed_loop.cpp src/observed_features.cpp
+  src/observed_predictor.cpp)
 add_library(spinstrike::strike_sim ALIAS spinstrike_strike_sim)
 set_property(GLOBAL APPEND PROPERTY SPINSTRIKE_APP_LIBS spinstrike_strike_sim)
 target_link_libraries(spinstrike_strike_sim PUBLIC spinstrike_strike spinstrike_sim
-  PRIVATE spinstrike_io spinstrike_fuzzy_io spinstrike_kinematics_io spinstrike_warnings)
+  PRIVATE spinstrike_io spinstrike_fuzzy_io spinstrike_kinematics_io spinstrike_predict spinstrike_features
+  spinstrike_dataset spinstrike_warnings)

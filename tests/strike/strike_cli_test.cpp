@@ -50,7 +50,7 @@ TEST(SimulateStrikeCommand, WritesStrikesCsvAndPrintsTheTable5Analogue) {
   const std::string out = TempPath("sim");
   const RunResult r =
       Spinstrike("simulate --config " + kScenario + " --out " + out + " --throws 12 --seed 2 --params " +
-                 Params("p1") + " --strike --quiet");
+                 Params("p1") + " --strike --predictor truth-error --quiet");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("| spin | angle (deg) | successful return | failed | success rate (%)"), std::string::npos)
       << r.out;

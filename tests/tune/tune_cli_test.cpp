@@ -34,7 +34,7 @@ const test::SimulatedData& Data() {
 
 TEST(TuneFuzzyCommand, WritesALoadableFuzzyFileWithProvenanceAndAReport) {
   const std::string out = test::TempPath("tuned.yml"), report = test::TempPath("report");
-  const RunResult r = Spinstrike("tune-fuzzy --dataset " + Data().dataset_csv + " --truth " + Data().truth_csv +
+  const RunResult r = Spinstrike("tune-fuzzy --regressors configs/paper-regressors.yml --predictor paper --dataset " + Data().dataset_csv + " --truth " + Data().truth_csv +
                                  " --out " + out + " --report " + report + " --scenario configs/paper-scenario.yml --quiet");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("held-out tilt error"), std::string::npos) << r.out;
@@ -51,7 +51,7 @@ TEST(TuneFuzzyCommand, WritesALoadableFuzzyFileWithProvenanceAndAReport) {
 
 TEST(TuneFuzzyCommand, WithoutTruthOrPlaneColumnsExitsOneSayingWhatIsNeeded) {
   const std::string out = test::TempPath("never.yml");
-  const RunResult r = Spinstrike("tune-fuzzy --dataset " + Data().dataset_csv + " --out " + out);
+  const RunResult r = Spinstrike("tune-fuzzy --regressors configs/paper-regressors.yml --predictor paper --dataset " + Data().dataset_csv + " --out " + out);
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find(Data().dataset_csv + ": no ball state at the hitting plane: pass --truth"), std::string::npos)
       << r.err;
@@ -60,10 +60,10 @@ TEST(TuneFuzzyCommand, WithoutTruthOrPlaneColumnsExitsOneSayingWhatIsNeeded) {
 
 TEST(TuneFuzzyCommand, MissingFilesExitOneNamingThem) {
   const std::string out = test::TempPath("never2.yml");
-  RunResult r = Spinstrike("tune-fuzzy --dataset /nonexistent/d.csv --truth " + Data().truth_csv + " --out " + out);
+  RunResult r = Spinstrike("tune-fuzzy --regressors configs/paper-regressors.yml --predictor paper --dataset /nonexistent/d.csv --truth " + Data().truth_csv + " --out " + out);
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("/nonexistent/d.csv"), std::string::npos) << r.err;
-  r = Spinstrike("tune-fuzzy --dataset " + Data().dataset_csv + " --truth " + Data().truth_csv +
+  r = Spinstrike("tune-fuzzy --regressors configs/paper-regressors.yml --predictor paper --dataset " + Data().dataset_csv + " --truth " + Data().truth_csv +
                  " --fuzzy /nonexistent/f.yml --out " + out);
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("/nonexistent/f.yml"), std::string::npos) << r.err;

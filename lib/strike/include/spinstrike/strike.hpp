@@ -226,6 +226,20 @@ struct StrikeTable {
 using StrikePredictor =
     std::function<ContactPrediction(const SimulatedThrow& ball, const std::vector<ThrowPoint>& observed)>;
 
+// The real runtime predictors on the points the rig triangulated for a throw
+// (docs/strike.md "The prediction seam"): point-11 features and the spin class by
+// spinstrike_features exactly as extract-dataset computes them (classifier over the
+// pre-bounce points; a "none" verdict falls back to the sign of a_z), then the paper
+// (Eq. 6-8), physics or hybrid predictor at point 11, or the progressive refinement from
+// point 11 until it commits (regs.refine.deadline_ms before the predicted contact).
+// spin_per_s = |az_vy11|, t_origin_ms = the time of point 11.
+struct Regressors;  // spinstrike/predict.hpp
+enum class ObservedPredictor { kPaper, kPhysics, kHybrid, kRefined };
+const char* ToString(ObservedPredictor kind) noexcept;  // paper, physics, hybrid, refined
+bool ObservedPredictorFromString(const std::string& text, ObservedPredictor* kind) noexcept;
+ContactPrediction PredictFromObserved(const Regressors& regs, ObservedPredictor kind,
+                                      const std::vector<ThrowPoint>& observed);
+
 // The closed loop on simulated throws: prediction -> fuzzy tilt -> PlanStrike -> judge.
 // Invariant: the controller was built from params.fuzzy (Create checks).
 class ClosedLoopStriker {
