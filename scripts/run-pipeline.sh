@@ -44,7 +44,7 @@ step "fit-regressors: the paper's Eq. 6-8 per spin class, physics and hybrid pre
 step "tune-fuzzy: membership functions against ideal tilts from the strike simulation"
 cp configs/robot.yml "$OUT/params/robot.yml"
 cp configs/strike.yml "$OUT/params/strike.yml"
-"$BIN" tune-fuzzy --dataset "$OUT/dataset.csv" --truth "$OUT/sim/truth.csv" --scenario configs/paper-scenario.yml \
+"$BIN" tune-fuzzy --dataset "$OUT/dataset.csv" --regressors "$OUT/params/regressors.yml" --truth "$OUT/sim/truth.csv" --scenario configs/paper-scenario.yml \
   --out "$OUT/params/fuzzy.yml" --report "$REP/tune" --quiet
 
 step "evaluate-dataset: errors of every predictor next to the paper's Tables 3-4"
