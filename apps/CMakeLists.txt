@@ -1,1 +1,2 @@
 add_subdirectory(spinstrike)
+add_subdirectory(control_loop_example)

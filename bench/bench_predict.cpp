@@ -12,7 +12,7 @@ namespace {
 struct Fixture {
   Regressors regs;
   std::vector<MeasuredPoint> points;  // a whole noisy throw at 60 fps
-  PointFeatures features;
+  PlaneFeatures features;
   Fixture() {
     regs.physics.ball.k_drag_per_m = 0.14;
     regs.physics.ball.k_magnus_per_rad = 0.002;

@@ -117,7 +117,7 @@ void BM_OursWindowOnly(benchmark::State& state) {
   BallDetector detector;
   for (auto _ : state) {
     for (size_t i = 2; i < th.frames.size(); ++i) {
-      Prediction p;
+      ImagePrediction p;
       p.u_px = 2 * th.truth[i - 1].u_px - th.truth[i - 2].u_px;
       p.v_px = 2 * th.truth[i - 1].v_px - th.truth[i - 2].v_px;
       p.radius_px = th.truth[i - 1].radius_px;

@@ -6,3 +6,4 @@ target_include_directories(spinstrike_predict PUBLIC
 # Runtime (the robot links it): Eigen only.
 target_link_libraries(spinstrike_predict PUBLIC spinstrike_physics spinstrike_base Eigen3::Eigen
   PRIVATE spinstrike_warnings)
+spinstrike_install(spinstrike_predict)

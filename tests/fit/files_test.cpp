@@ -19,7 +19,7 @@ std::string Temp(const std::string& name) {
 std::string PaperText() { return *ReadFile(kPaperFile); }
 
 FeatureVector Features(double z11, double y11, double vz11, double vy11, double az_vy11) {
-  PointFeatures f;
+  PlaneFeatures f;
   f.x2 = 1.0;
   f.y2 = 290.0;
   f.x11 = 4.0;

@@ -36,7 +36,7 @@ FlightPath Truth(const PhysicsParams& p, const BallState& s) {
 }
 
 TEST(PaperXhp, IsTheStraightLineThroughPointsTwoAndElevenAtTheHittingPlane) {
-  PointFeatures f;
+  PlaneFeatures f;
   f.x2 = 1.0;
   f.y2 = 290.0;
   f.x11 = 4.0;

@@ -172,7 +172,7 @@ TEST(BallDetector, ReturnsAStatusForEmptyOrNonBgrImages) {
   EXPECT_EQ(detector.Detect(cv::Mat(100, 100, CV_8UC4, cv::Scalar(0))).status, DetectStatus::kWrongImageType);
   EXPECT_EQ(detector.Detect(cv::Mat(100, 100, CV_16UC3, cv::Scalar(0))).status, DetectStatus::kWrongImageType);
   EXPECT_EQ(detector.Detect(cv::Mat(100, 100, CV_32FC3, cv::Scalar(0))).status, DetectStatus::kWrongImageType);
-  Prediction p;
+  ImagePrediction p;
   p.u_px = 50;
   p.v_px = 50;
   p.radius_px = 5;
@@ -200,7 +200,7 @@ TEST(BallDetector, WindowSearchLooksOnlyInsideTheWindow) {
   b.v_px = 300.6;
   b.radius_px = 6.0;
   const cv::Mat frame = synthetic::Frame(Background(), {b}, 3.0, rng);
-  Prediction near;
+  ImagePrediction near;
   near.u_px = 396;
   near.v_px = 305;
   near.radius_px = 6;
@@ -210,7 +210,7 @@ TEST(BallDetector, WindowSearchLooksOnlyInsideTheWindow) {
   EXPECT_FALSE(d.full_frame);
   EXPECT_LE(d.roi.width, 2 * (3 * 6 + 6 + 4) + 2);
   EXPECT_NEAR(d.u_px, b.u_px, 0.3);
-  Prediction far = near;
+  ImagePrediction far = near;
   far.u_px = 150;
   EXPECT_FALSE(detector.DetectInWindow(frame, far).found);
   const Detection fallback = detector.Detect(frame, far);
@@ -228,7 +228,7 @@ TEST(BallDetector, WindowCuttingTheBallIsGrownToHoldIt) {
   b.radius_px = 8.0;
   b.blur_du_px = 14.0;
   const cv::Mat frame = synthetic::Frame(Background(), {b}, 3.0, rng);
-  Prediction p;
+  ImagePrediction p;
   p.u_px = 272;  // the window's right edge cuts the streak
   p.v_px = 200;
   p.radius_px = 8;

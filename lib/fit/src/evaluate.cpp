@@ -42,7 +42,7 @@ Result<std::vector<ThrowEvaluation>> EvaluateDataset(const Dataset& ds, const Th
     const double code = ds.Extra(row, "spin_true");
     ev.spin_true = std::isfinite(code) ? static_cast<int>(code > 0 ? SpinClass::kTop : code < 0 ? SpinClass::kBack : SpinClass::kNone) : -1;
     ev.spin_rev_s = ds.Extra(row, "spin_rev_s");
-    const PointFeatures f{row.x2, row.y2, row.z2, row.x11, row.y11, row.z11, row.vx11, row.vy11, row.vz11, row.az11, row.az_vy11};
+    const PlaneFeatures f{row.x2, row.y2, row.z2, row.x11, row.y11, row.z11, row.vx11, row.vy11, row.vz11, row.az11, row.az_vy11};
     PhysicsPrediction ph;
     mp.clear();
     if (points != nullptr) {

@@ -98,7 +98,7 @@ Result<RegressorsFile> FitRegressors(const Dataset& ds, const ThrowPoints* point
   for (const DatasetRow& row : ds.rows) {
     SpinClass spin = SpinClass::kNone;
     SpinClassFromString(row.spin, &spin);  // ReadDataset accepts only top, back and none
-    const PointFeatures f{row.x2,   row.y2,   row.z2,   row.x11,  row.y11,    row.z11,
+    const PlaneFeatures f{row.x2,   row.y2,   row.z2,   row.x11,  row.y11,    row.z11,
                           row.vx11, row.vy11, row.vz11, row.az11, row.az_vy11};
     Sample s;
     s.target[0] = row.z_hit;

@@ -50,7 +50,7 @@ double LinearModel::Evaluate(const FeatureVector& x) const noexcept {
   return y;  // NaN propagates from any NaN feature
 }
 
-double PaperXhp(const PointFeatures& f, double y_hp_cm) noexcept {
+double PaperXhp(const PlaneFeatures& f, double y_hp_cm) noexcept {
   const double dy = f.y11 - f.y2;
   if (dy == 0.0) return kNaN;
   return f.x11 + (f.x11 - f.x2) / dy * (y_hp_cm - f.y11);
@@ -87,7 +87,7 @@ bool Regressors::HasHybrid() const {
   return false;
 }
 
-FeatureVector MakeFeatures(const PointFeatures& f, double y_hp_cm, const PhysicsPrediction* physics) noexcept {
+FeatureVector MakeFeatures(const PlaneFeatures& f, double y_hp_cm, const PhysicsPrediction* physics) noexcept {
   FeatureVector x;
   x.fill(kNaN);
   auto set = [&x](Feature k, double v) { x[static_cast<size_t>(k)] = v; };

@@ -406,7 +406,7 @@ Detection BallDetector::SearchWindow(const cv::Mat& bgr, cv::Rect window, bool g
   return best;
 }
 
-Detection BallDetector::DetectInWindow(const cv::Mat& bgr, const Prediction& p) noexcept {
+Detection BallDetector::DetectInWindow(const cv::Mat& bgr, const ImagePrediction& p) noexcept {
   try {
     if (DetectStatus s = CheckImage(bgr); s != DetectStatus::kFound) return Fail(s);
     const double r = std::clamp(p.radius_px, config_.min_radius_px, config_.max_radius_px);
@@ -482,7 +482,7 @@ Detection BallDetector::DetectFullFrame(const cv::Mat& bgr) noexcept {
   }
 }
 
-Detection BallDetector::Detect(const cv::Mat& bgr, const std::optional<Prediction>& prediction) noexcept {
+Detection BallDetector::Detect(const cv::Mat& bgr, const std::optional<ImagePrediction>& prediction) noexcept {
   if (DetectStatus s = CheckImage(bgr); s != DetectStatus::kFound) return Fail(s);
   if (!prediction) return DetectFullFrame(bgr);
   Detection d = DetectInWindow(bgr, *prediction);

@@ -11,10 +11,10 @@ void BallTracker::Reset() noexcept {
   missed_ = 0;
 }
 
-std::optional<Prediction> BallTracker::Predict(double t_ms) const noexcept {
+std::optional<ImagePrediction> BallTracker::Predict(double t_ms) const noexcept {
   if (count_ == 0) return std::nullopt;
   const Sample& last = history_[2];
-  Prediction p;
+  ImagePrediction p;
   p.radius_px = last.radius_px;
   if (count_ == 1) {
     // Velocity unknown: a wide window around the last position.
@@ -51,7 +51,7 @@ std::optional<Prediction> BallTracker::Predict(double t_ms) const noexcept {
 }
 
 Detection BallTracker::Track(const cv::Mat& bgr, double t_ms) noexcept {
-  const std::optional<Prediction> prediction = Predict(t_ms);
+  const std::optional<ImagePrediction> prediction = Predict(t_ms);
   Detection d = detector_.Detect(bgr, prediction);
   if (!d.found) {
     if (d.status == DetectStatus::kEmptyImage || d.status == DetectStatus::kWrongImageType ||

@@ -1,14 +1,76 @@
-// Links the installed spinstrike runtime and integrates one bounce-free flight.
-#include <spinstrike/physics.hpp>
+// Links the installed spinstrike runtime (spinstrike::runtime, <spinstrike/runtime.hpp>):
+// parameters built in code (the paper's Eq. 9-12, uniform fuzzy sets, the default robot),
+// one simulated topspin serve through the controller at 60 fps; exits 0 when a strike
+// command was planned and committed with joint targets.
+#include <spinstrike/runtime.hpp>
 
+#include <algorithm>
 #include <cstdio>
 
+using namespace spinstrike;
+
+namespace {
+
+FuzzyVariable Uniform(double lo, double hi, bool descending) {
+  FuzzyVariable v;
+  v.min = lo;
+  v.max = hi;
+  const double h = (hi - lo) / (kFuzzySets - 1);
+  for (int i = 0; i < kFuzzySets; ++i) {
+    const double c = descending ? hi - i * h : lo + i * h;
+    MembershipSet& s = v.sets[static_cast<size_t>(i)];
+    s = {std::max(lo, c - h), c, c, std::min(hi, c + h)};
+  }
+  return v;
+}
+
+LinearModel Paper(std::vector<double> coef) {
+  LinearModel m;
+  m.features = PaperFeatures();
+  m.coef = std::move(coef);
+  return m;
+}
+
+}  // namespace
+
 int main() {
-  spinstrike::BallModel ball;
-  spinstrike::BallState s;
-  s.p_m = {0.0, 2.0, 0.3};
-  s.v_mps = {0.0, -6.0, 1.0};
-  for (int i = 0; i < 100; ++i) s = spinstrike::Rk4Step(ball, s, 1e-3);
-  std::printf("y after 0.1 s: %.4f m\n", s.p_m.y());
-  return s.p_m.y() < 2.0 ? 0 : 1;
+  RuntimeParams p;
+  Regressors& r = p.regressors;
+  r.models[0].paper_z_hp = Paper({34.3083, 0.256, -0.016, 0.028, -0.007, -0.379});
+  r.models[0].paper_t_h = Paper({134.079, 0.261, 2.148, 0.006, -0.162, -0.334});
+  r.models[1].paper_z_hp = Paper({20.423, 0.457, -0.066, 0.058, -0.003, -0.26});
+  r.models[1].paper_t_h = Paper({203.368, -1.082, 2.923, 0.06, -0.286, 0.124});
+  r.has_class = {true, true, false};
+  p.fuzzy.z_hp_cm = Uniform(0, 60, false);
+  p.fuzzy.top.spin_per_s = Uniform(0, 4, false);
+  p.fuzzy.top.tilt_deg = Uniform(-30, 0, true);
+  p.fuzzy.top.rules = PaperRuleTable(SpinClass::kTop);
+  p.fuzzy.back.spin_per_s = Uniform(0, 4, true);
+  p.fuzzy.back.tilt_deg = Uniform(0, 40, false);
+  p.fuzzy.back.rules = PaperRuleTable(SpinClass::kBack);
+  auto created = Controller::Create(p);
+  if (!created) {
+    std::fprintf(stderr, "%s\n", created.error().message.c_str());
+    return 1;
+  }
+  Controller& controller = **created;
+
+  BallState s;
+  s.p_m = {0.1, 2.6, 0.3};
+  s.v_mps = {-0.1, -6.0, 1.0};
+  s.w_radps = {150, 0, 0};
+  bool planned = false;
+  for (int i = 0; i < 40; ++i) {
+    const double t = i * 1000.0 / 60.0;
+    Eigen::Vector3d x;
+    PositionsAt(r.physics, s, 0.0, &t, 1, &x, BounceMode::kTable, 1.0);
+    controller.Update({t, true, x.x(), x.y(), x.z()});
+    if (controller.events() & kEventPlanned) planned = true;
+    if (controller.state() == ThrowState::kCommitted) break;
+  }
+  const StrikeCommand& c = controller.command();
+  std::printf("spin %s, x_hp %.1f cm, z_hp %.1f cm, contact at %.1f ms, tilt %.1f deg, rail %.1f cm, swing start %.1f ms (%s)\n",
+              ToString(c.spin), c.refined.x_hp_cm, c.refined.z_hp_cm, c.t_contact_ms, c.tilt_deg, c.plan.rail_x_cm,
+              c.plan.swing_start_ms, ToString(controller.state()));
+  return planned && c.ok && controller.state() == ThrowState::kCommitted ? 0 : 1;
 }

@@ -31,7 +31,7 @@ static_assert(static_cast<int>(SpinClass::kNone) == 2, "models are indexed by Sp
 
 // The dataset's point-11 features of one throw (INTERFACES.md): points 2 and 11, velocity
 // and the Magnus part of the vertical acceleration at point 11 (cm, cm/s, cm/s^2).
-struct PointFeatures {
+struct PlaneFeatures {
   double x2 = 0, y2 = 0, z2 = 0;
   double x11 = 0, y11 = 0, z11 = 0;
   double vx11 = 0, vy11 = 0, vz11 = 0;
@@ -40,7 +40,7 @@ struct PointFeatures {
 
 // The paper's Eq. 6: the straight line in the X-Y plane through points 2 and 11, evaluated
 // at y = y_hp_cm. NaN when y11 == y2. Real-time safe.
-double PaperXhp(const PointFeatures& f, double y_hp_cm) noexcept;
+double PaperXhp(const PlaneFeatures& f, double y_hp_cm) noexcept;
 
 // Inputs a linear model can use. The first eight are dataset columns; the rest come from
 // the physics estimate at point 11 (PhysicsPrediction).
@@ -216,7 +216,7 @@ PhysicsPrediction PredictPhysics(const Regressors& regs, const MeasuredPoint* po
 
 // The features of a throw: dataset values plus, when `physics` is given and ok, the physics
 // ones (NaN otherwise).
-FeatureVector MakeFeatures(const PointFeatures& f, double y_hp_cm, const PhysicsPrediction* physics) noexcept;
+FeatureVector MakeFeatures(const PlaneFeatures& f, double y_hp_cm, const PhysicsPrediction* physics) noexcept;
 
 // Paper predictor: Eq. 6 and the class's paper models. Real-time safe.
 Prediction PredictPaper(const Regressors& regs, SpinClass spin, const FeatureVector& x) noexcept;

@@ -101,7 +101,7 @@ const char* ToString(DetectStatus s);
 
 // Where the ball is expected: centre and radius in pixels, and how far off the prediction
 // may be (pixels, added to the window's half-size).
-struct Prediction {
+struct ImagePrediction {
   double u_px = 0.0, v_px = 0.0;
   double radius_px = 0.0;
   double margin_px = 0.0;
@@ -131,9 +131,9 @@ class BallDetector {
   // Finds the ball in a BGR 8-bit frame. With a prediction it searches the window around
   // it first, then (full_frame_fallback) the whole frame; without one, the whole frame.
   // Bad images give kEmptyImage / kWrongImageType. Real-time safe.
-  Detection Detect(const cv::Mat& bgr, const std::optional<Prediction>& prediction = std::nullopt) noexcept;
+  Detection Detect(const cv::Mat& bgr, const std::optional<ImagePrediction>& prediction = std::nullopt) noexcept;
   // Only the window around the prediction, never the whole frame.
-  Detection DetectInWindow(const cv::Mat& bgr, const Prediction& prediction) noexcept;
+  Detection DetectInWindow(const cv::Mat& bgr, const ImagePrediction& prediction) noexcept;
   // Only the full-frame search (sampled pass + full-resolution refinement).
   Detection DetectFullFrame(const cv::Mat& bgr) noexcept;
 
@@ -194,7 +194,7 @@ class BallTracker {
   // Frame taken at t_ms (any monotonic clock in ms; frames may be skipped). Real-time safe.
   Detection Track(const cv::Mat& bgr, double t_ms) noexcept;
   // The prediction for a frame at t_ms, if the ball is tracked.
-  std::optional<Prediction> Predict(double t_ms) const noexcept;
+  std::optional<ImagePrediction> Predict(double t_ms) const noexcept;
   void Reset() noexcept;
   bool tracking() const { return count_ > 0; }
   int missed_frames() const { return missed_; }

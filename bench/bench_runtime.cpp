@@ -1,0 +1,143 @@
+// Benchmarks of the runtime controller (spinstrike/runtime.hpp). Every benchmark reports
+// `allocs`: heap allocations per iteration inside the timed loop, counted by the global
+// operator new below (must be 0: the per-frame path allocates nothing).
+#include <benchmark/benchmark.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "spinstrike/fit.hpp"
+#include "spinstrike/runtime.hpp"
+
+namespace {
+std::atomic<long long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void* operator new(std::size_t n, std::align_val_t a) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  const std::size_t al = static_cast<std::size_t>(a);
+  if (void* p = std::aligned_alloc(al, (n + al - 1) / al * al)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n, std::align_val_t a) { return operator new(n, a); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+
+namespace spinstrike {
+namespace {
+
+const std::string kConfigs = std::string(SPINSTRIKE_SOURCE_DIR) + "/configs/";
+
+RuntimeParams Params(PredictorKind primary, bool refine) {
+  RuntimeParams p;
+  p.regressors = LoadRegressors(kConfigs + "paper-regressors.yml")->regs;
+  p.regressors.primary = primary;
+  p.fuzzy = *LoadFuzzyParams(kConfigs + "fuzzy-default.yml");
+  p.robot = *LoadRobotParams(kConfigs + "robot.yml");
+  p.refine = refine;
+  return p;
+}
+
+// A topspin serve sampled every dt_ms from t0_ms until it passes the hitting plane.
+std::vector<Frame> Flight(const RuntimeParams& params, double t0_ms, double dt_ms) {
+  BallState s;
+  s.p_m = {0.1, 2.6, 0.3};
+  s.v_mps = {-0.1, -6.0, 1.0};
+  s.w_radps = {150, 0, 0};
+  const PhysicsParams& ph = params.regressors.physics;
+  const PlaneCrossing c = PropagateToPlane(ph, s, t0_ms, params.regressors.y_hp_cm);
+  std::vector<Frame> frames;
+  for (double t = t0_ms; t < c.t_ms; t += dt_ms) {
+    Eigen::Vector3d p;
+    PositionsAt(ph, s, t0_ms, &t, 1, &p, BounceMode::kTable, 1.0);
+    frames.push_back({t, true, p.x(), p.y(), p.z()});
+  }
+  return frames;
+}
+
+void Report(benchmark::State& state, long long allocations) {
+  state.counters["allocs"] = benchmark::Counter(static_cast<double>(allocations),
+                                                benchmark::Counter::kAvgIterations);
+}
+
+// A tracking frame (gating and the buffers; the feature point is out of reach): 240 fps
+// frames of one flight, the log restarting after a gap when it ends.
+void BM_UpdateTracking(benchmark::State& state) {
+  RuntimeParams p = Params(PredictorKind::kPaper, false);
+  p.regressors.feature_point = p.features.point = kMaxEstimatorPoints;
+  auto c = Controller::Create(p);
+  Controller& ctl = **c;
+  const std::vector<Frame> flight = Flight(p, 0.0, 1000.0 / 240.0);
+  size_t i = 0;
+  double offset = 0;
+  const long long before = g_allocations.load();
+  for (auto _ : state) {
+    Frame f = flight[i];
+    f.t_ms += offset;
+    benchmark::DoNotOptimize(ctl.Update(f));
+    if (++i == flight.size()) {
+      i = 0;
+      offset += 1000.0;
+    }
+  }
+  Report(state, g_allocations.load() - before);
+  state.SetLabel("frame");
+}
+BENCHMARK(BM_UpdateTracking);
+
+// The planning step at point 11: features, spin class, the predictor(s), fuzzy tilt,
+// kinematics.
+void BM_Plan(benchmark::State& state, PredictorKind kind) {
+  const RuntimeParams p = Params(kind, false);
+  auto c = Controller::Create(p);
+  const std::vector<Frame> flight = Flight(p, 0.0, 1000.0 / 60.0);
+  std::vector<TrackPoint> pts;
+  for (const Frame& f : flight) pts.push_back({f.t_ms, f.x_cm, f.y_cm, f.z_cm});
+  const long long before = g_allocations.load();
+  for (auto _ : state) {
+    StrikeCommand cmd = (*c)->Plan(pts.data(), 11);
+    benchmark::DoNotOptimize(cmd);
+  }
+  Report(state, g_allocations.load() - before);
+}
+BENCHMARK_CAPTURE(BM_Plan, paper_regressors, PredictorKind::kPaper)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Plan, physics, PredictorKind::kPhysics)->Unit(benchmark::kMicrosecond);
+
+// A whole 60 fps throw through Update with refinement (a physics fit per frame after
+// point 11 until the commit), per throw; `frames` per throw as a counter.
+void BM_ThrowRefined(benchmark::State& state) {
+  const RuntimeParams p = Params(PredictorKind::kPaper, true);
+  auto c = Controller::Create(p);
+  Controller& ctl = **c;
+  const std::vector<Frame> flight = Flight(p, 0.0, 1000.0 / 60.0);
+  double offset = 0;
+  const long long before = g_allocations.load();
+  for (auto _ : state) {
+    for (Frame f : flight) {
+      f.t_ms += offset;
+      benchmark::DoNotOptimize(ctl.Update(f));
+    }
+    offset += 1000.0;
+  }
+  Report(state, g_allocations.load() - before);
+  state.counters["frames"] = static_cast<double>(flight.size());
+}
+BENCHMARK(BM_ThrowRefined)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace spinstrike
+
+BENCHMARK_MAIN();

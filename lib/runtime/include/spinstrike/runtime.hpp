@@ -1,0 +1,177 @@
+// spinstrike/runtime.hpp — the robot's controller: one call per camera frame with a
+// timestamped 3-D ball position; it tracks the current throw, and at the feature point
+// (the paper's point 11) emits a strike command (hitting-plane prediction, spin class and
+// strength, fuzzy tilt, Joint-0..5 targets, swing start), which later frames refine until
+// the commit deadline. Umbrella header of the runtime: it includes the features,
+// predictors, fuzzy controller and kinematics the controller is built from.
+//
+// One code path: segmentation follows extract-dataset's rules (docs/dataset.md), the
+// features and spin class come from spinstrike/features.hpp (ComputeFeatures,
+// ClassifySpin), the predictions from spinstrike/predict.hpp (PredictPaper,
+// PredictPhysics, PredictHybrid, RefiningPredictor) exactly as evaluate-dataset calls them.
+//
+// Target spinstrike_runtime: Eigen only. Loading the parameter files (LoadParams) is the
+// offline target spinstrike_runtime_io (spinstrike/runtime_io.hpp).
+//
+// Real time: Controller::Update is noexcept, allocates nothing and does bounded work
+// (fixed-capacity buffers sized at compile time). A Controller is not thread-safe: one
+// thread owns it (docs/runtime.md). Units: cm, ms, deg; times on the caller's frame clock.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "spinstrike/base.hpp"
+#include "spinstrike/features.hpp"
+#include "spinstrike/fuzzy.hpp"
+#include "spinstrike/kinematics.hpp"
+#include "spinstrike/predict.hpp"
+
+namespace spinstrike {
+
+// Track gating (the extract-dataset segmentation rules; same defaults as
+// SegmentationOptions in spinstrike/dataset.hpp).
+struct TrackerOptions {
+  double max_gap_ms = 100;       // a throw ends when no point was accepted for this long
+  double gate_cm = 10;           // a point is accepted within gate_cm + gate_cm_per_s * dt
+  double gate_cm_per_s = 300;    //   of the track's prediction
+  double max_speed_cm_s = 2500;  // starting a track: faster pairs are not one ball
+  double new_launch_dy_cm = 100; // a consistent new track this far behind (+Y) starts a new throw
+  int min_points = 5;            // shorter tracks are fragments, not throws
+  double ball_radius_cm = 2;
+  std::string Validate() const;  // empty when valid, else "key: what"
+};
+
+// Everything the controller needs, already loaded (LoadParams) or built in code.
+struct RuntimeParams {
+  Regressors regressors;    // regressors.yml
+  FuzzyParams fuzzy;        // fuzzy.yml
+  RobotParams robot;        // robot.yml
+  FeatureOptions features;  // point-11 features (extract-dataset's options)
+  SpinOptions spin;         // spin classifier over the first feature_point points
+  TrackerOptions tracker;
+  bool refine = true;       // refine after the feature point (one physics fit per frame)
+  bool all_predictors = false;  // also compute the predictors the primary does not need (replay)
+  // Every violated constraint, each naming its file and key; empty when the set is usable:
+  // each part valid, finite, and the parts agree (one hitting plane, one feature point).
+  std::vector<std::string> Validate() const;
+};
+
+// One camera frame. valid = false: the ball was not measured in this frame.
+struct Frame {
+  double t_ms = 0;
+  bool valid = false;
+  double x_cm = 0, y_cm = 0, z_cm = 0;  // world frame
+};
+
+// What the controller made of a frame.
+enum class FrameStatus {
+  kAccepted,       // the point joined the current throw
+  kPending,        // kept as a candidate start of a throw
+  kNoMeasurement,  // frame.valid == false
+  kNotFinite,      // a NaN/inf time or coordinate: ignored
+  kTimeBackwards,  // t_ms not after the previous frame's: ignored
+  kImpossibleJump, // no ball of the current throw can be there (gating): kept as a candidate
+};
+const char* ToString(FrameStatus status) noexcept;
+
+// Bits of Controller::events(): what happened during the last Update.
+enum ControllerEvent : unsigned {
+  kEventPlanned = 1u,     // a strike command was emitted (the feature point)
+  kEventRefined = 2u,     // the command was updated by a later point
+  kEventCommitted = 4u,   // the command is final (commit deadline reached)
+  kEventThrowEnded = 8u,  // a throw ended (gap or a new launch); see last_throw()
+  kEventTrackLost = 16u,  // the track ended before its feature point (no command)
+};
+
+enum class ThrowState { kIdle, kTracking, kPlanned, kCommitted };
+const char* ToString(ThrowState state) noexcept;
+
+// The strike command. Times on the frame clock unless named t_h (from the feature point).
+struct StrikeCommand {
+  bool ok = false;            // prediction and plan succeeded
+  int points = 0;             // points of the throw when it was computed
+  double t11_ms = 0;          // time of the feature point
+  SpinClass spin = SpinClass::kNone;
+  double spin_az_vy_per_s = 0;  // spin strength a_z/v_y at the feature point (az_vy11)
+  double spin_score = 0;      // the classifier's a_z / sd
+  Prediction primary;         // what the plan aims at (t_h from t11_ms)
+  Prediction paper, physics, hybrid;  // every predictor computed (ok = false if not)
+  Prediction refined;         // the refinement's latest (= primary at the feature point)
+  double t_contact_ms = 0;    // predicted contact time (t11_ms + primary/refined t_h)
+  double t_latest_ms = 0;     // time of the latest point the command used
+  TiltStatus tilt_status = TiltStatus::kOk;
+  double tilt_deg = 0;        // fuzzy tilt (Joint-5 target)
+  StrikePlan plan;            // Joint-0..5 targets and swing_start_ms (frame clock)
+  bool committed = false;
+};
+
+// The controller. Invariant: constructed from validated parameters (Create checks); after
+// construction no member allocates.
+class Controller {
+ public:
+  // Validates `params` (all problems listed in one Error). The only allocation: the
+  // controller itself (it holds its buffers inline; not copyable, since the refiner points
+  // into its parameters).
+  static Result<std::unique_ptr<Controller>> Create(const RuntimeParams& params);
+
+  // One frame. noexcept, allocation-free; bounded work: tracking costs a few hundred ns,
+  // the feature-point frame one planning step, each refined frame one physics fit.
+  FrameStatus Update(const Frame& frame) noexcept;
+  // The end of the log: closes the current throw (events() says what ended).
+  void Finish() noexcept;
+
+  unsigned events() const noexcept { return events_; }
+  ThrowState state() const noexcept { return state_; }
+  // The current throw's command (ok once planned).
+  const StrikeCommand& command() const noexcept { return command_; }
+  // The throw that ended last (kEventThrowEnded): id (1-based, counting tracks of at least
+  // min_points, as extract-dataset numbers throws) and its final command.
+  int last_throw_id() const noexcept { return last_throw_id_; }
+  const StrikeCommand& last_throw() const noexcept { return last_command_; }
+  int points() const noexcept { return n_; }
+  const RuntimeParams& params() const noexcept { return params_; }
+
+  // The planning step alone over a throw's first points (benchmarks, tests): features,
+  // spin, the predictors, tilt, kinematics. points[0] is point 1; count >= feature_point.
+  StrikeCommand Plan(const TrackPoint* points, int count) const noexcept;
+
+  Controller(const Controller&) = delete;
+  Controller& operator=(const Controller&) = delete;
+
+ private:
+  Controller(const RuntimeParams& params, const TiltController& tilt) noexcept;
+
+  static constexpr int kPoolSize = 8;
+  static constexpr int kMaxTrack = kMaxEstimatorPoints;
+
+  bool Consistent(const TrackPoint& p) const noexcept;
+  bool Triple(const TrackPoint& a, const TrackPoint& b, const TrackPoint& c) const noexcept;
+  void TryStart() noexcept;
+  void Append(const TrackPoint& p) noexcept;
+  void StartTrack(const TrackPoint* pts, int count) noexcept;
+  void Close() noexcept;
+  void PopPool() noexcept;
+  const TrackPoint& Recent(int back) const noexcept;  // back = 0: the latest point
+
+  RuntimeParams params_;
+  TiltController tilt_;
+  RefiningPredictor refiner_;
+  double g_cm_s2_ = 981;
+
+  std::array<TrackPoint, kMaxTrack> track_{};  // the first kMaxTrack points of the throw
+  std::array<TrackPoint, 4> recent_{};         // ring of the latest points (gating)
+  int n_ = 0;                                   // points in the throw (may exceed kMaxTrack)
+  std::array<TrackPoint, kPoolSize> pool_{};
+  int pool_n_ = 0;
+  bool have_last_t_ = false;
+  double last_t_ms_ = 0;
+  ThrowState state_ = ThrowState::kIdle;
+  unsigned events_ = 0;
+  StrikeCommand command_, last_command_;
+  int throws_ = 0, last_throw_id_ = 0;
+};
+
+}  // namespace spinstrike

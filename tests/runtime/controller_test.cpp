@@ -1,0 +1,177 @@
+// The controller against a flight whose truth it does not see (the physics model's own
+// propagation), and its statuses for bad frames.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "spinstrike/fit.hpp"
+#include "spinstrike/runtime_io.hpp"
+
+namespace spinstrike {
+namespace {
+
+const std::string kConfigs = std::string(SPINSTRIKE_SOURCE_DIR) + "/configs/";
+
+RuntimeParams DefaultParams() {
+  RuntimeParams p;
+  auto regs = LoadRegressors(kConfigs + "paper-regressors.yml");
+  EXPECT_TRUE(regs.ok()) << (regs.ok() ? "" : regs.error().message);
+  p.regressors = regs->regs;
+  auto fuzzy = LoadFuzzyParams(kConfigs + "fuzzy-default.yml");
+  EXPECT_TRUE(fuzzy.ok());
+  p.fuzzy = *fuzzy;
+  auto robot = LoadRobotParams(kConfigs + "robot.yml");
+  EXPECT_TRUE(robot.ok());
+  p.robot = *robot;
+  p.all_predictors = true;
+  return p;
+}
+
+// A topspin serve sampled at 60 fps from t0_ms, with its true plane crossing.
+struct Flight {
+  std::vector<Frame> frames;
+  PlaneCrossing truth;
+};
+Flight MakeFlight(const RuntimeParams& params, double t0_ms, double w_x = 150.0) {
+  Flight f;
+  BallState s;
+  s.p_m = {0.1, 2.6, 0.3};
+  s.v_mps = {-0.1, -6.0, 1.0};
+  s.w_radps = {w_x, 0, 0};
+  const PhysicsParams& ph = params.regressors.physics;
+  f.truth = PropagateToPlane(ph, s, t0_ms, params.regressors.y_hp_cm);
+  for (int i = 0; i < 40; ++i) {
+    const double t = t0_ms + i * 1000.0 / 60.0;
+    if (t > f.truth.t_ms + 30) break;
+    Eigen::Vector3d p;
+    EXPECT_TRUE(PositionsAt(ph, s, t0_ms, &t, 1, &p, BounceMode::kTable, 1.0));
+    f.frames.push_back({t, true, p.x(), p.y(), p.z()});
+  }
+  return f;
+}
+
+TEST(Controller, PlansAtPointElevenAndPredictsTheTrueCrossing) {
+  const RuntimeParams params = DefaultParams();
+  auto c = Controller::Create(params);
+  ASSERT_TRUE(c.ok()) << c.error().message;
+  Controller& ctl = **c;
+  const Flight flight = MakeFlight(params, 1000.0);
+  ASSERT_TRUE(flight.truth.ok);
+  ASSERT_EQ(flight.truth.bounces, 1);
+  bool planned = false, committed = false;
+  for (size_t i = 0; i < flight.frames.size(); ++i) {
+    // Points 1 and 2 are candidates until point 3 confirms them as one ball.
+    EXPECT_EQ(ctl.Update(flight.frames[i]), i < 2 ? FrameStatus::kPending : FrameStatus::kAccepted) << "frame " << i;
+    if (ctl.events() & kEventPlanned) {
+      planned = true;
+      EXPECT_EQ(ctl.points(), 11);
+    }
+    if (ctl.events() & kEventCommitted) committed = true;
+    if (i >= 2 && i < 10) {
+      EXPECT_EQ(ctl.state(), ThrowState::kTracking);
+    }
+  }
+  ASSERT_TRUE(planned);
+  EXPECT_TRUE(committed);
+  const StrikeCommand& cmd = ctl.command();
+  EXPECT_EQ(cmd.spin, SpinClass::kTop);
+  EXPECT_GT(cmd.spin_az_vy_per_s, 0);  // topspin: az < 0, vy < 0
+  // The physics predictor sees an exact flight of its own model; from 11 points with the
+  // spin prior its contact time is a few ms off, the refined one (after the bounce) is not.
+  ASSERT_TRUE(cmd.physics.ok);
+  EXPECT_NEAR(cmd.physics.x_hp_cm, flight.truth.x_cm, 1.0);
+  EXPECT_NEAR(cmd.physics.z_hp_cm, flight.truth.z_cm, 1.0);
+  EXPECT_NEAR(cmd.t11_ms + cmd.physics.t_h_ms, flight.truth.t_ms, 10.0);
+  // The refined command aims at the true contact.
+  ASSERT_TRUE(cmd.refined.ok);
+  EXPECT_NEAR(cmd.t_contact_ms, flight.truth.t_ms, 2.0);
+  EXPECT_NEAR(cmd.refined.z_hp_cm, flight.truth.z_cm, 1.0);
+  // The joints meet the ball: the racket centre at the contact point at the contact time.
+  ASSERT_TRUE(cmd.ok) << ToString(cmd.plan.status);
+  EXPECT_LT(cmd.plan.swing_start_ms, cmd.t_contact_ms);
+  const RacketState r = RacketAt(params.robot, cmd.plan, cmd.t_contact_ms);
+  EXPECT_NEAR(r.centre_cm.x(), cmd.refined.x_hp_cm, 0.5);
+  EXPECT_NEAR(r.centre_cm.z(), cmd.refined.z_hp_cm, 0.5);
+  EXPECT_LE(cmd.tilt_deg, 0.0);  // topspin closes the face
+}
+
+TEST(Controller, BackspinServeIsClassifiedAndOpensTheFace) {
+  const RuntimeParams params = DefaultParams();
+  auto c = Controller::Create(params);
+  ASSERT_TRUE(c.ok());
+  const Flight flight = MakeFlight(params, 0.0, -150.0);
+  for (const Frame& f : flight.frames) (*c)->Update(f);
+  ASSERT_GE((*c)->command().points, 11);
+  EXPECT_EQ((*c)->command().spin, SpinClass::kBack);
+  EXPECT_GE((*c)->command().tilt_deg, 0.0);
+}
+
+TEST(Controller, BadFramesGetTheirStatusAndLeaveTheTrackIntact) {
+  const RuntimeParams params = DefaultParams();
+  auto c = Controller::Create(params);
+  ASSERT_TRUE(c.ok());
+  Controller& ctl = **c;
+  const Flight flight = MakeFlight(params, 500.0);
+  for (int i = 0; i < 5; ++i)
+    ASSERT_EQ(ctl.Update(flight.frames[static_cast<size_t>(i)]), i < 2 ? FrameStatus::kPending : FrameStatus::kAccepted);
+  const double nan = std::nan("");
+  Frame f = flight.frames[5];
+  f.x_cm = nan;
+  EXPECT_EQ(ctl.Update(f), FrameStatus::kNotFinite);
+  f = flight.frames[5];
+  f.t_ms = nan;
+  EXPECT_EQ(ctl.Update(f), FrameStatus::kNotFinite);
+  f = flight.frames[3];
+  EXPECT_EQ(ctl.Update(f), FrameStatus::kTimeBackwards);
+  f = flight.frames[5];
+  f.z_cm += 80;  // no ball jumps 80 cm in a frame
+  EXPECT_EQ(ctl.Update(f), FrameStatus::kImpossibleJump);
+  Frame none;
+  none.t_ms = flight.frames[5].t_ms + 1;
+  EXPECT_EQ(ctl.Update(none), FrameStatus::kNoMeasurement);
+  EXPECT_EQ(ctl.points(), 5);
+  EXPECT_EQ(ctl.state(), ThrowState::kTracking);
+  for (size_t i = 6; i < 11; ++i) EXPECT_EQ(ctl.Update(flight.frames[i]), FrameStatus::kAccepted);
+  EXPECT_EQ(ctl.points(), 10);
+}
+
+TEST(Controller, AGapLosesTheTrackAndANewThrowStartsAgain) {
+  const RuntimeParams params = DefaultParams();
+  auto c = Controller::Create(params);
+  ASSERT_TRUE(c.ok());
+  Controller& ctl = **c;
+  const Flight a = MakeFlight(params, 0.0);
+  for (int i = 0; i < 7; ++i) ctl.Update(a.frames[static_cast<size_t>(i)]);
+  EXPECT_EQ(ctl.state(), ThrowState::kTracking);
+  Frame none;
+  none.t_ms = a.frames[6].t_ms + 150;  // longer than max_gap_ms
+  ctl.Update(none);
+  EXPECT_TRUE(ctl.events() & kEventTrackLost);
+  EXPECT_TRUE(ctl.events() & kEventThrowEnded);  // 7 points: a throw, without a command
+  EXPECT_EQ(ctl.last_throw_id(), 1);
+  EXPECT_FALSE(ctl.last_throw().ok);
+  EXPECT_EQ(ctl.state(), ThrowState::kIdle);
+  const Flight b = MakeFlight(params, 2000.0);
+  EXPECT_EQ(ctl.Update(b.frames[0]), FrameStatus::kPending);
+  EXPECT_EQ(ctl.Update(b.frames[1]), FrameStatus::kPending);
+  EXPECT_EQ(ctl.Update(b.frames[2]), FrameStatus::kAccepted);
+  EXPECT_EQ(ctl.points(), 3);
+}
+
+TEST(Controller, CreateListsEveryProblemAtOnce) {
+  RuntimeParams p = DefaultParams();
+  p.robot.hitting_plane_y_cm = -30;             // not the regressors' plane
+  p.fuzzy.z_hp_cm.min = std::nan("");           // non-finite
+  p.regressors.refine.deadline_ms = -1;         // out of range
+  p.features.point = 9;                         // not the regressors' feature point
+  auto c = Controller::Create(p);
+  ASSERT_FALSE(c.ok());
+  const std::string& m = c.error().message;
+  EXPECT_NE(m.find("robot.yml: hitting_plane_y_cm"), std::string::npos) << m;
+  EXPECT_NE(m.find("fuzzy.yml: z_hp_cm"), std::string::npos) << m;
+  EXPECT_NE(m.find("regressors.yml: refine."), std::string::npos) << m;
+  EXPECT_NE(m.find("features: point"), std::string::npos) << m;
+}
+
+}  // namespace
+}  // namespace spinstrike
