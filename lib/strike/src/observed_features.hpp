@@ -1,6 +1,6 @@
 // Internal to spinstrike_strike_sim: the point-11 features and spin class of a throw's
 // observed points, computed by spinstrike_features exactly as extract-dataset does. Kept
-// apart from predict.hpp because both libraries name a struct PointFeatures.
+// apart from predict.hpp (they were split when both libraries named a struct PointFeatures).
 #pragma once
 
 #include <array>

@@ -37,7 +37,7 @@ ContactPrediction PredictFromObserved(const Regressors& regs, ObservedPredictor 
     out.why_invalid = of.why_invalid;
     return out;
   }
-  const PointFeatures f{of.x2,   of.y2,   of.z2,   of.x11, of.y11,   of.z11,
+  const PlaneFeatures f{of.x2,   of.y2,   of.z2,   of.x11, of.y11,   of.z11,
                         of.vx11, of.vy11, of.vz11, of.az11, of.az_vy11};
   std::vector<MeasuredPoint> mp;
   mp.reserve(of.kept.size());
