@@ -12,7 +12,7 @@ BIN="${SPINSTRIKE_BUILD_DIR:-build}/apps/spinstrike/spinstrike"
 OUT="${SPINSTRIKE_OUT:-out}"
 REP="${SPINSTRIKE_REPORTS:-reports}"
 THROWS="${SPINSTRIKE_THROWS:-600}"
-mkdir -p "$OUT" "$REP"
+mkdir -p "$OUT/params" "$REP"
 step() { echo; echo "== $*"; }
 
 step "simulate: the paper's scenario, $THROWS throws, 2 of them rendered as stereo video, 16 chessboard pairs"
