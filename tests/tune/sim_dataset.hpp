@@ -15,22 +15,9 @@
 #include "spinstrike/kinematics.hpp"
 #include "spinstrike/sim.hpp"
 #include "spinstrike/strike.hpp"
+#include "../strike/test_util.hpp"  // kSource, TempPath, PaperScenario, Robot, ModelFor
 
 namespace spinstrike::test {
-
-inline const std::string kSource = SPINSTRIKE_SOURCE_DIR;
-
-inline std::string TempPath(const std::string& name) {
-  auto dir = std::filesystem::temp_directory_path() / ("spinstrike_tune_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  return (dir / name).string();
-}
-
-inline Scenario PaperScenario() {
-  auto s = LoadScenario(kSource + "/configs/paper-scenario.yml");
-  if (!s) throw std::runtime_error(s.error().message);
-  return *s;
-}
 
 struct SimulatedData {
   std::string dir, dataset_csv, truth_csv;
@@ -87,24 +74,11 @@ inline SimulatedData SimulateDataset(const std::string& name, int throws, long l
   return d;
 }
 
-inline RobotParams Robot() {
-  auto r = LoadRobotParams(kSource + "/configs/robot.yml");
-  if (!r) throw std::runtime_error(r.error().message);
-  return *r;
-}
-
 inline FuzzyParams DefaultFuzzy() {
   auto p = LoadFuzzyParams(kSource + "/configs/fuzzy-default.yml");
   if (!p) throw std::runtime_error(p.error().message);
   return *p;
 }
 
-inline StrikeModel ModelFor(const Scenario& s) {
-  StrikeModel m;
-  m.ball = s.ball;
-  m.table = s.table;
-  m.geometry = s.geometry;
-  return m;
-}
 
 }  // namespace spinstrike::test
