@@ -8,6 +8,8 @@
 
 #include "spinstrike/io.hpp"
 
+#include "../common/run_spinstrike.hpp"
+
 namespace spinstrike {
 namespace {
 
@@ -19,21 +21,9 @@ std::string TempPath(const std::string& name) {
   return (dir / name).string();
 }
 
-struct RunResult {
-  int code = -1;
-  std::string out, err;
-};
+using RunResult = test::CliResult;
 
-RunResult Spinstrike(const std::string& args) {
-  const std::string out = TempPath("stdout"), err = TempPath("stderr");
-  const std::string cmd = std::string(SPINSTRIKE_BINARY) + " " + args + " >" + out + " 2>" + err + " </dev/null";
-  const int status = std::system(cmd.c_str());
-  RunResult r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = *ReadFile(out);
-  r.err = *ReadFile(err);
-  return r;
-}
+RunResult Spinstrike(const std::string& args) { return test::RunSpinstrike(args, TempPath("")); }
 
 std::string Params(const std::string& name) {
   const std::string dir = TempPath(name);
