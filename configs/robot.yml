@@ -16,7 +16,7 @@ rail:                            # Joint-0 slide along X (assumed travel)
   x_cm: [ -130, 90 ]
 swing_radius:                    # paper: 40-50 cm is appropriate
   range_cm: [ 40, 50 ]
-  preferred_cm: 45
+  preferred_cm: 40               # assumed: the slowest racket the window allows (docs/strike.md "Swing speed")
 arm:                             # Joints 2-4, planar (assumed lengths and limits)
   joint2_height_cm: 20           # Joint-2 centre above the table surface
   joint2_offset_cm: 0            # radial offset of Joint-2 from the Joint-1 axis
@@ -30,7 +30,9 @@ arm:                             # Joints 2-4, planar (assumed lengths and limit
 swing:                           # Joint-1, trapezoidal point-to-point
   start_behind_deg: 30           # paper
   total_deg: 120                 # paper
-  max_speed_deg_s: 600           # assumed: 4.7 m/s racket speed at r = 45 cm
-  max_accel_deg_s2: 6000         # assumed: top speed after 100 ms, exactly at the plane
+  max_speed_deg_s: 350           # assumed, measured choice: 2.4 m/s racket at r = 40 cm; the success window
+                                 # of tilt grows as the racket slows (docs/strike.md "Swing speed")
+  max_accel_deg_s2: 12250        # assumed: reaches the plane (30 deg) exactly 100 ms after the start, the
+                                 # refined predictor's commit deadline (50 ms accelerating, 50 ms cruising)
   latency_ms: 0                  # earliest swing start after point 11 (assumed)
 tilt_deg: [ -45, 45 ]            # Joint-5 limits (assumed)

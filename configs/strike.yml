@@ -19,7 +19,9 @@ return:
   max_ms: 3000            # longest return flight integrated
   step_ms: 0.5            # RK4 step of the return flight
 ideal_tilt:
-  target_cm: [ 0, 235 ]   # (x, y) aim: y between the net-limited ~200 cm and the end line (docs/strike.md)
+  aim: "window_centre"    # tune-fuzzy's ideal: middle of the success window of tilt (most margin), or landing_target
+  window_step_deg: 1      # grid of the success-window scan (edges bisected to 0.02 deg)
+  target_cm: [ 0, 235 ]   # landing_target aim (x, y): y between the net-limited ~200 cm and the end line (docs/strike.md)
   scan_step_deg: 2        # bracketing grid over the robot's tilt limits
 # "truth + error" predictor: Gaussian errors added to the simulator's truth. Defaults are
 # the paper's test standard deviations (Tables 3 and 4); x as z (no x figure printed).

@@ -57,6 +57,7 @@ void RegisterTuneFuzzy(CLI::App& app, Runner& runner) {
   struct Args {
     std::string dataset, regressors, out, report, truth, scenario, strike;
     std::string predictor = "refined";
+    std::string loss = "window";
     std::string robot = "configs/robot.yml", fuzzy = "configs/fuzzy-default.yml";
     TuneOptions tune;
     long long seed = 1;
@@ -67,7 +68,8 @@ void RegisterTuneFuzzy(CLI::App& app, Runner& runner) {
       "tune-fuzzy",
       "Tune the membership sets of both racket-tilt controllers to the ideal tilts of training throws.\n"
       "The controller inputs are the z_hp predicted with --regressors (--predictor) and |az_vy11|.\n"
-      "For every top/back throw of --dataset the ideal tilt (the return lands on the target) is found in\n"
+      "For every top/back throw of --dataset the ideal tilt (the middle of the success window of tilt, or the\n"
+      "tilt landing on strike.yml's target) is found in\n"
       "the strike simulation with the true ball at the hitting plane (--truth truth.csv of simulate, or\n"
       "the dataset's columns vx_hit_cm_s..wz_hit_rad_s); Ceres fits the sets (rules unchanged) on a\n"
       "training split; held-out tilt error and strike success before/after are printed; --out gets the\n"
@@ -93,6 +95,14 @@ void RegisterTuneFuzzy(CLI::App& app, Runner& runner) {
       ->capture_default_str();
   sub->add_option("--iterations", args->tune.max_iterations, "Ceres iterations at most")
       ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
+  sub->add_option("--loss", args->loss,
+                  "window (default): the margin fit, then one with a dead zone of --dead-fraction of each half\n"
+                  "window; margin: tilt error in units of each throw's half success window; tilt: plain error")
+      ->check(CLI::IsMember({"window", "margin", "tilt"}))
+      ->capture_default_str();
+  sub->add_option("--dead-fraction", args->tune.dead_fraction, "window loss: dead zone as a share of the half window")
+      ->check(CLI::Range(0.01, 0.99))
       ->capture_default_str();
   sub->add_option("--prior-weight", args->tune.prior_weight, "Pull toward the start sets (deg per logit)")
       ->check(CLI::NonNegativeNumber)
@@ -140,8 +150,11 @@ void RegisterTuneFuzzy(CLI::App& app, Runner& runner) {
       if (!samples) return Fail(cmd, samples.error());
       std::cout << "ideal tilts: " << built.used << " of " << built.rows << " throws (no spin class "
                 << built.no_spin_class << ", no plane state within 30 ms " << built.no_plane_state
-                << ", no tilt landing within 5 cm of the target " << built.no_ideal << ")\n";
+                << ", " << (strike.ideal.aim == IdealAim::kWindowCentre ? "no success window "
+                                                                         : "no tilt landing within 5 cm of the target ")
+                << built.no_ideal << "); ideal = " << ToString(strike.ideal.aim) << ", loss " << args->loss << "\n";
       args->tune.seed = static_cast<std::uint64_t>(args->seed);
+      TuneLossFromString(args->loss, &args->tune.loss);
       auto summary = TuneFuzzy(*start, *samples, strike.model, *robot, args->tune);
       if (!summary) return Fail(cmd, Error{args->dataset + ": " + summary.error().message});
       std::vector<std::string> input_files = {args->dataset, args->regressors, args->robot, args->fuzzy};

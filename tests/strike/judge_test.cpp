@@ -95,7 +95,7 @@ TEST(StrikeJudge, ASwingTooLateIsAMissAndAFailedPlanIsAMiss) {
 
 TEST(StrikeJudge, AFaceClosedTooMuchDrivesTheBallIntoTheNetAndTooOpenSendsItLong) {
   const Scenario sc = test::PaperScenario();
-  const RobotParams robot = test::Robot();
+  const RobotParams robot = test::FastSwingRobot();  // the fast drive of docs/strike.md's figures
   const StrikeModel model = test::ModelFor(sc);
   for (SpinClass spin : {SpinClass::kTop, SpinClass::kBack}) {
     for (std::uint64_t seed : {7u, 8u, 9u}) {

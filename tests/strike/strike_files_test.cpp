@@ -31,6 +31,8 @@ TEST(StrikeConfig, TheShippedFileHoldsTheBuiltInDefaults) {
   EXPECT_EQ(c->model.racket.restitution, d.model.racket.restitution);
   EXPECT_EQ(c->model.racket.friction, d.model.racket.friction);
   EXPECT_EQ(c->ideal.target_y_cm, d.ideal.target_y_cm);
+  EXPECT_EQ(c->ideal.aim, d.ideal.aim);
+  EXPECT_EQ(c->ideal.window_step_deg, d.ideal.window_step_deg);
   EXPECT_EQ(c->errors.z_sd_cm_top, d.errors.z_sd_cm_top);
   EXPECT_EQ(c->errors.t_sd_ms_back, d.errors.t_sd_ms_back);
 }
@@ -49,6 +51,19 @@ TEST(StrikeConfig, ANanOrAnOutOfRangeValueIsAnErrorNamingFileAndKey) {
   auto r = LoadStrikeConfig(test::WriteText(test::TempPath("neg-strike.yml"), text));
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().message.find("racket.radius_cm"), std::string::npos) << r.error().message;
+
+  text = *ReadFile(kStrikeYml);
+  text.replace(text.find("\"window_centre\""), 15, "\"window_middle\"");
+  auto a = LoadStrikeConfig(test::WriteText(test::TempPath("aim-strike.yml"), text));
+  ASSERT_FALSE(a.ok());
+  EXPECT_NE(a.error().message.find("ideal_tilt.aim"), std::string::npos) << a.error().message;
+  EXPECT_NE(a.error().message.find("window_middle"), std::string::npos) << a.error().message;
+
+  text = *ReadFile(kStrikeYml);
+  text.replace(text.find("window_step_deg: 1"), 18, "window_step_deg: 0");
+  auto w = LoadStrikeConfig(test::WriteText(test::TempPath("step-strike.yml"), text));
+  ASSERT_FALSE(w.ok());
+  EXPECT_NE(w.error().message.find("ideal_tilt.window_step_deg"), std::string::npos) << w.error().message;
 
   text = *ReadFile(kStrikeYml);
   text.replace(text.find("racket:"), 7, "rackett:");

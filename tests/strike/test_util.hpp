@@ -41,6 +41,18 @@ inline RobotParams Robot() {
   return *r;
 }
 
+// The first default swing (600 deg/s, 6000 deg/s^2, r = 45 cm: a 4.7 m/s racket). The
+// judge's figures in docs/strike.md and the landing-target tests are measured with it: its
+// fast, flat drive reaches y = 235 cm with both spins, which the slower shipped swing
+// cannot with backspin.
+inline RobotParams FastSwingRobot() {
+  RobotParams r = Robot();
+  r.swing_max_speed_deg_s = 600.0;
+  r.swing_max_accel_deg_s2 = 6000.0;
+  r.swing_radius_preferred_cm = 45.0;
+  return r;
+}
+
 inline StrikeModel ModelFor(const Scenario& s) {
   StrikeModel m;
   m.ball = s.ball;

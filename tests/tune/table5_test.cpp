@@ -1,69 +1,79 @@
-// The Table 5 analogue of docs/strike.md (slow): tune on 300 simulated throws, then run the
-// closed loop with the truth + error predictor (paper-sized errors) on 300 fresh throws
-// with the default and the tuned sets. Prints the tables; the tuned sets must do better.
+// The Table 5 analogue of docs/strike.md (slow), measured the way the robot runs it:
+// simulate (training throws) -> extract-dataset -> fit-regressors -> tune-fuzzy on the
+// PREDICTED contact heights (--predictor refined) -> the closed loop `simulate --params
+// --strike --predictor refined` on fresh throws, once with the default and once with the
+// tuned sets. The controller's inputs are what the runtime computes from the observed
+// points; the ball it strikes is the simulator's true one. Asserts the goal:
+// >= 90 % topspin and >= 80 % backspin returns with the tuned sets and the best predictor.
 #include <gtest/gtest.h>
 
-#include <cmath>
+#include <filesystem>
 #include <iostream>
+#include <map>
 
-#include "sim_dataset.hpp"
-#include "spinstrike/tune.hpp"
+#include "../common/run_spinstrike.hpp"
+#include "../strike/test_util.hpp"  // kSource, kScenario, TempPath
+#include "spinstrike/io.hpp"
 
 namespace spinstrike {
 namespace {
 
-StrikeTable RunClosedLoop(const test::SimulatedData& data, const FuzzyParams& fuzzy, const PredictionErrors& errors) {
-  const Scenario sc = test::PaperScenario();
-  ParamsFolder folder;
-  folder.fuzzy = fuzzy;
-  folder.robot = test::Robot();
-  auto rng = std::make_shared<Rng>(12345);
-  auto striker = ClosedLoopStriker::Create(folder, test::ModelFor(sc),
-                                           [&](const SimulatedThrow& th, const std::vector<ThrowPoint>& pts) {
-                                             return PredictTruthPlusError(th, pts, sc.ball, errors, *rng);
-                                           });
-  if (!striker) throw std::runtime_error(striker.error().message);
-  for (size_t i = 0; i < data.throws.size(); ++i) striker->Strike(data.throws[i], data.observed[i]);
-  return striker->table();
+test::CliResult Cli(const std::string& args) {
+  const test::CliResult r = test::RunSpinstrike(args, test::TempPath(""), test::kSource);
+  EXPECT_EQ(r.code, 0) << "spinstrike " << args << "\n" << r.out << r.err;
+  return r;
 }
 
-double Rate(const StrikeTable& t, const std::string& spin) {
-  const auto& c = t.by_spin.at(spin);
-  return static_cast<double>(c.success) / (c.success + c.failed);
-}
-
-TEST(Table5, TunedSetsReturnMoreBallsThanTheDefaultsWithPaperSizedPredictionErrors) {
-  const auto train = test::SimulateDataset("table5-train", 300, 101);
-  const auto eval = test::SimulateDataset("table5-eval", 300, 202);
-  auto ds = ReadDataset(train.dataset_csv);
-  ASSERT_TRUE(ds.ok());
-  const RobotParams robot = test::Robot();
-  auto states = ReadTruthPlaneStates(train.truth_csv, robot.hitting_plane_y_cm);
-  ASSERT_TRUE(states.ok());
-  const StrikeModel model = test::ModelFor(test::PaperScenario());
-  auto samples = BuildTuningSamples(*ds, *states, model, robot, IdealTiltOptions{},
-                                    [](const DatasetRow& r, double* z, double* s) {
-                                      *z = r.z_hit;
-                                      *s = std::abs(r.az_vy11);
-                                    },
-                                    nullptr);
-  ASSERT_TRUE(samples.ok());
-  auto tuned = TuneFuzzy(test::DefaultFuzzy(), *samples, model, robot, TuneOptions{});
-  ASSERT_TRUE(tuned.ok()) << tuned.error().message;
-  std::cout << "## tuning\n" << tuned->BriefReport() << "\n" << tuned->FullReport();
-  ASSERT_TRUE(SaveFuzzyParams(test::TempPath("tuned.yml"), tuned->tuned, "table5_test", {}).ok());
-  std::cout << "tuned sets: " << test::TempPath("tuned.yml") << "\n";
-
-  const PredictionErrors paper;
-  PredictionErrors perfect{0, 0, 0, 0, 0, 0, 0.0, 0.0};
-  for (const auto& [name, errors] : {std::pair{"paper-sized errors", paper}, {"perfect prediction", perfect}}) {
-    const StrikeTable def = RunClosedLoop(eval, test::DefaultFuzzy(), errors);
-    const StrikeTable tun = RunClosedLoop(eval, tuned->tuned, errors);
-    std::cout << "\n## default sets, " << name << "\n" << def.BriefReport() << "\n" << def.Markdown();
-    std::cout << "\n## tuned sets, " << name << "\n" << tun.BriefReport() << "\n" << tun.Markdown();
-    EXPECT_GT(Rate(tun, "top"), Rate(def, "top"));
-    EXPECT_GT(Rate(tun, "back"), Rate(def, "back"));
+// Success rate per spin class from a strikes.csv.
+std::map<std::string, double> Rates(const std::string& strikes_csv) {
+  std::map<std::string, std::pair<int, int>> n;  // spin -> (success, total)
+  auto csv = CsvReader::Open(strikes_csv, {"spin", "success"});
+  if (!csv) throw std::runtime_error(csv.error().message);
+  while (true) {
+    auto more = csv->Next();
+    if (!more) throw std::runtime_error(more.error().message);
+    if (!*more) break;
+    auto& c = n[csv->Text(csv->Column("spin"))];
+    c.first += csv->Text(csv->Column("success")) == "1";
+    ++c.second;
   }
+  std::map<std::string, double> out;
+  for (const auto& [spin, c] : n) out[spin] = c.second > 0 ? static_cast<double>(c.first) / c.second : 0.0;
+  return out;
+}
+
+TEST(Table5, TunedSetsWithTheRefinedPredictorReachTheGoalInTheClosedLoop) {
+  namespace fs = std::filesystem;
+  const std::string train = test::TempPath("t5_train"), eval_default = test::TempPath("t5_eval_default"),
+                    eval_tuned = test::TempPath("t5_eval_tuned"), dataset = test::TempPath("t5_dataset.csv");
+  const std::string p_default = test::TempPath("t5_params_default"), p_tuned = test::TempPath("t5_params_tuned");
+  for (const std::string& dir : {p_default, p_tuned}) {
+    fs::create_directories(dir);
+    for (const char* f : {"robot.yml", "strike.yml"})
+      fs::copy_file(test::kSource + "/configs/" + f, dir + "/" + f, fs::copy_options::overwrite_existing);
+  }
+  fs::copy_file(test::kSource + "/configs/fuzzy-default.yml", p_default + "/fuzzy.yml",
+                fs::copy_options::overwrite_existing);
+  Cli("simulate --config " + test::kScenario + " --out " + train + " --throws 300 --seed 101 --quiet");
+  Cli("extract-dataset --positions " + train + "/positions.csv --out " + dataset + " --quiet");
+  Cli("fit-regressors --dataset " + dataset + " --out " + p_default + "/regressors.yml --quiet");
+  fs::copy_file(p_default + "/regressors.yml", p_tuned + "/regressors.yml", fs::copy_options::overwrite_existing);
+  const auto tune = Cli("tune-fuzzy --dataset " + dataset + " --regressors " + p_tuned + "/regressors.yml --truth " +
+                        train + "/truth.csv --scenario " + test::kScenario + " --strike " + p_tuned +
+                        "/strike.yml --robot " + p_tuned + "/robot.yml --out " + p_tuned + "/fuzzy.yml --quiet");
+  std::cout << "## tune-fuzzy\n" << tune.out;
+  ASSERT_FALSE(HasFailure());
+  for (const auto& [params, out] : {std::pair{p_default, eval_default}, {p_tuned, eval_tuned}}) {
+    const auto r = Cli("simulate --config " + test::kScenario + " --out " + out +
+                       " --throws 300 --seed 202 --params " + params + " --strike --predictor refined --quiet");
+    std::cout << "## closed loop, " << params << "\n" << r.out;
+  }
+  ASSERT_FALSE(HasFailure());
+  const auto def = Rates(eval_default + "/strikes.csv"), tun = Rates(eval_tuned + "/strikes.csv");
+  EXPECT_GE(tun.at("top"), 0.90);
+  EXPECT_GE(tun.at("back"), 0.80);
+  EXPECT_GT(tun.at("top"), def.at("top"));
+  EXPECT_GT(tun.at("back"), def.at("back"));
 }
 
 }  // namespace

@@ -30,8 +30,14 @@ TEST(TuneFuzzy, TuningReducesTheHeldOutTiltErrorOnSimulatedThrows) {
   ASSERT_TRUE(samples.ok()) << samples.error().message;
   EXPECT_EQ(built.no_plane_state, 0);
   EXPECT_GE(built.used, 80);
-  // Every sample's ideal tilt really lands on the target when struck (ground truth check).
-  for (const auto& s : *samples) EXPECT_LT(s.ideal_landing_error_cm, 1.0) << s.throw_id;
+  // Every sample's ideal tilt is the middle of its success window, and struck there the
+  // throw really is returned (ground truth check).
+  for (const auto& s : *samples) {
+    EXPECT_NEAR(s.ideal_tilt_deg, 0.5 * (s.window_lo_deg + s.window_hi_deg), 1e-9) << s.throw_id;
+    EXPECT_GT(s.window_hi_deg - s.window_lo_deg, 1.0) << s.throw_id;
+    const StrikePlan plan = PlanStrike(robot, s.x_true_cm, s.z_true_cm, s.t_h_ms, s.ideal_tilt_deg);
+    EXPECT_TRUE(JudgeStrike(model, robot, plan, s.plan_t0_ms, s.incoming).success()) << s.throw_id;
+  }
 
   TuneOptions opt;
   auto sum = TuneFuzzy(test::DefaultFuzzy(), *samples, model, robot, opt);
@@ -42,7 +48,9 @@ TEST(TuneFuzzy, TuningReducesTheHeldOutTiltErrorOnSimulatedThrows) {
     EXPECT_LT(f->mae_held_after_deg, 0.6 * f->mae_held_before_deg) << sum->FullReport();
     EXPECT_LT(f->mae_held_after_deg, 3.0) << sum->FullReport();
     EXPECT_GE(f->success_after, f->success_before) << sum->FullReport();
+    EXPECT_EQ(f->success_ideal, f->held_out) << sum->FullReport();
   }
+  EXPECT_NE(sum->FullReport().find("Success windows of tilt"), std::string::npos);
   // The rule tables are not touched.
   EXPECT_EQ(sum->tuned.top.rules, PaperRuleTable(SpinClass::kTop));
   EXPECT_EQ(sum->tuned.back.rules, PaperRuleTable(SpinClass::kBack));
@@ -50,6 +58,36 @@ TEST(TuneFuzzy, TuningReducesTheHeldOutTiltErrorOnSimulatedThrows) {
   auto again = TuneFuzzy(test::DefaultFuzzy(), *samples, model, robot, opt);
   ASSERT_TRUE(again.ok());
   EXPECT_DOUBLE_EQ(again->top.mae_held_after_deg, sum->top.mae_held_after_deg);
+}
+
+TEST(TuneFuzzy, EveryLossReducesTheHeldOutErrorAndTheLandingTargetAimStillWorks) {
+  const auto data = test::SimulateDataset("tune-loss", 60, 23);
+  auto ds = ReadDataset(data.dataset_csv);
+  ASSERT_TRUE(ds.ok());
+  const RobotParams robot = test::FastSwingRobot();  // its drive reaches the 235 cm target with both spins
+  auto states = ReadTruthPlaneStates(data.truth_csv, robot.hitting_plane_y_cm);
+  ASSERT_TRUE(states.ok());
+  const StrikeModel model = test::ModelFor(test::PaperScenario());
+  IdealTiltOptions aim;
+  aim.aim = IdealAim::kLandingTarget;
+  auto samples = BuildTuningSamples(*ds, *states, model, robot, aim, MeasuredInputs(), nullptr);
+  ASSERT_TRUE(samples.ok());
+  ASSERT_GE(samples->size(), 50u);
+  for (const auto& s : *samples) {
+    EXPECT_LT(s.ideal_landing_error_cm, 1.0) << s.throw_id;  // lands on the target
+    EXPECT_DOUBLE_EQ(s.ideal_tilt_deg, s.target_tilt_deg);
+  }
+  for (TuneLoss loss : {TuneLoss::kTilt, TuneLoss::kMargin, TuneLoss::kWindow}) {
+    TuneOptions opt;
+    opt.loss = loss;
+    auto sum = TuneFuzzy(test::DefaultFuzzy(), *samples, model, robot, opt);
+    ASSERT_TRUE(sum.ok()) << sum.error().message;
+    for (const ClassFigures* f : {&sum->top, &sum->back})
+      EXPECT_LT(f->mae_held_after_deg, 0.6 * f->mae_held_before_deg) << ToString(loss) << "\n" << sum->FullReport();
+    TuneLoss back;
+    ASSERT_TRUE(TuneLossFromString(ToString(loss), &back));
+    EXPECT_EQ(back, loss);
+  }
 }
 
 TEST(TuneFuzzy, TooFewThrowsOrBadOptionsAreClearErrors) {

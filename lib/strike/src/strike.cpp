@@ -291,6 +291,93 @@ IdealTilt FindIdealTilt(const StrikeModel& model, const RobotParams& robot, cons
   return finish(m.second <= e_best * e_best ? m.first : tilt[static_cast<size_t>(k_best)]);
 }
 
+const char* ToString(IdealAim aim) noexcept {
+  return aim == IdealAim::kWindowCentre ? "window_centre" : "landing_target";
+}
+
+bool IdealAimFromString(const std::string& text, IdealAim* aim) noexcept {
+  for (IdealAim a : {IdealAim::kWindowCentre, IdealAim::kLandingTarget}) {
+    if (text == ToString(a)) {
+      *aim = a;
+      return true;
+    }
+  }
+  return false;
+}
+
+TiltWindow FindSuccessWindow(const StrikeModel& model, const RobotParams& robot, const FlightPath& incoming,
+                             double x_hp_cm, double z_hp_cm, double t_h_ms, double plan_t0_ms,
+                             const IdealTiltOptions& options, double edge_tol_deg) {
+  TiltWindow w;
+  auto ok = [&](double tilt_deg) {
+    ++w.judgements;
+    return JudgeStrike(model, robot, PlanStrike(robot, x_hp_cm, z_hp_cm, t_h_ms, tilt_deg), plan_t0_ms, incoming)
+        .success();
+  };
+  const double lo = robot.tilt_min_deg, hi = robot.tilt_max_deg;
+  const int n = std::max(2, static_cast<int>(std::ceil((hi - lo) / options.window_step_deg)) + 1);
+  const double step = (hi - lo) / (n - 1);
+  std::vector<char> good(static_cast<size_t>(n));
+  for (int k = 0; k < n; ++k) good[static_cast<size_t>(k)] = ok(lo + k * step);
+  w.drive = FindIdealTilt(model, robot, incoming, x_hp_cm, z_hp_cm, t_h_ms, plan_t0_ms, options);
+  w.judgements += w.drive.judgements;
+  const bool drive_ok = w.drive.found && w.drive.judgement.success();
+  // The run of ok grid nodes [best0, best1] holding (or nearest to) the drive tilt;
+  // without a drive, the widest.
+  auto distance = [&](int k0, int k1) {
+    const double a = lo + k0 * step, b = lo + k1 * step, t = w.drive.tilt_deg;
+    return t < a ? a - t : (t > b ? t - b : 0.0);
+  };
+  int best0 = -1, best1 = -1;
+  for (int k = 0; k < n;) {
+    if (!good[static_cast<size_t>(k)]) {
+      ++k;
+      continue;
+    }
+    int e = k;
+    while (e + 1 < n && good[static_cast<size_t>(e + 1)]) ++e;
+    ++w.runs;
+    w.grid_runs.emplace_back(lo + k * step, lo + e * step);
+    const bool better = best0 < 0 || (w.drive.found ? distance(k, e) < distance(best0, best1)
+                                                    : e - k > best1 - best0);
+    if (better) best0 = k, best1 = e;
+    k = e + 1;
+  }
+  // A drive window narrower than the grid, between two failing nodes.
+  const bool drive_between = drive_ok && (best0 < 0 || distance(best0, best1) > step);
+  double in_lo, in_hi;  // known ok
+  double out_lo = kNaN, out_hi = kNaN;  // known not ok (NaN: the limit itself is ok)
+  if (!drive_between && best0 >= 0) {
+    in_lo = lo + best0 * step;
+    in_hi = lo + best1 * step;
+    if (best0 > 0) out_lo = in_lo - step;
+    if (best1 < n - 1) out_hi = in_hi + step;
+  } else {
+    if (!drive_ok) return w;
+    if (w.runs == 0) w.runs = 1;
+    in_lo = in_hi = w.drive.tilt_deg;
+    out_lo = std::max(lo, std::floor((in_lo - lo) / step) * step + lo);
+    out_hi = std::min(hi, out_lo + step);
+    if (out_lo >= in_lo) out_lo = kNaN;
+    if (out_hi <= in_hi) out_hi = kNaN;
+  }
+  // Bisect each edge between the last ok and the first failing tilt.
+  auto bisect = [&](double in, double out) {
+    while (std::abs(out - in) > edge_tol_deg) {
+      const double mid = 0.5 * (in + out);
+      (ok(mid) ? in : out) = mid;
+    }
+    return 0.5 * (in + out);
+  };
+  w.lo_deg = std::isfinite(out_lo) ? bisect(in_lo, out_lo) : in_lo;
+  w.hi_deg = std::isfinite(out_hi) ? bisect(in_hi, out_hi) : in_hi;
+  w.found = true;
+  ++w.judgements;
+  w.at_centre = JudgeStrike(model, robot, PlanStrike(robot, x_hp_cm, z_hp_cm, t_h_ms, w.centre_deg()), plan_t0_ms,
+                            incoming);
+  return w;
+}
+
 FlightPath FlightAround(const BallModel& ball, const SurfaceModel& table, const TableGeometry& geometry,
                         const BallState& state, double t_s, double before_s, double after_s) {
   // Backwards in steps of at most 0.5 ms (RK4 is happy with a negative step).

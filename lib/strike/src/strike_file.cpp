@@ -56,7 +56,13 @@ Result<StrikeConfig> LoadStrikeConfig(const std::string& path) {
     m.return_max_ms = rd.Number(n, "max_ms", "return.max_ms", m.return_max_ms);
     m.return_step_ms = rd.Number(n, "step_ms", "return.step_ms", m.return_step_ms);
   }
-  if (const cv::FileNode n = Section(rd, root, "ideal_tilt", {"target_cm", "scan_step_deg"}); !n.empty()) {
+  if (const cv::FileNode n = Section(rd, root, "ideal_tilt", {"aim", "window_step_deg", "target_cm", "scan_step_deg"});
+      !n.empty()) {
+    const std::string aim = rd.Text(n, "aim", "ideal_tilt.aim", ToString(c.ideal.aim));
+    if (!IdealAimFromString(aim, &c.ideal.aim))
+      rd.Fail("ideal_tilt.aim", "expected window_centre or landing_target, got '" + aim + "'");
+    c.ideal.window_step_deg =
+        rd.Number(n, "window_step_deg", "ideal_tilt.window_step_deg", c.ideal.window_step_deg);
     const auto t = rd.Numbers(n, "target_cm", "ideal_tilt.target_cm", {c.ideal.target_x_cm, c.ideal.target_y_cm});
     if (t.size() != 2) {
       rd.Fail("ideal_tilt.target_cm", "expected [x, y]");
@@ -87,6 +93,8 @@ Result<StrikeConfig> LoadStrikeConfig(const std::string& path) {
   if (!(e.misclassify_prob >= 0.0 && e.misclassify_prob <= 1.0))
     problems.push_back("prediction_errors.misclassify_prob: expected a probability in [0, 1]");
   if (!(c.ideal.scan_step_deg > 0.0)) problems.push_back("ideal_tilt.scan_step_deg: expected > 0");
+  if (!(c.ideal.window_step_deg > 0.0 && c.ideal.window_step_deg <= 5.0))
+    problems.push_back("ideal_tilt.window_step_deg: expected 0 < step <= 5 deg (windows are a few deg wide)");
   for (const auto& p : problems) rd.Fail(p.substr(0, p.find(": ")), p.substr(p.find(": ") + 2));
   if (!rd.ok()) return rd.ToError();
   return c;

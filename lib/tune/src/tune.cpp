@@ -92,13 +92,16 @@ struct TiltResidual {
   const Blocks* blocks;
   SpinClass spin;
   double z, s, ideal;
+  double scale = 1.0;  // margin loss: median half width / this throw's half width
+  double dead = 0.0;   // window loss: soft dead zone (deg) e - dead tanh(e / dead) around the ideal
   bool operator()(double const* const* x, double* residual) const {
     const FuzzyParams p = ParamsFrom(*base, x[0], x[1], x[2], spin, *blocks);
     auto ctl = TiltController::Create(p);
     if (!ctl) return false;
     const TiltResult r = ctl->Evaluate(spin, z, s);
     if (r.status != TiltStatus::kOk) return false;
-    residual[0] = r.tilt_deg - ideal;
+    const double e = r.tilt_deg - ideal;
+    residual[0] = scale * (dead > 0.0 ? e - dead * std::tanh(e / dead) : e);
     return true;
   }
 };
@@ -168,6 +171,11 @@ Result<std::vector<PlaneState>> ReadTruthPlaneStates(const std::string& path, do
     s.t_hit_abs_ms = v[4];
     s.v_cm_s = {v[5], v[6], v[7]};
     s.w_rad_s = {v[8], v[9], v[10]};
+    if (csv->Has("launch_deg")) {
+      auto l = csv->Number(csv->Column("launch_deg"));
+      if (!l) return l.error();
+      s.launch_deg = *l;
+    }
     out.push_back(s);
   }
   if (out.empty()) return Error{path + ": no throws"};
@@ -250,19 +258,56 @@ Result<std::vector<TuningSample>> BuildTuningSamples(const Dataset& ds, const st
     s.z_true_cm = match->p_cm.z();
     s.plan_t0_ms = row.t11_ms;
     s.t_h_ms = match->t_hit_abs_ms - row.t11_ms;
-    const IdealTilt it_ideal =
-        FindIdealTilt(model, robot, s.incoming, s.x_true_cm, s.z_true_cm, s.t_h_ms, s.plan_t0_ms, ideal);
-    if (!it_ideal.found || it_ideal.landing_error_cm > max_ideal_error_cm) {
-      ++sum.no_ideal;
-      continue;
-    }
-    s.ideal_tilt_deg = it_ideal.tilt_deg;
+    s.vy_cm_s = match->v_cm_s.y();
+    s.vz_cm_s = match->v_cm_s.z();
+    s.spin_rev_s = match->w_rad_s.norm() / (2.0 * M_PI);
+    s.launch_deg = match->launch_deg;
+    const TiltWindow window =
+        FindSuccessWindow(model, robot, s.incoming, s.x_true_cm, s.z_true_cm, s.t_h_ms, s.plan_t0_ms, ideal);
+    const IdealTilt& it_ideal = window.drive;
+    if (it_ideal.found) s.target_tilt_deg = it_ideal.tilt_deg;
     s.ideal_landing_error_cm = it_ideal.landing_error_cm;
+    if (window.found) {
+      s.window_lo_deg = window.lo_deg;
+      s.window_hi_deg = window.hi_deg;
+    }
+    if (ideal.aim == IdealAim::kWindowCentre) {
+      if (!window.found) {
+        ++sum.no_ideal;
+        continue;
+      }
+      s.ideal_tilt_deg = window.centre_deg();
+    } else {
+      if (!it_ideal.found || it_ideal.landing_error_cm > max_ideal_error_cm) {
+        ++sum.no_ideal;
+        continue;
+      }
+      s.ideal_tilt_deg = it_ideal.tilt_deg;
+    }
     out.push_back(std::move(s));
     ++sum.used;
   }
   if (summary != nullptr) *summary = sum;
   return out;
+}
+
+const char* ToString(TuneLoss loss) noexcept {
+  switch (loss) {
+    case TuneLoss::kWindow: return "window";
+    case TuneLoss::kMargin: return "margin";
+    case TuneLoss::kTilt: return "tilt";
+  }
+  return "?";
+}
+
+bool TuneLossFromString(const std::string& text, TuneLoss* loss) noexcept {
+  for (TuneLoss l : {TuneLoss::kWindow, TuneLoss::kMargin, TuneLoss::kTilt}) {
+    if (text == ToString(l)) {
+      *loss = l;
+      return true;
+    }
+  }
+  return false;
 }
 
 std::vector<std::string> ValidateTuneOptions(const TuneOptions& o) {
@@ -272,6 +317,7 @@ std::vector<std::string> ValidateTuneOptions(const TuneOptions& o) {
   if (!(o.prior_weight >= 0.0)) out.push_back("--prior-weight: expected >= 0");
   if (o.max_iterations < 1) out.push_back("--iterations: expected >= 1");
   if (!(o.output_margin_deg >= 0.0)) out.push_back("output margin: expected >= 0");
+  if (!(o.dead_fraction > 0.0 && o.dead_fraction < 1.0)) out.push_back("--dead-fraction: expected a fraction in (0, 1)");
   return out;
 }
 
@@ -317,11 +363,34 @@ Result<TuneSummary> TuneFuzzy(const FuzzyParams& start, std::vector<TuningSample
   b.back_tilt = StartLogits(base.back.tilt_deg);
   const Blocks b0 = b;
 
+  // Margin loss: each throw's residual in units of its half window, rescaled by the
+  // median half width (a floor of 0.1 deg keeps a sliver window from dominating).
+  auto half = [](const TuningSample& s) {
+    const double h = 0.5 * (s.window_hi_deg - s.window_lo_deg);
+    return std::isfinite(h) ? std::max(0.1, h) : kNaN;
+  };
+  double median_half = kNaN;
+  if (opt.loss != TuneLoss::kTilt) {
+    std::vector<double> h;
+    for (const auto& s : samples)
+      if (!s.held_out && std::isfinite(half(s))) h.push_back(half(s));
+    if (h.empty()) return Error{"tune-fuzzy: --loss margin needs the success windows of the training throws"};
+    std::nth_element(h.begin(), h.begin() + static_cast<long>(h.size() / 2), h.end());
+    median_half = h[h.size() / 2];
+  }
+
+  // One Ceres solve; `dead_fraction` > 0: the window loss's dead zone, that share of each
+  // throw's half window.
+  ceres::Solver::Summary cs;
+  auto solve = [&](double dead_fraction) {
   ceres::Problem problem;
   for (const auto& s : samples) {
     if (s.held_out) continue;
+    double scale = 1.0, dead = 0.0;
+    if (opt.loss != TuneLoss::kTilt && std::isfinite(half(s))) scale = median_half / half(s);
+    if (dead_fraction > 0.0 && std::isfinite(half(s))) dead = dead_fraction * half(s);
     auto* cost = new ceres::DynamicNumericDiffCostFunction<TiltResidual, ceres::CENTRAL>(
-        new TiltResidual{&base, &b, s.spin, s.z_hp_cm, s.spin_per_s, s.ideal_tilt_deg});
+        new TiltResidual{&base, &b, s.spin, s.z_hp_cm, s.spin_per_s, s.ideal_tilt_deg, scale, dead});
     for (int k = 0; k < 3; ++k) cost->AddParameterBlock(kGaps);
     cost->SetNumResiduals(1);
     const bool top = s.spin == SpinClass::kTop;
@@ -343,15 +412,21 @@ Result<TuneSummary> TuneFuzzy(const FuzzyParams& start, std::vector<TuningSample
   so.max_num_iterations = opt.max_iterations;
   so.logging_type = ceres::SILENT;
   so.num_threads = 1;
-  ceres::Solver::Summary cs;
   ceres::Solve(so, &problem, &cs);
-  if (cs.termination_type == ceres::FAILURE) return Error{"tune-fuzzy: Ceres failed: " + cs.message};
+  return cs.termination_type != ceres::FAILURE;
+  };
+  if (!solve(0.0)) return Error{"tune-fuzzy: Ceres failed: " + cs.message};
+  std::string stage1;
+  if (opt.loss == TuneLoss::kWindow) {
+    stage1 = cs.BriefReport();
+    if (!solve(opt.dead_fraction)) return Error{"tune-fuzzy: Ceres failed (window stage): " + cs.message};
+  }
 
   TuneSummary sum;
   sum.start = start;
   sum.tuned = ParamsFrom(base, b.z.data(), b.top_spin.data(), b.top_tilt.data(), SpinClass::kTop, b);
   sum.tuned = ParamsFrom(sum.tuned, b.z.data(), b.back_spin.data(), b.back_tilt.data(), SpinClass::kBack, b);
-  sum.solver_report = cs.BriefReport();
+  sum.solver_report = stage1.empty() ? cs.BriefReport() : "margin stage: " + stage1 + "; window stage: " + cs.BriefReport();
   sum.iterations = static_cast<int>(cs.iterations.size());
   auto before = TiltController::Create(start);
   auto after = TiltController::Create(sum.tuned);
@@ -374,7 +449,9 @@ Result<TuneSummary> TuneFuzzy(const FuzzyParams& start, std::vector<TuningSample
     f.success_before += StruckOk(s, Tilt(*before, s), model, robot);
     f.success_after += StruckOk(s, Tilt(*after, s), model, robot);
     f.success_ideal += StruckOk(s, s.ideal_tilt_deg, model, robot);
+    f.success_target += std::isfinite(s.target_tilt_deg) && StruckOk(s, s.target_tilt_deg, model, robot);
   }
+  sum.window_analysis = WindowAnalysis(samples, *before, *after);
   for (ClassFigures* f : {&sum.top, &sum.back}) {
     f->mae_train_before_deg /= std::max(1, f->train);
     f->mae_train_after_deg /= std::max(1, f->train);
@@ -398,14 +475,107 @@ std::string TuneSummary::FullReport() const {
   std::ostringstream ss;
   auto pct = [](int n, int d) { return d > 0 ? Fmt(100.0 * n / d, 1) : std::string("—"); };
   ss << "| spin | train | held out | tilt MAE train before/after (deg) | tilt MAE held-out before/after (deg) | "
-        "held-out success before | after | at the ideal tilt |\n|---|---|---|---|---|---|---|---|\n";
+        "held-out success before | after | at the ideal tilt | at the landing-target tilt |\n"
+        "|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& [name, f] : {std::pair{"top", &top}, {"back", &back}}) {
     ss << "| " << name << " | " << f->train << " | " << f->held_out << " | " << Fmt(f->mae_train_before_deg, 2) << " / "
        << Fmt(f->mae_train_after_deg, 2) << " | " << Fmt(f->mae_held_before_deg, 2) << " / "
        << Fmt(f->mae_held_after_deg, 2) << " | " << pct(f->success_before, f->held_out) << " % | "
-       << pct(f->success_after, f->held_out) << " % | " << pct(f->success_ideal, f->held_out) << " % |\n";
+       << pct(f->success_after, f->held_out) << " % | " << pct(f->success_ideal, f->held_out) << " % | "
+       << pct(f->success_target, f->held_out) << " % |\n";
   }
   ss << "\nCeres: " << solver_report << "\n";
+  if (!window_analysis.empty()) ss << "\n" << window_analysis;
+  return ss.str();
+}
+
+std::string WindowAnalysis(const std::vector<TuningSample>& samples, const TiltController& before,
+                           const TiltController& after) {
+  std::ostringstream ss;
+  auto pct = [](int n, int d) { return d > 0 ? Fmt(100.0 * n / d, 1) : std::string("—"); };
+  ss << "Success windows of tilt (true contact point and time; FindSuccessWindow):\n\n"
+        "| spin | throws | width min / 10 % / median / max (deg) | landing-target tilt inside | "
+        "centre ~ quadratic(z_hp, s): resid sd (deg) / inside | + v_y, v_z, spin rate, launch: resid sd / inside | "
+        "r(centre, z_hp / s / v_y / v_z / rev/s / launch) |\n|---|---|---|---|---|---|---|\n";
+  for (SpinClass c : {SpinClass::kTop, SpinClass::kBack}) {
+    std::vector<const TuningSample*> w;
+    for (const auto& s : samples)
+      if (s.spin == c && std::isfinite(s.window_lo_deg)) w.push_back(&s);
+    if (w.size() < 12) continue;
+    const bool launch = std::all_of(w.begin(), w.end(), [](const TuningSample* s) { return std::isfinite(s->launch_deg); });
+    std::vector<double> width;
+    int target_in = 0;
+    for (const auto* s : w) {
+      width.push_back(s->window_hi_deg - s->window_lo_deg);
+      target_in += s->target_tilt_deg >= s->window_lo_deg && s->target_tilt_deg <= s->window_hi_deg;
+    }
+    std::sort(width.begin(), width.end());
+    auto q = [&](double f) { return width[static_cast<size_t>(std::lround(f * static_cast<double>(width.size() - 1)))]; };
+    const int n = static_cast<int>(w.size());
+    Eigen::VectorXd y(n);
+    Eigen::MatrixXd vars(n, 6);
+    for (int i = 0; i < n; ++i) {
+      const TuningSample& s = *w[static_cast<size_t>(i)];
+      y(i) = 0.5 * (s.window_lo_deg + s.window_hi_deg);
+      vars.row(i) << s.z_hp_cm, s.spin_per_s, s.vy_cm_s, s.vz_cm_s, s.spin_rev_s, launch ? s.launch_deg : 0.0;
+    }
+    // Fits on standardised variables: quadratic in the controller's inputs, then linear
+    // extra terms for what it does not see.
+    Eigen::MatrixXd zs = vars;
+    for (int k = 0; k < 6; ++k) {
+      const double m = zs.col(k).mean();
+      const double sd = std::sqrt((zs.col(k).array() - m).square().mean());
+      zs.col(k) = (zs.col(k).array() - m) / (sd > 0 ? sd : 1.0);
+    }
+    auto fit = [&](bool extra, int* inside) {
+      const int cols = 6 + (extra ? (launch ? 4 : 3) : 0);
+      Eigen::MatrixXd A(n, cols);
+      for (int i = 0; i < n; ++i) {
+        const double z = zs(i, 0), sp = zs(i, 1);
+        A(i, 0) = 1.0, A(i, 1) = z, A(i, 2) = sp, A(i, 3) = z * z, A(i, 4) = z * sp, A(i, 5) = sp * sp;
+        for (int k = 6; k < cols; ++k) A(i, k) = zs(i, k - 4);
+      }
+      const Eigen::VectorXd r = y - A * A.colPivHouseholderQr().solve(y);
+      *inside = 0;
+      for (int i = 0; i < n; ++i) {
+        const TuningSample& s = *w[static_cast<size_t>(i)];
+        *inside += std::abs(r(i)) <= 0.5 * (s.window_hi_deg - s.window_lo_deg);
+      }
+      return std::sqrt(r.squaredNorm() / std::max(1, n - cols));
+    };
+    int in2 = 0, in_all = 0;
+    const double sd2 = fit(false, &in2), sd_all = fit(true, &in_all);
+    std::string corr;
+    for (int k = 0; k < (launch ? 6 : 5); ++k) {
+      const Eigen::ArrayXd a = vars.col(k).array() - vars.col(k).mean(), b = y.array() - y.mean();
+      const double r = (a * b).sum() / std::sqrt(a.square().sum() * b.square().sum());
+      corr += (corr.empty() ? "" : " / ") + Fmt(r, 2);
+    }
+    ss << "| " << ToString(c) << " | " << n << " | " << Fmt(width.front(), 2) << " / " << Fmt(q(0.1), 2) << " / "
+       << Fmt(q(0.5), 2) << " / " << Fmt(width.back(), 2) << " | " << pct(target_in, n) << " % | " << Fmt(sd2, 2)
+       << " / " << pct(in2, n) << " % | " << Fmt(sd_all, 2) << " / " << pct(in_all, n) << " % | " << corr << " |\n";
+  }
+  ss << "\nControllers on the held-out throws: tilt inside the window, below it (face too closed) or above "
+        "(too open):\n\n| spin | controller | held out | inside | below | above | mean margin (deg) |\n"
+        "|---|---|---|---|---|---|---|\n";
+  for (SpinClass c : {SpinClass::kTop, SpinClass::kBack}) {
+    for (const auto& [name, ctl] : {std::pair{"start", &before}, {"tuned", &after}}) {
+      int n = 0, in = 0, lo = 0, hi = 0;
+      double margin = 0.0;
+      for (const auto& s : samples) {
+        if (s.spin != c || !s.held_out || !std::isfinite(s.window_lo_deg)) continue;
+        const double t = ctl->Evaluate(c, s.z_hp_cm, s.spin_per_s).tilt_deg;
+        ++n;
+        if (t < s.window_lo_deg) ++lo;
+        else if (t > s.window_hi_deg) ++hi;
+        else ++in;
+        margin += std::min(t - s.window_lo_deg, s.window_hi_deg - t);
+      }
+      if (n == 0) continue;
+      ss << "| " << ToString(c) << " | " << name << " | " << n << " | " << pct(in, n) << " % | " << pct(lo, n)
+         << " % | " << pct(hi, n) << " % | " << Fmt(margin / n, 2) << " |\n";
+    }
+  }
   return ss.str();
 }
 

@@ -71,7 +71,9 @@ Status WriteTuneReport(const std::string& dir, const TuneSummary& sum, const std
   doc.Paragraph("Command: `" + command + "`");
   doc.Paragraph(sum.BriefReport() + ".");
   doc.Paragraph(
-      "Ideal tilt: the tilt whose return lands on the target, struck with the true contact point and time. "
+      "Ideal tilt: the middle of the throw's success window of tilt (ideal_tilt.aim window_centre; or the "
+      "tilt whose return lands on strike.yml's target, aim landing_target), struck with the true contact "
+      "point and time. "
       "Success: the held-out throws struck with the true contact point and time at the controller's tilt "
       "(prediction errors excluded, so this isolates the racket angle).");
   doc.Paragraph(sum.FullReport());

@@ -92,7 +92,16 @@ StrikeJudgement JudgeStrike(const StrikeModel& model, const RobotParams& robot, 
 // The aim of a return and how finely the ideal tilt is searched. The tilt sets the
 // return's length (y); its direction across the table (x) follows from the swing timing,
 // so only target_y_cm is aimed for (target_x_cm is reported against).
+// What tune-fuzzy takes as a throw's ideal tilt: the middle of the largest success
+// window of tilt (the most margin against tilt errors, docs/strike.md "Ideal tilt"), or
+// the tilt whose return lands on target_y_cm (the first method; kept for comparison).
+enum class IdealAim { kWindowCentre = 0, kLandingTarget };
+const char* ToString(IdealAim aim) noexcept;  // window_centre, landing_target
+bool IdealAimFromString(const std::string& text, IdealAim* aim) noexcept;
+
 struct IdealTiltOptions {
+  IdealAim aim = IdealAim::kWindowCentre;
+  double window_step_deg = 1.0; // scan grid of the success window (edges refined by bisection)
   double target_x_cm = 0.0;
   // Middle of the window a fast, flat drive can land in: it clears the net only when it
   // lands beyond ~200 cm (docs/strike.md), and the end line is at 274 cm.
@@ -119,6 +128,32 @@ struct IdealTilt {
 IdealTilt FindIdealTilt(const StrikeModel& model, const RobotParams& robot, const FlightPath& incoming,
                         double x_hp_cm, double z_hp_cm, double t_h_ms, double plan_t0_ms,
                         const IdealTiltOptions& options);
+
+// The success window of tilt of one strike: the contiguous range of tilts in the
+// robot's limits whose return is judged ok around the DRIVE, for a strike planned at the
+// given contact point and time. A grid at options.window_step_deg over the limits finds
+// the runs of ok tilts; the window is the run holding the drive's landing-target tilt
+// (FindIdealTilt), else the run nearest to it (a window narrower than the grid is still
+// found when the drive tilt lies in it). The drive is chosen rather than the widest run
+// because topspin throws also have a lob window at the open-face tilt limit: the largest
+// window would jump between the two families from throw to throw, which no smooth
+// controller surface can follow (docs/strike.md). The run's edges are bisected to
+// edge_tol_deg. found == false when no tilt returns the ball.
+struct TiltWindow {
+  bool found = false;
+  double lo_deg = std::numeric_limits<double>::quiet_NaN();
+  double hi_deg = std::numeric_limits<double>::quiet_NaN();
+  double centre_deg() const { return 0.5 * (lo_deg + hi_deg); }
+  double width_deg() const { return hi_deg - lo_deg; }
+  int runs = 0;                 // separate ok runs on the grid (e.g. drive and lob)
+  std::vector<std::pair<double, double>> grid_runs;  // every run's first and last ok grid tilt
+  StrikeJudgement at_centre;    // the strike at centre_deg()
+  IdealTilt drive;              // the landing-target tilt (FindIdealTilt with options)
+  int judgements = 0;
+};
+TiltWindow FindSuccessWindow(const StrikeModel& model, const RobotParams& robot, const FlightPath& incoming,
+                             double x_hp_cm, double z_hp_cm, double t_h_ms, double plan_t0_ms,
+                             const IdealTiltOptions& options, double edge_tol_deg = 0.02);
 
 // A ball state known at one time (e.g. truth.csv at the hitting plane) turned into a
 // FlightPath covering [t_s - before_s, t_s + after_s]: RK4 backwards, then forwards.

@@ -17,6 +17,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,7 @@ struct PlaneState {
   Eigen::Vector3d p_cm = Eigen::Vector3d::Zero();
   Eigen::Vector3d v_cm_s = Eigen::Vector3d::Zero();
   Eigen::Vector3d w_rad_s = Eigen::Vector3d::Zero();
+  double launch_deg = std::numeric_limits<double>::quiet_NaN();  // truth.csv only (analysis)
   BallState ToBallState() const;  // SI
 };
 
@@ -57,8 +59,17 @@ struct TuningSample {
   SpinClass spin = SpinClass::kTop;   // the dataset's class (the controller the runtime would use)
   double z_hp_cm = 0.0;               // controller input 1
   double spin_per_s = 0.0;            // controller input 2, |a_z/v_y|
-  double ideal_tilt_deg = 0.0;
-  double ideal_landing_error_cm = 0.0;
+  double ideal_tilt_deg = 0.0;        // the aim's ideal (IdealTiltOptions::aim)
+  double ideal_landing_error_cm = 0.0; // landing-target aim: |land_y - target|
+  // The success window of tilt at the true contact (FindSuccessWindow) and the
+  // landing-target tilt (FindIdealTilt), whichever the aim.
+  double window_lo_deg = std::numeric_limits<double>::quiet_NaN();
+  double window_hi_deg = std::numeric_limits<double>::quiet_NaN();
+  double target_tilt_deg = std::numeric_limits<double>::quiet_NaN();
+  // What the controller does not see, for the analysis of the report: the true ball at
+  // the plane and the launch.
+  double vy_cm_s = 0.0, vz_cm_s = 0.0, spin_rev_s = 0.0;
+  double launch_deg = std::numeric_limits<double>::quiet_NaN();
   bool held_out = false;
   // To strike it again: the true incoming flight and plan.
   FlightPath incoming;
@@ -74,7 +85,7 @@ struct SampleBuildSummary {
   int rows = 0, used = 0;
   int no_spin_class = 0;    // spin "none"
   int no_plane_state = 0;   // no truth throw within max_match_ms of the row's crossing
-  int no_ideal = 0;         // no tilt lands within max_ideal_error_cm of the target
+  int no_ideal = 0;         // no success window (window aim) / no tilt lands within max_ideal_error_cm (target aim)
 };
 
 // Ideal tilts for every top/back row of a dataset, its ball state at the plane matched by
@@ -86,7 +97,21 @@ Result<std::vector<TuningSample>> BuildTuningSamples(const Dataset& dataset, con
                                                      double max_ideal_error_cm = 5.0,
                                                      const std::function<void(int, int)>& progress = {});
 
+// The tuning loss per throw. kTilt: controller tilt - ideal tilt (deg). kMargin: the same
+// divided by the throw's half window width and multiplied by the median half width of the
+// training windows (still deg-sized): a throw with a narrow window counts more, and
+// |residual| < median half width means "inside the window".
+// kWindow: the margin fit, then a second solve whose residual has a soft dead zone of
+// dead_fraction of each throw's half window around its centre (e - d tanh(e / d)): throws
+// already well inside their window stop pulling, those outside get the fit's attention —
+// closer to "count the returns" than a least-squares fit to the centres.
+enum class TuneLoss { kWindow = 0, kMargin, kTilt };
+const char* ToString(TuneLoss loss) noexcept;  // window, margin, tilt
+bool TuneLossFromString(const std::string& text, TuneLoss* loss) noexcept;
+
 struct TuneOptions {
+  TuneLoss loss = TuneLoss::kWindow;
+  double dead_fraction = 0.6;     // window loss: dead zone as a share of the half window
   double holdout_fraction = 0.3;  // share of each class held out (deterministic from seed)
   std::uint64_t seed = 1;
   double huber_deg = 2.0;         // robust loss scale
@@ -103,6 +128,7 @@ struct ClassFigures {
   double mae_train_before_deg = 0, mae_train_after_deg = 0;
   double mae_held_before_deg = 0, mae_held_after_deg = 0;
   int success_before = 0, success_after = 0, success_ideal = 0;  // held-out strikes with true contact
+  int success_target = 0;  // held out, struck at the landing-target tilt
 };
 
 struct TuneSummary {
@@ -113,7 +139,16 @@ struct TuneSummary {
   std::vector<double> err_before_top, err_after_top, err_before_back, err_after_back;  // held-out tilt errors
   std::string BriefReport() const;
   std::string FullReport() const;  // Markdown tables
+  std::string window_analysis;       // Markdown: WindowAnalysis of the samples with both controllers
 };
+
+// Markdown analysis of the success windows of the samples (docs/strike.md): window widths
+// per class; how much of the window centre the controller's two inputs can explain
+// (least-squares fits of the centre on (z_hp, s) and on those plus the true v_y, v_z and
+// spin rate at the plane and the launch angle: residual sd vs the half width); where the
+// given controllers fall (inside, below, above the window) on the held-out throws.
+std::string WindowAnalysis(const std::vector<TuningSample>& samples, const TiltController& before,
+                           const TiltController& after);
 
 // Tunes the sets (rules unchanged) on the training throws, evaluates both on the held-out
 // ones (tilt error, and success when struck with the true contact point and time).
