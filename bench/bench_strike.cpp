@@ -73,5 +73,26 @@ void BM_FindIdealTilt(benchmark::State& state) {
 }
 BENCHMARK(BM_FindIdealTilt)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
+// tune-fuzzy's ideal per training throw: the success window (1-deg grid over the Joint-5
+// limits, the landing-target tilt, both edges bisected to 0.02 deg).
+void BM_FindSuccessWindow(benchmark::State& state) {
+  const Setup s = MakeSetup(state.range(0) == 0 ? SpinClass::kTop : SpinClass::kBack);
+  if (!s.ok) {
+    state.SkipWithError("setup failed");
+    return;
+  }
+  const double t_plane = SToMs(s.th.plane()->t_s), t_h = 400.0;
+  int judgements = 0;
+  for (auto _ : state) {
+    TiltWindow w = FindSuccessWindow(s.model, s.robot, s.th.path, MToCm(s.th.plane()->before.p_m.x()),
+                                     MToCm(s.th.plane()->before.p_m.z()), t_h, t_plane - t_h, IdealTiltOptions{});
+    judgements = w.judgements;
+    benchmark::DoNotOptimize(w);
+  }
+  state.counters["judgements"] = judgements;
+  state.SetLabel(state.range(0) == 0 ? "topspin" : "backspin");
+}
+BENCHMARK(BM_FindSuccessWindow)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 BENCHMARK_MAIN();

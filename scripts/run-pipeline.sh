@@ -41,20 +41,42 @@ step "fit-physics: k_D, k_M, e, mu from the 88 real MPI launcher flights"
 step "fit-regressors: the paper's Eq. 6-8 per spin class, physics and hybrid predictors"
 "$BIN" fit-regressors --dataset "$OUT/dataset.csv" --out "$OUT/params/regressors.yml" --report "$REP/fit" --quiet
 
-step "tune-fuzzy: membership functions against ideal tilts from the strike simulation"
+step "tune-fuzzy: membership sets against the middles of the success windows of tilt (controller inputs predicted: refined; and paper for the paper-faithful loop)"
 cp configs/robot.yml "$OUT/params/robot.yml"
 cp configs/strike.yml "$OUT/params/strike.yml"
 "$BIN" tune-fuzzy --dataset "$OUT/dataset.csv" --regressors "$OUT/params/regressors.yml" --truth "$OUT/sim/truth.csv" --scenario configs/paper-scenario.yml \
+  --robot "$OUT/params/robot.yml" --strike "$OUT/params/strike.yml" --predictor refined \
   --out "$OUT/params/fuzzy.yml" --report "$REP/tune" --quiet
+# Parameter folders of the other closed loops: the default sets, and sets tuned on the paper predictor's z_hp.
+for dir in params-default params-paper; do
+  mkdir -p "$OUT/$dir"
+  cp "$OUT/params/robot.yml" "$OUT/params/strike.yml" "$OUT/params/regressors.yml" "$OUT/$dir/"
+done
+cp configs/fuzzy-default.yml "$OUT/params-default/fuzzy.yml"
+"$BIN" tune-fuzzy --dataset "$OUT/dataset.csv" --regressors "$OUT/params/regressors.yml" --truth "$OUT/sim/truth.csv" --scenario configs/paper-scenario.yml \
+  --robot "$OUT/params/robot.yml" --strike "$OUT/params/strike.yml" --predictor paper \
+  --out "$OUT/params-paper/fuzzy.yml" --report "$REP/tune/paper" --quiet
 
 step "evaluate-dataset: errors of every predictor next to the paper's Tables 3-4"
 "$BIN" evaluate-dataset --dataset "$OUT/dataset.csv" --regressors "$OUT/params/regressors.yml" \
   --fuzzy "$OUT/params/fuzzy.yml" --predictions "$OUT/predictions.csv" --report "$REP/evaluation" --quiet
 
-step "simulate --strike: the closed loop on fresh throws (seed 2), the paper's Table 5 analogue"
-"$BIN" simulate --config configs/paper-scenario.yml --out "$OUT/strike" --throws 300 --seed 2 \
-  --params "$OUT/params" --strike --quiet
-cp "$OUT/strike/strikes.md" "$REP/strikes.md"
+STRIKE_SEED="${SPINSTRIKE_STRIKE_SEED:-5}"
+step "simulate --strike: the closed loop on fresh throws (seed $STRIKE_SEED), the paper's Table 5 analogue: paper-faithful and refined prediction, default and tuned sets"
+{
+  echo "# Closed-loop strikes (Table 5 analogue)"
+  echo
+  echo "300 fresh throws of the paper scenario (seed $STRIKE_SEED), four closed loops on the same throws:"
+  echo "paper-faithful prediction (\`--predictor paper\`, Eq. 6-8 refitted) and the best predictor"
+  echo "(\`--predictor refined\`), each with the default sets (configs/fuzzy-default.yml) and with the sets"
+  echo "tune-fuzzy fitted on that predictor's z_hp (\`$OUT/params-paper\`, \`$OUT/params\`)."
+} > "$REP/strikes.md"
+for run in "paper default params-default" "paper tuned params-paper" "refined default params-default" "refined tuned params"; do
+  set -- $run
+  "$BIN" simulate --config configs/paper-scenario.yml --out "$OUT/strike-$1-$2" --throws 300 --seed "$STRIKE_SEED" \
+    --params "$OUT/$3" --strike --predictor "$1" --quiet
+  { echo; echo "## $1 predictor, $2 sets"; sed -e '1,/^# /{/^# /d}' "$OUT/strike-$1-$2/strikes.md"; } >> "$REP/strikes.md"
+done
 
 echo
 echo "pipeline done: data in $OUT/, parameter files in $OUT/params/, reports in $REP/"

@@ -1,5 +1,5 @@
 // The Table 5 analogue of docs/strike.md (slow), measured the way the robot runs it:
-// simulate (training throws) -> extract-dataset -> fit-regressors -> tune-fuzzy on the
+// simulate (600 training throws, seed 1, as scripts/run-pipeline.sh) -> extract-dataset -> fit-regressors -> tune-fuzzy on the
 // PREDICTED contact heights (--predictor refined) -> the closed loop `simulate --params
 // --strike --predictor refined` on fresh throws, once with the default and once with the
 // tuned sets. The controller's inputs are what the runtime computes from the observed
@@ -54,7 +54,7 @@ TEST(Table5, TunedSetsWithTheRefinedPredictorReachTheGoalInTheClosedLoop) {
   }
   fs::copy_file(test::kSource + "/configs/fuzzy-default.yml", p_default + "/fuzzy.yml",
                 fs::copy_options::overwrite_existing);
-  Cli("simulate --config " + test::kScenario + " --out " + train + " --throws 300 --seed 101 --quiet");
+  Cli("simulate --config " + test::kScenario + " --out " + train + " --throws 600 --seed 1 --quiet");
   Cli("extract-dataset --positions " + train + "/positions.csv --out " + dataset + " --quiet");
   Cli("fit-regressors --dataset " + dataset + " --out " + p_default + "/regressors.yml --quiet");
   fs::copy_file(p_default + "/regressors.yml", p_tuned + "/regressors.yml", fs::copy_options::overwrite_existing);
