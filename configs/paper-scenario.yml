@@ -37,14 +37,19 @@ launcher:
       speed_cm_s: { dist: normal, mean: 720, sd: 25 }
       spin_rev_s: { dist: normal, mean: 40, sd: 6, min: 10 }
       azimuth_deg: { dist: normal, mean: 0, sd: 1.5 }
+      # Spin-axis tilt sd measured on the real MPI launcher (fit-physics spins, docs/simulator.md):
+      # sidespin 5.1 deg (15 flights), gyro 2.6 deg (8 flights with the bounce).
       spin_axis_jitter_deg: { dist: normal, mean: 0, sd: 5 }
+      spin_gyro_jitter_deg: { dist: normal, mean: 0, sd: 2.5 }
     - spin: back
       weight: 1
       elevation_deg: { dist: choice, values: [ 8, 9.6, 11.2 ] }
       speed_cm_s: { dist: normal, mean: 640, sd: 20 }
       spin_rev_s: { dist: normal, mean: 35, sd: 6, min: 10 }
       azimuth_deg: { dist: normal, mean: 0, sd: 1.5 }
-      spin_axis_jitter_deg: { dist: normal, mean: 0, sd: 5 }
+      # Measured: sidespin 2.5 deg (14 flights), gyro 0.8 deg (5 flights with the bounce).
+      spin_axis_jitter_deg: { dist: normal, mean: 0, sd: 2.5 }
+      spin_gyro_jitter_deg: { dist: normal, mean: 0, sd: 1 }
 cameras:
   image_width: 1280
   image_height: 1024

@@ -80,6 +80,41 @@ TEST(FitPhysics, RecoversDragMagnusRestitutionAndFrictionFromNoisyFlights) {
   EXPECT_NEAR(fit->rms_cm, 0.2 * std::sqrt(3.0), 0.1);
 }
 
+TEST(FitPhysics, ReportsEachFlightsSpinAxisTilts) {
+  // Topspin and backspin serves with known sidespin and gyro tilts (the simulator's
+  // convention: sidespin about the heading, gyro about +Z), logged through the bounce.
+  const PhysicsParams p = Truth();
+  const double side_deg[4] = {4.0, -3.0, 0.0, 6.0}, gyro_deg[4] = {-5.0, 2.0, 7.0, 0.0};
+  std::vector<LoggedFlight> flights;
+  for (int k = 0; k < 4; ++k) {
+    BallState s = Serve(k % 2 == 0 ? 0 : 1);
+    const Eigen::Vector3d heading(0, -1, 0);
+    Eigen::Vector3d axis = Eigen::Vector3d::UnitZ().cross(heading);
+    axis = Eigen::AngleAxisd(DegToRad(side_deg[k]), heading) * axis;
+    axis = Eigen::AngleAxisd(DegToRad(gyro_deg[k]), Eigen::Vector3d::UnitZ()) * axis;
+    s.v_mps.x() = 0.0;
+    s.w_radps = s.w_radps.x() * axis;  // keeps the sign: back = -axis
+    flights.push_back({k + 1, k % 2 == 0 ? "top" : "back", Flight(p, s, 180.0, 0.1, 70 + static_cast<std::uint64_t>(k))});
+  }
+  PhysicsFitOptions o;
+  o.initial = p;
+  auto fit = FitPhysics(flights, o);
+  ASSERT_TRUE(fit.ok()) << fit.error().message;
+  ASSERT_EQ(fit->spins.size(), 4u);
+  for (int k = 0; k < 4; ++k) {
+    const FlightSpin& f = fit->spins[static_cast<size_t>(k)];
+    EXPECT_TRUE(f.bounce_used) << k;
+    EXPECT_NEAR(f.side_deg, side_deg[k], 1.0) << k;
+    EXPECT_NEAR(f.gyro_deg, gyro_deg[k], 0.5) << k;
+  }
+  const auto stats = SpinAxisStatistics(fit->spins);
+  ASSERT_EQ(stats.size(), 2u);
+  EXPECT_EQ(stats[0].spin, "top");
+  EXPECT_EQ(stats[0].flights, 2);
+  EXPECT_NEAR(stats[0].gyro_mean, 1.0, 0.5);
+  EXPECT_NEAR(stats[0].gyro_sd, std::sqrt(72.0), 0.7);  // sd of {-5, 7}
+}
+
 TEST(FitPhysics, NoUsableFlightIsAnError) {
   std::vector<LoggedFlight> flights = {{1, "", {{0, 0, 300, 40}, {10, 0, 290, 41}}}};
   auto fit = FitPhysics(flights, PhysicsFitOptions{});

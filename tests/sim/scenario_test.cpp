@@ -39,6 +39,22 @@ TEST(Scenario, PaperDefaultLoadsWithThePaperElevations) {
   EXPECT_LE(s->step_ms, 1.0);
 }
 
+TEST(Scenario, GyroJitterHasItsOwnKeyAndDefaultsToTheSidespinJitter) {
+  auto s = LoadScenario(kPaper);
+  ASSERT_TRUE(s.ok()) << s.error().message;
+  // The paper scenario's measured values (docs/simulator.md): top 5 / 2.5 deg, back 2.5 / 1 deg.
+  EXPECT_EQ(s->launcher.profiles[0].spin_axis_jitter_deg.sd, 5.0);
+  EXPECT_EQ(s->launcher.profiles[0].spin_gyro_jitter_deg.sd, 2.5);
+  EXPECT_EQ(s->launcher.profiles[1].spin_gyro_jitter_deg.sd, 1.0);
+  auto no_key = LoadEdited("      spin_gyro_jitter_deg: { dist: normal, mean: 0, sd: 2.5 }\n", "");
+  ASSERT_TRUE(no_key.ok()) << no_key.error().message;
+  EXPECT_EQ(no_key->launcher.profiles[0].spin_gyro_jitter_deg.sd, 5.0);
+  auto bad = LoadEdited("spin_gyro_jitter_deg: { dist: normal, mean: 0, sd: 2.5 }",
+                        "spin_gyro_jitter_deg: { dist: uniform, min: -100, max: 0 }");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("profiles[0].spin_gyro_jitter_deg"), std::string::npos) << bad.error().message;
+}
+
 TEST(Scenario, UnknownKeyIsNamedWithItsPath) {
   auto s = LoadEdited("  restitution: 0.9", "  restitution: 0.9\n  restitutoin: 0.8");
   ASSERT_FALSE(s.ok());

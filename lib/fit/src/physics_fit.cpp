@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 
 #include "spinstrike/fit.hpp"
@@ -231,6 +232,42 @@ std::string PhysicsFitOptions::Validate() const {
   return {};
 }
 
+std::vector<SpinAxisStats> SpinAxisStatistics(const std::vector<FlightSpin>& spins) {
+  std::vector<SpinAxisStats> out;
+  auto mean_sd = [](const std::vector<double>& v, double& mean, double& sd) {
+    mean = sd = std::numeric_limits<double>::quiet_NaN();
+    if (v.empty()) return;
+    double m = 0;
+    for (double x : v) m += x;
+    m /= static_cast<double>(v.size());
+    double q = 0;
+    for (double x : v) q += (x - m) * (x - m);
+    mean = m;
+    sd = v.size() > 1 ? std::sqrt(q / static_cast<double>(v.size() - 1)) : std::numeric_limits<double>::quiet_NaN();
+  };
+  std::vector<std::string> classes;
+  for (const auto& f : spins)
+    if (std::find(classes.begin(), classes.end(), f.spin) == classes.end()) classes.push_back(f.spin);
+  for (const auto& c : classes) {
+    SpinAxisStats st;
+    st.spin = c;
+    std::vector<double> w, side, gyro;
+    for (const auto& f : spins) {
+      if (f.spin != c) continue;
+      ++st.flights;
+      w.push_back(f.w_radps.norm());
+      if (std::isfinite(f.side_deg)) side.push_back(f.side_deg);
+      if (f.bounce_used && std::isfinite(f.gyro_deg)) gyro.push_back(f.gyro_deg);
+      if (f.bounce_used) ++st.bounce_flights;
+    }
+    mean_sd(w, st.w_mean, st.w_sd);
+    mean_sd(side, st.side_mean, st.side_sd);
+    mean_sd(gyro, st.gyro_mean, st.gyro_sd);
+    out.push_back(st);
+  }
+  return out;
+}
+
 std::string PhysicsFitSummary::BriefReport() const {
   const PhysicsParams& p = result.physics;
   return "fit-physics on " + std::to_string(flights_used) + " flights (" + std::to_string(result.points) +
@@ -261,6 +298,8 @@ Result<PhysicsFitSummary> FitPhysics(const std::vector<LoggedFlight>& flights, c
   std::vector<FlightParams> params(flights.size());
   ceres::Problem problem;
   std::vector<const LoggedFlight*> used;
+  std::vector<size_t> used_index;
+  std::vector<bool> used_bounce;
   int total_points = 0;
   for (size_t f = 0; f < flights.size(); ++f) {
     const LoggedFlight& fl = flights[f];
@@ -279,7 +318,8 @@ Result<PhysicsFitSummary> FitPhysics(const std::vector<LoggedFlight>& flights, c
       ++summary.flights_dropped;
       continue;
     }
-    if (kmin + 6 > pts.size()) {
+    const bool with_bounce = kmin + 6 <= pts.size();
+    if (!with_bounce) {
       // The log ends at the bounce: the pre-bounce part still informs k_D and k_M.
       pts.resize(kmin - 2);
       summary.notes.push_back(name + ": fewer than 6 points after the bounce, pre-bounce part used");
@@ -312,6 +352,8 @@ Result<PhysicsFitSummary> FitPhysics(const std::vector<LoggedFlight>& flights, c
     problem.AddResidualBlock(cost, nullptr, fp.state, fp.w, globals);
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<SpinPrior, 3, 3>(new SpinPrior{1000.0}), nullptr, fp.w);
     used.push_back(&fl);
+    used_index.push_back(f);
+    used_bounce.push_back(with_bounce);
     total_points += static_cast<int>(pts.size());
   }
   if (used.empty()) return Error{"fit-physics: no usable flight (each needs points before and after one bounce)"};
@@ -356,6 +398,29 @@ Result<PhysicsFitSummary> FitPhysics(const std::vector<LoggedFlight>& flights, c
   summary.flights_used = r.flights;
   summary.rms_cm = std::sqrt(2.0 * cs.final_cost / std::max(1, total_points));
   r.rms_cm = summary.rms_cm;
+  for (size_t u = 0; u < used.size(); ++u) {
+    const FlightParams& fp = params[used_index[u]];
+    FlightSpin fs;
+    fs.id = used[u]->id;
+    fs.spin = used[u]->spin;
+    fs.w_radps = {fp.w[0], fp.w[1], fp.w[2]};
+    fs.v0_mps = {fp.state[3], fp.state[4], fp.state[5]};
+    fs.bounce_used = used_bounce[u];
+    fs.points = static_cast<int>(used[u]->points.size());
+    const Eigen::Vector3d h = Eigen::Vector3d(fs.v0_mps.x(), fs.v0_mps.y(), 0.0).normalized();
+    const Eigen::Vector3d a0 = Eigen::Vector3d::UnitZ().cross(h);
+    // The axis the spin is closest to (top: +a0, back: -a0); tilts relative to it.
+    const double along = fs.w_radps.dot(a0);
+    const double sgn = along >= 0 ? 1.0 : -1.0;
+    const Eigen::Vector3d u_axis = sgn * fs.w_radps;
+    if (fs.w_radps.norm() >= 20.0) {
+      fs.side_deg = RadToDeg(std::atan2(u_axis.z(), u_axis.dot(a0)));
+      fs.gyro_deg = RadToDeg(std::atan2(-u_axis.dot(h), u_axis.dot(a0)));  // + turns a0 toward e_z x a0 = -h
+    } else {
+      fs.side_deg = fs.gyro_deg = std::numeric_limits<double>::quiet_NaN();
+    }
+    summary.spins.push_back(fs);
+  }
   summary.notes.push_back("ceres: " + cs.BriefReport());
   return summary;
 }

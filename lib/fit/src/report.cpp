@@ -1,6 +1,7 @@
 // Markdown reports with PLplot figures for fit-regressors, evaluate-dataset, fit-physics.
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 
 #include "spinstrike/fit.hpp"
 #include "spinstrike/report.hpp"
@@ -254,6 +255,31 @@ Status WritePhysicsReport(const std::string& dir, const PhysicsFitSummary& s) {
             {"k_M (1/rad)", Fixed(r.physics.ball.k_magnus_per_rad, 5), Fixed(r.k_magnus_sd, 5), "0.0017-0.003"},
             {"e", Fixed(r.physics.table.restitution, 3), Fixed(r.restitution_sd, 3), "0.88-0.95"},
             {"mu", Fixed(r.physics.table.friction, 3), Fixed(r.friction_sd, 3), "0.20-0.25"}});
+  if (!s.spins.empty()) {
+    md.Heading(2, "Spin axes per flight class");
+    md.Paragraph(
+        "Each flight's fitted spin w (rad/s) relative to the nominal axis e_z x heading (topspin; opposite for "
+        "backspin): side = tilt toward +Z (sidespin, from the lateral curve), gyro = turn about +Z "
+        "(spin along the flight; only the bounce's sideways kick measures it, so over flights with the bounce "
+        "in the fit). The sd includes the per-flight estimation error: an upper bound of the launcher's spread. "
+        "Per flight: spins.csv.");
+    std::vector<std::vector<std::string>> rows;
+    for (const auto& st : SpinAxisStatistics(s.spins))
+      rows.push_back({st.spin.empty() ? "—" : st.spin, std::to_string(st.flights), std::to_string(st.bounce_flights),
+                      Fixed(st.w_mean, 0) + " ± " + Fixed(st.w_sd, 0), Fixed(st.side_mean, 2), Fixed(st.side_sd, 2),
+                      Fixed(st.gyro_mean, 2), Fixed(st.gyro_sd, 2)});
+    md.Table({"spin", "flights", "with bounce", "|w| rad/s", "side mean deg", "side sd deg", "gyro mean deg",
+              "gyro sd deg"},
+             rows);
+    std::ofstream csv(JoinPath(dir, "spins.csv"));
+    csv << "flight,spin,bounce_used,points,wx_rad_s,wy_rad_s,wz_rad_s,w_rad_s,vx0_mps,vy0_mps,vz0_mps,side_deg,gyro_deg\n";
+    for (const auto& f : s.spins)
+      csv << f.id << "," << f.spin << "," << (f.bounce_used ? 1 : 0) << "," << f.points << "," << Fixed(f.w_radps.x(), 2)
+          << "," << Fixed(f.w_radps.y(), 2) << "," << Fixed(f.w_radps.z(), 2) << "," << Fixed(f.w_radps.norm(), 2) << ","
+          << Fixed(f.v0_mps.x(), 4) << "," << Fixed(f.v0_mps.y(), 4) << "," << Fixed(f.v0_mps.z(), 4) << ","
+          << Fixed(f.side_deg, 3) << "," << Fixed(f.gyro_deg, 3) << "\n";
+    if (!csv) return Error{JoinPath(dir, "spins.csv") + ": cannot write"};
+  }
   md.Bullets(s.notes);
   return md.Write(JoinPath(dir, "fit-physics.md"));
 }

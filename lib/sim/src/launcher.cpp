@@ -42,7 +42,7 @@ SimulatedThrow LaunchThrow(const Scenario& s, Rng& rng, double t_launch_ms) {
   t.azimuth_deg = profile->azimuth_deg.Sample(rng);
   t.spin_rev_s = profile->spin_rev_s.Sample(rng);
   const double tilt_deg = profile->spin_axis_jitter_deg.Sample(rng);
-  const double gyro_deg = profile->spin_axis_jitter_deg.Sample(rng);
+  const double gyro_deg = profile->spin_gyro_jitter_deg.Sample(rng);
 
   const double el = DegToRad(t.launch_deg), az = DegToRad(t.azimuth_deg);
   const Eigen::Vector3d heading(std::sin(az), -std::cos(az), 0.0);  // horizontal flight direction

@@ -125,6 +125,8 @@ Status ValidateScenario(const Scenario& s) {
     CheckDistribution(bad, p.azimuth_deg, at + ".azimuth_deg", -45, 45, "expected azimuths within +-45 deg");
     CheckDistribution(bad, p.spin_axis_jitter_deg, at + ".spin_axis_jitter_deg", -90, 90,
                       "expected jitter within +-90 deg");
+    CheckDistribution(bad, p.spin_gyro_jitter_deg, at + ".spin_gyro_jitter_deg", -90, 90,
+                      "expected jitter within +-90 deg");
   }
   const RigConfig& rig = s.rig;
   need(rig.image_width > 0 && rig.image_height > 0, "cameras.image_width", "expected a positive image size");
@@ -207,7 +209,7 @@ Result<Scenario> LoadScenario(const std::string& path) {
     for (const auto& pn : profiles) {
       const std::string at = "launcher.profiles[" + std::to_string(i++) + "]";
       r.RejectUnknownKeys(pn, at, {"spin", "weight", "elevation_deg", "speed_cm_s", "spin_rev_s", "azimuth_deg",
-                                   "spin_axis_jitter_deg"});
+                                   "spin_axis_jitter_deg", "spin_gyro_jitter_deg"});
       LaunchProfile p;
       const std::string spin = r.Text(pn, "spin", at + ".spin", "", true);
       if (spin == "top") p.spin = SpinClass::kTop;
@@ -221,6 +223,8 @@ Result<Scenario> LoadScenario(const std::string& path) {
       p.azimuth_deg = ReadDistribution(r, pn, "azimuth_deg", at + ".azimuth_deg", Distribution::Constant(0));
       p.spin_axis_jitter_deg =
           ReadDistribution(r, pn, "spin_axis_jitter_deg", at + ".spin_axis_jitter_deg", Distribution::Constant(0));
+      p.spin_gyro_jitter_deg =
+          ReadDistribution(r, pn, "spin_gyro_jitter_deg", at + ".spin_gyro_jitter_deg", p.spin_axis_jitter_deg);
       s.launcher.profiles.push_back(p);
     }
   }

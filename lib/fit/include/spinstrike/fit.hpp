@@ -140,8 +140,33 @@ struct PhysicsFitOptions {
   std::string Validate() const;
 };
 
+// One used flight's fitted spin and where its axis points. The nominal axis is e_z x h
+// (h = the horizontal launch heading) for topspin and its opposite for backspin (the
+// simulator's convention); `side_deg` tilts it toward +Z (sidespin, measured by the lateral
+// curve), `gyro_deg` rotates it about +Z (toward -h: spin along the flight, measured only
+// through the bounce's sideways kick: meaningful when `bounce_used`). Both as the simulator
+// draws its jitter angles.
+struct FlightSpin {
+  int id = 0;
+  std::string spin;
+  Eigen::Vector3d w_radps = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v0_mps = Eigen::Vector3d::Zero();
+  bool bounce_used = false;
+  int points = 0;
+  double side_deg = 0, gyro_deg = 0;  // NaN for a spin too small to have an axis (< 20 rad/s)
+};
+
+// Per spin class: mean and sd of |w| and of the two tilt angles (gyro over bounce flights only).
+struct SpinAxisStats {
+  std::string spin;
+  int flights = 0, bounce_flights = 0;
+  double w_mean = 0, w_sd = 0, side_mean = 0, side_sd = 0, gyro_mean = 0, gyro_sd = 0;
+};
+std::vector<SpinAxisStats> SpinAxisStatistics(const std::vector<FlightSpin>& spins);
+
 struct PhysicsFitSummary {
   PhysicsFile result;
+  std::vector<FlightSpin> spins;  // per used flight
   int flights_used = 0, flights_dropped = 0;
   std::vector<std::string> notes;   // why flights were dropped
   double rms_cm = 0;

@@ -74,7 +74,8 @@ struct LaunchProfile {
   Distribution speed_cm_s;
   Distribution spin_rev_s;         // magnitude; the sign follows `spin`
   Distribution azimuth_deg;
-  Distribution spin_axis_jitter_deg;  // tilt of the spin axis away from the lateral axis
+  Distribution spin_axis_jitter_deg;  // tilt of the spin axis about the heading (sidespin)
+  Distribution spin_gyro_jitter_deg;  // tilt about +Z (spin along the flight); file default: = spin_axis_jitter_deg
 };
 
 struct LauncherConfig {
