@@ -73,14 +73,15 @@ void Report(benchmark::State& state, long long allocations) {
                                                 benchmark::Counter::kAvgIterations);
 }
 
-// A tracking frame (gating and the buffers; the feature point is out of reach): 240 fps
-// frames of one flight, the log restarting after a gap when it ends.
+// A tracking frame (gating and the buffers, no planning): 240 fps frames of one flight cut
+// before the feature point, the log restarting after a gap (a new throw: the candidate
+// pool and the three-point start) when it ends.
 void BM_UpdateTracking(benchmark::State& state) {
-  RuntimeParams p = Params(PredictorKind::kPaper, false);
-  p.regressors.feature_point = p.features.point = kMaxEstimatorPoints;
+  const RuntimeParams p = Params(PredictorKind::kPaper, false);
   auto c = Controller::Create(p);
   Controller& ctl = **c;
-  const std::vector<Frame> flight = Flight(p, 0.0, 1000.0 / 240.0);
+  std::vector<Frame> flight = Flight(p, 0.0, 1000.0 / 240.0);
+  flight.resize(static_cast<size_t>(p.regressors.feature_point - 1));
   size_t i = 0;
   double offset = 0;
   const long long before = g_allocations.load();
@@ -115,6 +116,31 @@ void BM_Plan(benchmark::State& state, PredictorKind kind) {
 }
 BENCHMARK_CAPTURE(BM_Plan, paper_regressors, PredictorKind::kPaper)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Plan, physics, PredictorKind::kPhysics)->Unit(benchmark::kMicrosecond);
+
+// Every frame of a whole 60 fps throw through Update without refinement (tracking frames
+// and the one planning frame), per frame.
+void BM_UpdateThrowPerFrame(benchmark::State& state) {
+  const RuntimeParams p = Params(PredictorKind::kPaper, false);
+  auto c = Controller::Create(p);
+  Controller& ctl = **c;
+  const std::vector<Frame> flight = Flight(p, 0.0, 1000.0 / 60.0);
+  double offset = 0;
+  size_t i = 0;
+  const long long before = g_allocations.load();
+  for (auto _ : state) {
+    Frame f = flight[i];
+    f.t_ms += offset;
+    benchmark::DoNotOptimize(ctl.Update(f));
+    if (++i == flight.size()) {
+      i = 0;
+      offset += 1000.0;
+    }
+  }
+  Report(state, g_allocations.load() - before);
+  state.counters["frames"] = static_cast<double>(flight.size());
+  state.SetLabel("frame");
+}
+BENCHMARK(BM_UpdateThrowPerFrame);
 
 // A whole 60 fps throw through Update with refinement (a physics fit per frame after
 // point 11 until the commit), per throw; `frames` per throw as a counter.

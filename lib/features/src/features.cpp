@@ -1,5 +1,7 @@
 #include "spinstrike/features.hpp"
 
+#include "rk4_lanes.hpp"
+
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
@@ -44,6 +46,20 @@ void Advance(const DragModel& m, const Vector3d& a, double ref_speed, double dt_
   const int steps = std::max(1, static_cast<int>(std::ceil(std::abs(dt_ms) / kMaxStepMs)));
   const double h = MsToS(dt_ms) / steps;
   for (int i = 0; i < steps; ++i) Rk4(m, a, ref_speed, h, p, v);
+}
+
+using detail::kLanes;
+using detail::Lanes;
+
+void AdvanceLanes(const DragModel& m, double ref_speed, double dt_ms, Lanes& s) {
+  if (dt_ms == 0.0) return;
+  const int steps = std::max(1, static_cast<int>(std::ceil(std::abs(dt_ms) / kMaxStepMs)));
+  const double k = KPerCm(m), g = MToCm(m.gravity_m_s2), inv_ref = 1.0 / ref_speed, h = MsToS(dt_ms) / steps;
+#if defined(__x86_64__) && defined(__GNUC__)
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (avx2) return detail::Rk4LanesAvx2(k, g, inv_ref, h, steps, s);
+#endif
+  detail::Rk4Lanes(k, g, inv_ref, h, steps, s);
 }
 
 FitStatus CheckPoints(const TrackPoint* pts, int n) {
@@ -105,6 +121,18 @@ bool FitPolynomial(const TrackPoint* pts, int n, double t_ref_ms, int order, Pol
 
 }  // namespace
 
+namespace detail {
+namespace {
+typedef double V2 __attribute__((vector_size(16)));
+struct Sqrt2 {  // two scalar sqrts: GCC emits sqrtpd for them (x86-64) without errno
+  V2 operator()(V2 x) const { return V2{std::sqrt(x[0]), std::sqrt(x[1])}; }
+};
+}  // namespace
+void Rk4Lanes(double k, double g, double inv_ref, double h, int steps, Lanes& s) noexcept {
+  Rk4LanesImpl<V2, Sqrt2>(k, g, inv_ref, h, steps, s);
+}
+}  // namespace detail
+
 Vector3d DragAcceleration(const DragModel& model, const Vector3d& v_cm_s) noexcept {
   Vector3d a = -KPerCm(model) * v_cm_s.norm() * v_cm_s;
   a.z() -= MToCm(model.gravity_m_s2);
@@ -157,8 +185,12 @@ DragFit FitDragModel(const DragModel& model, const TrackPoint* pts, int n, doubl
   while (split < n && pts[split].t_ms < t_ref_ms) ++split;
 
   Vector3d weight = Vector3d::Ones();
-  constexpr int kPerturbed = 6;  // v (3) and a (3) by finite differences; p is exactly linear
+  // v (3) and a (3) by finite differences (p is exactly linear), walked together with the
+  // base trajectory as the 8 lanes of Lanes (lane 0 the base, lane 7 a copy of it).
+  constexpr int kPerturbed = 6;
   const double step[kPerturbed] = {1e-2, 1e-2, 1e-2, 1e-1, 1e-1, 1e-1};
+  double inv_step[kPerturbed];
+  for (int k = 0; k < kPerturbed; ++k) inv_step[k] = 1.0 / step[k];
   Mat9 JtWJ;
   Vector3d rss;
   for (int iter = 0; iter < kGaussNewtonIterations; ++iter) {
@@ -170,28 +202,44 @@ DragFit FitDragModel(const DragModel& model, const TrackPoint* pts, int n, doubl
     rss.setZero();
     // Walk each direction once, carrying the base and the perturbed states along.
     for (int dir = 0; dir < 2; ++dir) {
-      Vector3d p[kPerturbed + 1], v[kPerturbed + 1], a[kPerturbed + 1];
-      for (int k = 0; k <= kPerturbed; ++k) {
-        p[k] = theta.segment<3>(0);
-        v[k] = theta.segment<3>(3);
-        a[k] = theta.segment<3>(6);
-        if (k >= 1 && k <= 3) v[k](k - 1) += step[k - 1];
-        if (k >= 4) a[k](k - 4) += step[k - 1];
+      Lanes s;
+      for (int c = 0; c < 3; ++c) {
+        for (int l = 0; l < kLanes; ++l) {
+          s.p[c][l] = theta(c);
+          s.v[c][l] = theta(3 + c);
+          s.a[c][l] = theta(6 + c);
+        }
+        s.v[c][1 + c] += step[c];
+        s.a[c][4 + c] += step[3 + c];
       }
       double t = t_ref_ms;
       const int begin = dir == 0 ? split : split - 1, end = dir == 0 ? n : -1, inc = dir == 0 ? 1 : -1;
       for (int i = begin; i != end; i += inc) {
-        for (int k = 0; k <= kPerturbed; ++k) Advance(model, a[k], ref_speed, pts[i].t_ms - t, p[k], v[k]);
+        AdvanceLanes(model, ref_speed, pts[i].t_ms - t, s);
         t = pts[i].t_ms;
-        Eigen::Matrix<double, 3, 9> J;
-        J.block<3, 3>(0, 0).setIdentity();
-        for (int k = 1; k <= kPerturbed; ++k) J.col(2 + k) = (p[k] - p[0]) / step[k - 1];
-        const Vector3d r = Pos(pts[i]) - p[0];
-        rss += r.cwiseAbs2();
-        JtWJ.noalias() += J.transpose() * weight.asDiagonal() * J;
-        JtWr.noalias() += J.transpose() * weight.cwiseProduct(r);
+        // J = [I | D] with D = (dp/dv, dp/da) (3 x 6); accumulate the upper triangle of
+        // J^T W J and J^T W r (W = diag(weight)).
+        double D[3][kPerturbed], WD[3][kPerturbed];
+        for (int c = 0; c < 3; ++c) {
+          const double r = Pos(pts[i])(c) - s.p[c][0];
+          const double wr = weight(c) * r;
+          rss(c) += r * r;
+          JtWJ(c, c) += weight(c);
+          JtWr(c) += wr;
+          for (int k = 0; k < kPerturbed; ++k) {
+            D[c][k] = (s.p[c][1 + k] - s.p[c][0]) * inv_step[k];
+            WD[c][k] = weight(c) * D[c][k];
+            JtWJ(c, 3 + k) += WD[c][k];
+            JtWr(3 + k) += D[c][k] * wr;
+          }
+        }
+        for (int k = 0; k < kPerturbed; ++k)
+          for (int l = k; l < kPerturbed; ++l)
+            JtWJ(3 + k, 3 + l) += D[0][k] * WD[0][l] + D[1][k] * WD[1][l] + D[2][k] * WD[2][l];
       }
     }
+    for (int k = 0; k < 9; ++k)
+      for (int l = k + 1; l < 9; ++l) JtWJ(l, k) = JtWJ(k, l);
     // Jacobi-scaled solve (positions, velocities and accelerations differ in scale).
     const Vec9 d = JtWJ.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
     const Mat9 S = d.asDiagonal() * JtWJ * d.asDiagonal();
