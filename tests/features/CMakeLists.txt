@@ -1,1 +1,1 @@
-spinstrike_test(features_test SOURCES features_test.cpp LIBS spinstrike_features spinstrike_physics spinstrike_sim)
+spinstrike_test(features_test SOURCES features_test.cpp segmenter_test.cpp LIBS spinstrike_features spinstrike_physics spinstrike_sim)

@@ -18,127 +18,6 @@ struct Pt {
   Vector3d p = Vector3d::Zero();
 };
 
-// Splits the sample stream into tracks of one ball each (rules: docs/dataset.md).
-// Invariant: track_ holds the active track's points in time order; pool_ holds recent points
-// that fit no track (false detections, or the first points of the next ball).
-class Segmenter {
- public:
-  Segmenter(const SegmentationOptions& o, double g_cm_s2, std::function<void(std::vector<Pt>&)> emit)
-      : o_(o), g_(g_cm_s2), emit_(std::move(emit)) {}
-
-  void Add(const LogSample& s) {
-    // Expire pool points older than the gap: they joined nothing.
-    while (!pool_.empty() && s.t_ms - pool_.front().t_ms > o_.max_gap_ms) {
-      pool_.erase(pool_.begin());
-      ++outliers;
-    }
-    if (!track_.empty() && s.t_ms - track_.back().t_ms > o_.max_gap_ms) Close();
-    if (!s.valid) return;
-    const Pt p{s.frame, s.t_ms, s.p_cm};
-    if (!track_.empty() && Consistent(p)) {
-      track_.push_back(p);
-      if (static_cast<int>(track_.size()) >= o_.max_points) Close();
-      return;
-    }
-    pool_.push_back(p);
-    if (pool_.size() > kPoolSize) {
-      pool_.erase(pool_.begin());
-      ++outliers;
-    }
-    TryStart();
-  }
-
-  void Finish() {
-    Close();
-    outliers += static_cast<long long>(pool_.size());
-    pool_.clear();
-  }
-
-  long long outliers = 0, fragments = 0;
-
- private:
-  static constexpr size_t kPoolSize = 8;
-
-  double Gate(double dt_ms) const { return o_.gate_cm + o_.gate_cm_per_s * MsToS(dt_ms); }
-
-  // Prediction from the last few points: mean velocity, corrected to the last point's time
-  // with gravity, plus the gravity arc.
-  bool Consistent(const Pt& p) const {
-    const size_t n = track_.size();
-    const Pt& last = track_.back();
-    const double dt = MsToS(p.t_ms - last.t_ms);
-    const Vector3d a(0, 0, -g_);
-    Vector3d pred = last.p;
-    if (n >= 2) {
-      const Pt& first = track_[n - std::min<size_t>(n, 4)];
-      const double span = MsToS(last.t_ms - first.t_ms);
-      const Vector3d v = (last.p - first.p) / span + a * (0.5 * span);
-      pred += v * dt + 0.5 * a * dt * dt;
-      // Through the table: reflect (a bounce between the frames; restitution ~0.9).
-      if (pred.z() < o_.ball_radius_cm) pred.z() = o_.ball_radius_cm + 0.9 * (o_.ball_radius_cm - pred.z());
-    }
-    const double gate = n >= 2 ? Gate(p.t_ms - last.t_ms) : o_.max_speed_cm_s * dt + o_.gate_cm;
-    return (p.p - pred).norm() <= gate;
-  }
-
-  bool Triple(const Pt& a, const Pt& b, const Pt& c) const {
-    const double dab = MsToS(b.t_ms - a.t_ms), dbc = MsToS(c.t_ms - b.t_ms);
-    if (!(dab > 0) || !(dbc > 0)) return false;
-    const Vector3d v = (b.p - a.p) / dab;
-    if (v.norm() > o_.max_speed_cm_s) return false;
-    const Vector3d g(0, 0, -g_);
-    const Vector3d pred = b.p + (v + g * (0.5 * dab)) * dbc + 0.5 * g * dbc * dbc;
-    return (c.p - pred).norm() <= Gate(c.t_ms - b.t_ms);
-  }
-
-  // Starts a track from three consistent pool points ending with the newest. While a track
-  // is active, only a new launch (this far back toward the launcher) replaces it.
-  void TryStart() {
-    const size_t m = pool_.size();
-    if (m < 3) return;
-    const Pt& c = pool_[m - 1];
-    for (size_t j = m - 1; j-- > 1;) {
-      for (size_t i = j; i-- > 0;) {
-        if (!Triple(pool_[i], pool_[j], c)) continue;
-        if (!track_.empty() && !(pool_[i].p.y() > track_.back().p.y() + o_.new_launch_dy_cm)) {
-          // Not a new launch: the active ball re-acquired after the gating lost it (a bounce
-          // or a dropout it did not predict well), if it could have got there.
-          const Pt& last = track_.back();
-          const double dt = MsToS(pool_[i].t_ms - last.t_ms);
-          if (!(dt > 0) || (pool_[i].p - last.p).norm() > o_.max_speed_cm_s * dt + o_.gate_cm) continue;
-          for (size_t k = 0; k < m; ++k)
-            if (k == i || k == j || k == m - 1) track_.push_back(pool_[k]);
-            else ++outliers;
-          pool_.clear();
-          return;
-        }
-        Close();
-        std::vector<Pt> start{pool_[i], pool_[j], c};
-        outliers += static_cast<long long>(m) - 3;
-        pool_.clear();
-        track_ = std::move(start);
-        return;
-      }
-    }
-  }
-
-  void Close() {
-    if (track_.empty()) return;
-    if (static_cast<int>(track_.size()) < o_.min_points) {
-      ++fragments;
-      outliers += static_cast<long long>(track_.size());
-    } else {
-      emit_(track_);
-    }
-    track_.clear();
-  }
-
-  SegmentationOptions o_;
-  double g_;
-  std::function<void(std::vector<Pt>&)> emit_;
-  std::vector<Pt> track_, pool_;
-};
-
 // Quadratic in tau = t - t_ref (s) for one axis over points [lo, hi]; false if singular.
 struct Quad {
   double c0 = 0, c1 = 0, c2 = 0, rms = 0;
@@ -375,19 +254,31 @@ Result<ExtractionResult> ExtractDataset(SampleSource& source, const ExtractionOp
     }
   };
 
-  Segmenter seg(o.segmentation, g_cm, process);
+  // Segmentation: the runtime's Segmenter (spinstrike/features.hpp); this side stores the
+  // active track's points (with their frame numbers) and processes each closed throw.
+  Segmenter seg(o.segmentation, g_cm);
+  std::vector<Pt> track;
+  auto apply = [&](const Segmenter::Step& st) {
+    if (st.closed) {
+      if (st.closed_points >= o.segmentation.min_points) process(track);
+      track.clear();
+    }
+    if (st.started) track.clear();
+    for (int k = 0; k < st.count; ++k)
+      track.push_back({st.ids[k], st.points[k].t_ms, Vector3d(st.points[k].x_cm, st.points[k].y_cm, st.points[k].z_cm)});
+  };
   LogSample sample;
   while (true) {
     auto more = source.Next(&sample);
     if (!more) return more.error();
     if (!*more) break;
-    seg.Add(sample);
+    apply(seg.Add({sample.t_ms, sample.p_cm.x(), sample.p_cm.y(), sample.p_cm.z()}, sample.valid, sample.frame));
     if (progress && (source.stats().frames & 4095) == 0) progress(source.stats().frames);
   }
-  seg.Finish();
+  apply(seg.Finish());
+  sum.outliers = seg.outliers();
+  sum.fragments = seg.fragments();
   sum.source = source.stats();
-  sum.outliers = seg.outliers;
-  sum.fragments = seg.fragments;
   if (sum.kept == 0) {
     std::string why = sum.found == 0 ? "no throws found" : "no throw kept";
     return Error{source.name() + ": " + why + " (" + sum.BriefReport() + ")"};

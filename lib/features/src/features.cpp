@@ -377,3 +377,161 @@ SpinResult ClassifySpin(const TrackPoint* pts, int count, const SpinOptions& o) 
 }
 
 }  // namespace spinstrike
+
+// ---------------------------------------------------------------------------------------
+// Segmenter
+
+namespace spinstrike {
+
+std::string SegmentOptions::Validate() const {
+  auto positive = [](double v) { return v > 0 && std::isfinite(v); };
+  if (!positive(max_gap_ms)) return "max_gap_ms: expected > 0";
+  if (!positive(gate_cm)) return "gate_cm: expected > 0";
+  if (!(gate_cm_per_s >= 0) || !std::isfinite(gate_cm_per_s)) return "gate_cm_per_s: expected >= 0";
+  if (!positive(max_speed_cm_s)) return "max_speed_cm_s: expected > 0";
+  if (!positive(new_launch_dy_cm)) return "new_launch_dy_cm: expected > 0";
+  if (min_points < 3) return "min_points: expected >= 3";
+  if (max_points < min_points) return "max_points: expected >= min_points";
+  if (!positive(ball_radius_cm)) return "ball_radius_cm: expected > 0";
+  return {};
+}
+
+Segmenter::Segmenter(const SegmentOptions& options, double gravity_cm_s2) noexcept
+    : o_(options), g_cm_s2_(gravity_cm_s2) {}
+
+void Segmenter::Reset() noexcept {
+  n_ = 0;
+  pool_n_ = 0;
+  close_pending_ = false;
+  outliers_ = fragments_ = 0;
+}
+
+const TrackPoint& Segmenter::Recent(int back) const noexcept { return recent_[(n_ - 1 - back) & 3]; }
+
+void Segmenter::Push(const TrackPoint& p) noexcept {
+  recent_[n_ & 3] = p;
+  ++n_;
+}
+
+void Segmenter::PopPool() noexcept {
+  for (int i = 1; i < pool_n_; ++i) pool_[i - 1] = pool_[i];
+  --pool_n_;
+}
+
+// Prediction from the last few points: mean velocity, corrected to the last point's time
+// with gravity, plus the gravity arc.
+bool Segmenter::Consistent(const TrackPoint& p) const noexcept {
+  const TrackPoint& last = Recent(0);
+  const double dt = MsToS(p.t_ms - last.t_ms);
+  const Vector3d a(0, 0, -g_cm_s2_);
+  Vector3d pred = Pos(last);
+  if (n_ >= 2) {
+    const TrackPoint& first = Recent(std::min(n_, 4) - 1);
+    const double span = MsToS(last.t_ms - first.t_ms);
+    const Vector3d v = (Pos(last) - Pos(first)) / span + a * (0.5 * span);
+    pred += v * dt + 0.5 * a * dt * dt;
+    // Through the table: reflect (a bounce between the frames; restitution ~0.9).
+    if (pred.z() < o_.ball_radius_cm) pred.z() = o_.ball_radius_cm + 0.9 * (o_.ball_radius_cm - pred.z());
+  }
+  const double gate = n_ >= 2 ? o_.gate_cm + o_.gate_cm_per_s * MsToS(p.t_ms - last.t_ms)
+                              : o_.max_speed_cm_s * dt + o_.gate_cm;
+  return (Pos(p) - pred).norm() <= gate;
+}
+
+bool Segmenter::Triple(const TrackPoint& a, const TrackPoint& b, const TrackPoint& c) const noexcept {
+  const double dab = MsToS(b.t_ms - a.t_ms), dbc = MsToS(c.t_ms - b.t_ms);
+  if (!(dab > 0) || !(dbc > 0)) return false;
+  const Vector3d v = (Pos(b) - Pos(a)) / dab;
+  if (v.norm() > o_.max_speed_cm_s) return false;
+  const Vector3d g(0, 0, -g_cm_s2_);
+  const Vector3d pred = Pos(b) + (v + g * (0.5 * dab)) * dbc + 0.5 * g * dbc * dbc;
+  return (Pos(c) - pred).norm() <= o_.gate_cm + o_.gate_cm_per_s * dbc;
+}
+
+void Segmenter::Close(Step* step) noexcept {
+  if (n_ == 0) return;
+  step->closed = true;
+  step->closed_points = n_;
+  if (n_ < o_.min_points) {
+    ++fragments_;
+    outliers_ += n_;
+  }
+  n_ = 0;
+}
+
+// Starts a track from three consistent pool points ending with the newest. While a track
+// is active, only a new launch (this far back toward the launcher) replaces it; otherwise
+// the active ball is re-acquired after the gating lost it (a bounce or a dropout it did
+// not predict well), if it could have got there.
+void Segmenter::TryStart(Step* step) noexcept {
+  const int m = pool_n_;
+  if (m < 3) return;
+  const Candidate c = pool_[m - 1];
+  for (int j = m - 1; j-- > 1;) {
+    for (int i = j; i-- > 0;) {
+      const Candidate a = pool_[i], b = pool_[j];
+      if (!Triple(a.p, b.p, c.p)) continue;
+      if (n_ > 0 && !(a.p.y_cm > Recent(0).y_cm + o_.new_launch_dy_cm)) {
+        const TrackPoint& last = Recent(0);
+        const double dt = MsToS(a.p.t_ms - last.t_ms);
+        if (!(dt > 0) || (Pos(a.p) - Pos(last)).norm() > o_.max_speed_cm_s * dt + o_.gate_cm) continue;
+      } else {
+        Close(step);
+        step->started = true;
+      }
+      outliers_ += m - 3;
+      pool_n_ = 0;
+      const Candidate joined[3] = {a, b, c};
+      step->count = 3;
+      for (int k = 0; k < 3; ++k) {
+        step->points[k] = joined[k].p;
+        step->ids[k] = joined[k].id;
+        Push(joined[k].p);
+      }
+      return;
+    }
+  }
+}
+
+Segmenter::Step Segmenter::Add(const TrackPoint& p, bool valid, long long id) noexcept {
+  Step step;
+  if (close_pending_) {
+    close_pending_ = false;
+    Close(&step);
+  }
+  // Expire pool points older than the gap: they joined nothing.
+  while (pool_n_ > 0 && p.t_ms - pool_[0].p.t_ms > o_.max_gap_ms) {
+    PopPool();
+    ++outliers_;
+  }
+  if (n_ > 0 && p.t_ms - Recent(0).t_ms > o_.max_gap_ms) Close(&step);
+  if (!valid) return step;
+  if (n_ > 0 && Consistent(p)) {
+    Push(p);
+    step.count = 1;
+    step.points[0] = p;
+    step.ids[0] = id;
+    if (n_ >= o_.max_points) close_pending_ = true;
+    return step;
+  }
+  step.rejected = n_ > 0;
+  if (pool_n_ == kPoolSize) {
+    PopPool();
+    ++outliers_;
+  }
+  pool_[pool_n_++] = {p, id};
+  TryStart(&step);
+  if (step.count > 0) step.rejected = false;
+  return step;
+}
+
+Segmenter::Step Segmenter::Finish() noexcept {
+  Step step;
+  close_pending_ = false;
+  Close(&step);
+  outliers_ += pool_n_;
+  pool_n_ = 0;
+  return step;
+}
+
+}  // namespace spinstrike

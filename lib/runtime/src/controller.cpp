@@ -1,5 +1,5 @@
-// The runtime controller: tracking (extract-dataset's segmentation rules on fixed-size
-// buffers), planning at the feature point, refinement until the commit deadline.
+// The runtime controller: tracking (extract-dataset's Segmenter), planning at the feature
+// point, refinement until the commit deadline.
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -8,10 +8,6 @@
 
 namespace spinstrike {
 namespace {
-
-using Eigen::Vector3d;
-
-Vector3d P(const TrackPoint& p) { return {p.x_cm, p.y_cm, p.z_cm}; }
 
 bool Finite(double v) { return std::isfinite(v); }
 
@@ -41,17 +37,6 @@ const char* ToString(ThrowState state) noexcept {
     case ThrowState::kCommitted: return "committed";
   }
   return "unknown";
-}
-
-std::string TrackerOptions::Validate() const {
-  if (!(max_gap_ms > 0) || !Finite(max_gap_ms)) return "max_gap_ms: expected > 0";
-  if (!(gate_cm > 0) || !Finite(gate_cm)) return "gate_cm: expected > 0";
-  if (!(gate_cm_per_s >= 0) || !Finite(gate_cm_per_s)) return "gate_cm_per_s: expected >= 0";
-  if (!(max_speed_cm_s > 0) || !Finite(max_speed_cm_s)) return "max_speed_cm_s: expected > 0";
-  if (!(new_launch_dy_cm > 0) || !Finite(new_launch_dy_cm)) return "new_launch_dy_cm: expected > 0";
-  if (min_points < 3) return "min_points: expected >= 3";
-  if (!(ball_radius_cm > 0) || !Finite(ball_radius_cm)) return "ball_radius_cm: expected > 0";
-  return "";
 }
 
 std::vector<std::string> RuntimeParams::Validate() const {
@@ -121,90 +106,24 @@ Result<std::unique_ptr<Controller>> Controller::Create(const RuntimeParams& para
 
 Controller::Controller(const RuntimeParams& params, const TiltController& tilt) noexcept
     : params_(params), tilt_(tilt), refiner_(params_.regressors, SpinClass::kTop),
-      g_cm_s2_(MToCm(params.features.model.gravity_m_s2)) {}
+      g_cm_s2_(MToCm(params.features.model.gravity_m_s2)), segmenter_(params_.tracker, g_cm_s2_) {}
 
-const TrackPoint& Controller::Recent(int back) const noexcept {
-  return recent_[static_cast<size_t>((n_ - 1 - back) & 3)];
-}
-
-// Gating as extract-dataset's Segmenter::Consistent: mean velocity over the last <= 4
-// points corrected with gravity, reflected through the table.
-bool Controller::Consistent(const TrackPoint& p) const noexcept {
-  const TrackerOptions& o = params_.tracker;
-  const TrackPoint& last = Recent(0);
-  const double dt = MsToS(p.t_ms - last.t_ms);
-  const Vector3d a(0, 0, -g_cm_s2_);
-  Vector3d pred = P(last);
-  if (n_ >= 2) {
-    const TrackPoint& first = Recent(std::min(n_, 4) - 1);
-    const double span = MsToS(last.t_ms - first.t_ms);
-    const Vector3d v = (P(last) - P(first)) / span + a * (0.5 * span);
-    pred += v * dt + 0.5 * a * dt * dt;
-    if (pred.z() < o.ball_radius_cm) pred.z() = o.ball_radius_cm + 0.9 * (o.ball_radius_cm - pred.z());
-  }
-  const double gate = n_ >= 2 ? o.gate_cm + o.gate_cm_per_s * MsToS(p.t_ms - last.t_ms)
-                              : o.max_speed_cm_s * dt + o.gate_cm;
-  return (P(p) - pred).norm() <= gate;
-}
-
-bool Controller::Triple(const TrackPoint& a, const TrackPoint& b, const TrackPoint& c) const noexcept {
-  const TrackerOptions& o = params_.tracker;
-  const double dab = MsToS(b.t_ms - a.t_ms), dbc = MsToS(c.t_ms - b.t_ms);
-  if (!(dab > 0) || !(dbc > 0)) return false;
-  const Vector3d v = (P(b) - P(a)) / dab;
-  if (v.norm() > o.max_speed_cm_s) return false;
-  const Vector3d g(0, 0, -g_cm_s2_);
-  const Vector3d pred = P(b) + (v + g * (0.5 * dab)) * dbc + 0.5 * g * dbc * dbc;
-  return (P(c) - pred).norm() <= o.gate_cm + o.gate_cm_per_s * dbc;
-}
-
-void Controller::PopPool() noexcept {
-  for (int i = 1; i < pool_n_; ++i) pool_[static_cast<size_t>(i - 1)] = pool_[static_cast<size_t>(i)];
-  --pool_n_;
-}
-
-void Controller::StartTrack(const TrackPoint* pts, int count) noexcept {
+void Controller::StartTrack() noexcept {
   n_ = 0;
   refiner_.Reset();
   command_ = StrikeCommand{};
   state_ = ThrowState::kTracking;
-  for (int i = 0; i < count; ++i) Append(pts[i]);
 }
 
-// As Segmenter::TryStart: three consistent pool points ending with the newest start a
-// track; while a track is active only a new launch replaces it, else the active ball is
-// re-acquired with those points.
-void Controller::TryStart() noexcept {
-  const int m = pool_n_;
-  if (m < 3) return;
-  const TrackPoint c = pool_[static_cast<size_t>(m - 1)];
-  for (int j = m - 1; j-- > 1;) {
-    for (int i = j; i-- > 0;) {
-      const TrackPoint a = pool_[static_cast<size_t>(i)], b = pool_[static_cast<size_t>(j)];
-      if (!Triple(a, b, c)) continue;
-      if (n_ > 0 && !(a.y_cm > Recent(0).y_cm + params_.tracker.new_launch_dy_cm)) {
-        const TrackPoint& last = Recent(0);
-        const double dt = MsToS(a.t_ms - last.t_ms);
-        if (!(dt > 0) || (P(a) - P(last)).norm() > params_.tracker.max_speed_cm_s * dt + params_.tracker.gate_cm)
-          continue;
-        pool_n_ = 0;
-        Append(a);
-        Append(b);
-        Append(c);
-        return;
-      }
-      Close();
-      pool_n_ = 0;
-      const TrackPoint start[3] = {a, b, c};
-      StartTrack(start, 3);
-      return;
-    }
-  }
+// Apply the segmenter's verdict: the throw ended, a new one starts, points join it.
+void Controller::Apply(const Segmenter::Step& step) noexcept {
+  if (step.closed) Close();
+  if (step.started) StartTrack();
+  for (int k = 0; k < step.count; ++k) Append(step.points[k]);
 }
 
 void Controller::Append(const TrackPoint& p) noexcept {
   if (n_ < kMaxTrack) track_[static_cast<size_t>(n_)] = p;
-  recent_[static_cast<size_t>(n_ & 3)] = p;
   ++n_;
   const int k = params_.regressors.feature_point;
   const bool refining = params_.refine && state_ != ThrowState::kCommitted;
@@ -263,8 +182,7 @@ void Controller::Close() noexcept {
 
 void Controller::Finish() noexcept {
   events_ = 0;
-  Close();
-  pool_n_ = 0;
+  Apply(segmenter_.Finish());
 }
 
 FrameStatus Controller::Update(const Frame& f) noexcept {
@@ -274,22 +192,11 @@ FrameStatus Controller::Update(const Frame& f) noexcept {
   if (f.valid && !(Finite(f.x_cm) && Finite(f.y_cm) && Finite(f.z_cm))) return FrameStatus::kNotFinite;
   have_last_t_ = true;
   last_t_ms_ = f.t_ms;
-  const double max_gap = params_.tracker.max_gap_ms;
-  while (pool_n_ > 0 && f.t_ms - pool_[0].t_ms > max_gap) PopPool();
-  if (n_ > 0 && f.t_ms - Recent(0).t_ms > max_gap) Close();
+  const Segmenter::Step step = segmenter_.Add({f.t_ms, f.x_cm, f.y_cm, f.z_cm}, f.valid);
+  Apply(step);
   if (!f.valid) return FrameStatus::kNoMeasurement;
-  const TrackPoint p{f.t_ms, f.x_cm, f.y_cm, f.z_cm};
-  if (n_ > 0 && Consistent(p)) {
-    Append(p);
-    return FrameStatus::kAccepted;
-  }
-  const bool jump = n_ > 0;
-  if (pool_n_ == kPoolSize) PopPool();
-  pool_[static_cast<size_t>(pool_n_++)] = p;
-  const int before = n_;
-  TryStart();
-  if (n_ != before || (n_ > 0 && pool_n_ == 0)) return FrameStatus::kAccepted;
-  return jump ? FrameStatus::kImpossibleJump : FrameStatus::kPending;
+  if (step.count > 0) return FrameStatus::kAccepted;  // joined, started or re-acquired a throw
+  return step.rejected ? FrameStatus::kImpossibleJump : FrameStatus::kPending;
 }
 
 StrikeCommand Controller::Plan(const TrackPoint* pts, int count) const noexcept {

@@ -49,13 +49,7 @@ Result<ParamSet> LoadParams(const std::string& dir, bool need_stereo) {
   set.runtime.features = extract.features;
   set.runtime.spin = extract.spin;
   const SegmentationOptions& sg = extract.segmentation;
-  set.runtime.tracker.max_gap_ms = sg.max_gap_ms;
-  set.runtime.tracker.gate_cm = sg.gate_cm;
-  set.runtime.tracker.gate_cm_per_s = sg.gate_cm_per_s;
-  set.runtime.tracker.max_speed_cm_s = sg.max_speed_cm_s;
-  set.runtime.tracker.new_launch_dy_cm = sg.new_launch_dy_cm;
-  set.runtime.tracker.min_points = sg.min_points;
-  set.runtime.tracker.ball_radius_cm = sg.ball_radius_cm;
+  set.runtime.tracker = sg;  // the segmentation rules (SegmentOptions) without the bounce height
   set.triangulation = extract.stereo;
   if (exists(extract_path) && std::abs(extract.labels.y_hp_cm - set.runtime.regressors.y_hp_cm) > 1e-6)
     problems.push_back(extract_path + ": labels.y_hp_cm: differs from regressors.yml y_hp_cm (not one hitting plane)");

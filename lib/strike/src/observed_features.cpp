@@ -1,9 +1,9 @@
 // Point-11 features and spin class of observed points (spinstrike_features, as extract-dataset).
 #include "observed_features.hpp"
 
-#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "spinstrike/dataset.hpp"
 #include "spinstrike/features.hpp"
@@ -20,32 +20,31 @@ ObservedFeatures ComputeObservedFeatures(const std::vector<ThrowPoint>& points, 
     out.why_invalid = "feature options: " + v;
     return out;
   }
-  // False detections are gated out as extract-dataset's segmenter does: a point is kept
-  // within gate_cm + gate_cm_per_s * dt of the straight extrapolation of the last two kept
-  // points; a first pair faster than max_speed_cm_s is not one ball (the first is dropped).
+  // False detections are gated out by extract-dataset's own segmenter (the runtime's
+  // Segmenter, spinstrike/features.hpp): the throw is the first track it closes with at
+  // least min_points points; other tracks and the pool are outliers.
   const SegmentationOptions& g = o.segmentation;
-  std::vector<TrackPoint> pts;
-  pts.reserve(std::min<size_t>(points.size(), kMaxFitPoints));
-  for (const ThrowPoint& q : points) {
-    if (pts.size() >= static_cast<size_t>(kMaxFitPoints)) break;
-    const TrackPoint p{q.t_ms, q.x_cm, q.y_cm, q.z_cm};
-    const Eigen::Vector3d v(p.x_cm, p.y_cm, p.z_cm);
-    if (!v.allFinite() || !std::isfinite(p.t_ms)) continue;
-    auto at = [](const TrackPoint& t) { return Eigen::Vector3d(t.x_cm, t.y_cm, t.z_cm); };
-    if (pts.size() == 1) {
-      const double dt = MsToS(p.t_ms - pts[0].t_ms);
-      if (!(dt > 0)) continue;
-      if ((v - at(pts[0])).norm() > g.max_speed_cm_s * dt + g.gate_cm) pts.clear();
-    } else if (pts.size() >= 2) {
-      const TrackPoint& a = pts[pts.size() - 2];
-      const TrackPoint& b = pts.back();
-      const double dt = p.t_ms - b.t_ms, dt_ab = b.t_ms - a.t_ms;
-      if (!(dt > 0) || !(dt_ab > 0)) continue;
-      const Eigen::Vector3d pred = at(b) + (at(b) - at(a)) * (dt / dt_ab);
-      if ((v - pred).norm() > g.gate_cm + g.gate_cm_per_s * MsToS(dt)) continue;
+  Segmenter seg(g, MToCm(o.features.model.gravity_m_s2));
+  std::vector<TrackPoint> track, pts;
+  auto apply = [&](const Segmenter::Step& st) {
+    if (st.closed) {
+      if (pts.empty() && st.closed_points >= g.min_points) pts = track;
+      track.clear();
     }
-    pts.push_back(p);
+    if (st.started) track.clear();
+    for (int k = 0; k < st.count; ++k) track.push_back(st.points[k]);
+  };
+  double last_t = -std::numeric_limits<double>::infinity();
+  for (const ThrowPoint& q : points) {
+    if (!pts.empty()) break;
+    const TrackPoint p{q.t_ms, q.x_cm, q.y_cm, q.z_cm};
+    if (!(p.t_ms > last_t) || !std::isfinite(p.t_ms)) continue;  // the segmenter takes increasing times
+    last_t = p.t_ms;
+    const bool finite = std::isfinite(p.x_cm) && std::isfinite(p.y_cm) && std::isfinite(p.z_cm);
+    apply(seg.Add(p, finite));
   }
+  if (pts.empty()) apply(seg.Finish());
+  if (pts.size() > static_cast<size_t>(kMaxFitPoints)) pts.resize(static_cast<size_t>(kMaxFitPoints));
   const int n = static_cast<int>(pts.size());
   for (const TrackPoint& p : pts) out.kept.push_back({p.t_ms, p.x_cm, p.y_cm, p.z_cm});
   // Table bounce as extract-dataset: the first z minimum below bounce_max_z_cm; the points

@@ -28,16 +28,11 @@ namespace spinstrike {
 // ---------------------------------------------------------------------------------------
 // Options (configs/extract-dataset.yml, format spinstrike-extract, version 1)
 
-struct SegmentationOptions {
-  double max_gap_ms = 100;          // a throw ends when no point was accepted for this long
-  double gate_cm = 10;              // a point is accepted within gate_cm + gate_cm_per_s * dt
-  double gate_cm_per_s = 300;       //   of the track's prediction (dt since its last point)
-  double max_speed_cm_s = 2500;     // starting a track: faster pairs are not one ball
-  double new_launch_dy_cm = 100;    // a consistent new track this far behind (+Y) starts a new throw
-  int min_points = 5;               // shorter tracks are fragments (false detections), not throws
-  int max_points = 4096;            // a longer track is closed (bounds memory)
+// The segmentation rules are the runtime's (SegmentOptions and Segmenter in
+// spinstrike/features.hpp: gap, gate, three-point start, new launch, re-acquire,
+// min_points, max_points); extraction adds the table-bounce height.
+struct SegmentationOptions : SegmentOptions {
   double bounce_max_z_cm = 10;      // a z minimum (vz - to +) below this height is a table bounce
-  double ball_radius_cm = 2;
 };
 
 struct LabelOptions {

@@ -154,4 +154,78 @@ struct SpinResult {
 // Classifies from `count` pre-bounce points (any frame rate). status != kOk: spin = none.
 SpinResult ClassifySpin(const TrackPoint* points, int count, const SpinOptions& options) noexcept;
 
+// ---------------------------------------------------------------------------------------
+// Segmentation: the sample stream into tracks of one ball each (rules: docs/dataset.md).
+// The one segmenter of extract-dataset, the runtime controller and the closed loop's
+// observed predictor. Fixed capacity, noexcept, allocation-free; it keeps only what the
+// rules need (the active track's last 4 points and length, a pool of 8 candidates) and
+// tells the caller which points join which track: the caller stores the tracks.
+
+struct SegmentOptions {
+  double max_gap_ms = 100;       // a track ends when no point was accepted for this long
+  double gate_cm = 10;           // a point is accepted within gate_cm + gate_cm_per_s * dt
+  double gate_cm_per_s = 300;    //   of the track's prediction (dt since its last point)
+  double max_speed_cm_s = 2500;  // starting a track: faster pairs are not one ball
+  double new_launch_dy_cm = 100; // a consistent new track this far behind (+Y) starts a new throw
+  int min_points = 5;            // shorter tracks are fragments (false detections), not throws
+  int max_points = 4096;         // a longer track is closed
+  double ball_radius_cm = 2;
+  std::string Validate() const;  // empty when valid, else "key: what"
+};
+
+class Segmenter {
+ public:
+  static constexpr int kPoolSize = 8;  // candidate points that fit no track
+
+  // What one sample did. Apply in this order: `closed` (the active track ended, with
+  // `closed_points` points; a fragment when fewer than min_points), then `started` (the
+  // `count` points begin a new track) or else the `count` points join the active track.
+  struct Step {
+    bool closed = false;
+    int closed_points = 0;
+    bool started = false;
+    int count = 0;
+    TrackPoint points[3];
+    long long ids[3] = {0, 0, 0};  // the ids given to Add with those points
+    bool rejected = false;  // the sample did not fit the active track (kept as a candidate)
+  };
+
+  Segmenter(const SegmentOptions& options, double gravity_cm_s2) noexcept;
+
+  // One sample in time order (valid = false: no measurement; its time still ends a track
+  // after a gap). `id` is returned with the point (e.g. its frame number).
+  Step Add(const TrackPoint& p, bool valid, long long id = 0) noexcept;
+  // The end of the stream: closes the active track; the pool counts as outliers.
+  Step Finish() noexcept;
+  void Reset() noexcept;
+
+  bool active() const noexcept { return n_ > 0; }
+  int track_points() const noexcept { return n_; }
+  long long outliers() const noexcept { return outliers_; }    // points that joined no track
+  long long fragments() const noexcept { return fragments_; }  // tracks shorter than min_points
+  const SegmentOptions& options() const noexcept { return o_; }
+
+ private:
+  struct Candidate {
+    TrackPoint p;
+    long long id = 0;
+  };
+  bool Consistent(const TrackPoint& p) const noexcept;
+  bool Triple(const TrackPoint& a, const TrackPoint& b, const TrackPoint& c) const noexcept;
+  void TryStart(Step* step) noexcept;
+  void Close(Step* step) noexcept;
+  void Push(const TrackPoint& p) noexcept;  // into the recent-points ring
+  void PopPool() noexcept;
+  const TrackPoint& Recent(int back) const noexcept;  // back = 0: the latest point
+
+  SegmentOptions o_;
+  double g_cm_s2_;
+  TrackPoint recent_[4];
+  int n_ = 0;
+  bool close_pending_ = false;  // max_points reached: closed at the next Add or Finish
+  Candidate pool_[kPoolSize];
+  int pool_n_ = 0;
+  long long outliers_ = 0, fragments_ = 0;
+};
+
 }  // namespace spinstrike

@@ -5,7 +5,7 @@
 // the commit deadline. Umbrella header of the runtime: it includes the features,
 // predictors, fuzzy controller and kinematics the controller is built from.
 //
-// One code path: segmentation follows extract-dataset's rules (docs/dataset.md), the
+// One code path: segmentation is extract-dataset's Segmenter (docs/dataset.md), the
 // features and spin class come from spinstrike/features.hpp (ComputeFeatures,
 // ClassifySpin), the predictions from spinstrike/predict.hpp (PredictPaper,
 // PredictPhysics, PredictHybrid, RefiningPredictor) exactly as evaluate-dataset calls them.
@@ -31,18 +31,9 @@
 
 namespace spinstrike {
 
-// Track gating (the extract-dataset segmentation rules; same defaults as
-// SegmentationOptions in spinstrike/dataset.hpp).
-struct TrackerOptions {
-  double max_gap_ms = 100;       // a throw ends when no point was accepted for this long
-  double gate_cm = 10;           // a point is accepted within gate_cm + gate_cm_per_s * dt
-  double gate_cm_per_s = 300;    //   of the track's prediction
-  double max_speed_cm_s = 2500;  // starting a track: faster pairs are not one ball
-  double new_launch_dy_cm = 100; // a consistent new track this far behind (+Y) starts a new throw
-  int min_points = 5;            // shorter tracks are fragments, not throws
-  double ball_radius_cm = 2;
-  std::string Validate() const;  // empty when valid, else "key: what"
-};
+// Track gating: extract-dataset's segmentation rules and code (SegmentOptions and
+// Segmenter in spinstrike/features.hpp; same defaults as the dataset's SegmentationOptions).
+using TrackerOptions = SegmentOptions;
 
 // Everything the controller needs, already loaded (LoadParams) or built in code.
 struct RuntimeParams {
@@ -144,28 +135,21 @@ class Controller {
  private:
   Controller(const RuntimeParams& params, const TiltController& tilt) noexcept;
 
-  static constexpr int kPoolSize = 8;
   static constexpr int kMaxTrack = kMaxEstimatorPoints;
 
-  bool Consistent(const TrackPoint& p) const noexcept;
-  bool Triple(const TrackPoint& a, const TrackPoint& b, const TrackPoint& c) const noexcept;
-  void TryStart() noexcept;
+  void Apply(const Segmenter::Step& step) noexcept;  // the segmenter's verdict on a frame
   void Append(const TrackPoint& p) noexcept;
-  void StartTrack(const TrackPoint* pts, int count) noexcept;
+  void StartTrack() noexcept;
   void Close() noexcept;
-  void PopPool() noexcept;
-  const TrackPoint& Recent(int back) const noexcept;  // back = 0: the latest point
 
   RuntimeParams params_;
   TiltController tilt_;
   RefiningPredictor refiner_;
   double g_cm_s2_ = 981;
 
+  Segmenter segmenter_;                        // the extract-dataset segmentation
   std::array<TrackPoint, kMaxTrack> track_{};  // the first kMaxTrack points of the throw
-  std::array<TrackPoint, 4> recent_{};         // ring of the latest points (gating)
   int n_ = 0;                                   // points in the throw (may exceed kMaxTrack)
-  std::array<TrackPoint, kPoolSize> pool_{};
-  int pool_n_ = 0;
   bool have_last_t_ = false;
   double last_t_ms_ = 0;
   ThrowState state_ = ThrowState::kIdle;
