@@ -35,9 +35,9 @@ if [ ! -f "$OUT/dataset.csv" ]; then
     --out "$OUT/extracted.csv" --quiet
   python3 scripts/predict-truth-labels.py "$OUT/sim" "$OUT/extracted.csv" "$OUT/dataset.csv"
 fi
-step "fit-regressors (split seed 1, test fraction 0.23)"
+step "fit-regressors (split seed 1, test fraction 0.23; spin-along-flight prior 0.03 /s, docs/predict.md)"
 "$BIN" fit-regressors --dataset "$OUT/dataset.csv" --physics "$OUT/physics-sim/physics.yml" \
-  --out "$OUT/regressors.yml" --report "$REP" --quiet
+  --kw-prior-along-sd 0.03 --out "$OUT/regressors.yml" --report "$REP" --quiet
 step "evaluate-dataset"
 "$BIN" evaluate-dataset --dataset "$OUT/dataset.csv" --regressors "$OUT/regressors.yml" \
   --predictions "$OUT/predictions.csv" --report "$REP" --quiet | tee "$OUT/evaluate.txt"

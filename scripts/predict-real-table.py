@@ -45,14 +45,17 @@ def label_cmd(src, dst, throws_csv):
 
 
 def table_cmd(out_dir, y_hp):
-    preds = [("baseline", "baseline (LOO mean)"), ("paper", "paper Eq. 9-12 verbatim"), ("physics", "physics"),
-             ("refined", "refined (100 ms)")]
+    preds = [("baseline", "baseline (LOO mean)"), ("paper", "paper Eq. 9-12 verbatim"),
+             ("physics_iso", "physics, isotropic spin prior"), ("physics", "physics"),
+             ("refined_iso", "refined, isotropic"), ("refined", "refined (100 ms)")]
     qty = [("z_hp", "z_hit", "z_hp_", "cm"), ("T_h", "t_hit_ms", "t_h_ms_", "ms"), ("x_hp", "x_hit", "x_hp_", "cm")]
     print("# Hitting-plane prediction on the real MPI launcher flights\n")
     print(f"Made by `scripts/predict-real.sh out/predict-real {y_hp}`: extract-dataset --positions "
           f"data/real/mpi-launcher/positions.csv (or its every-3rd-sample 60 Hz copy) --y-hp {y_hp}, then "
           "evaluate-dataset with configs/paper-regressors.yml carrying this plane and the physics constants of "
-          "fit-physics on the same flights (k_D, k_M, e, mu: 4 global numbers from 87 flights). Labels: the "
+          "fit-physics on the same flights (k_D, k_M, e, mu: 4 global numbers from 87 flights) and the "
+          "physics estimator's spin prior from the launcher's measured spin-axis scatter (0.03 /s along the flight "
+          "and vertical; `isotropic`: 0.5 /s on every component, the fit-regressors default). Labels: the "
           "measured crossings (extract-dataset). Spin class: extract-dataset's classifier; `launcher`: the "
           "launcher setting of those throws. `baseline`: the mean label of the class's other throws "
           "(leave-one-out). The trained predictors (paper refit, hybrid) are not in the table: fit-regressors "
@@ -62,6 +65,10 @@ def table_cmd(out_dir, y_hp):
         d = f"{out_dir}/{rate}"
         ds = {r["throw"]: r for r in csv.DictReader(open(f"{d}/dataset.csv"))}
         pr = {r["throw"]: r for r in csv.DictReader(open(f"{d}/predictions.csv"))}
+        for r in csv.DictReader(open(f"{d}/predictions_iso.csv")):
+            for k, v in r.items():
+                if k.endswith("_physics") or k.endswith("_refined"):
+                    pr[r["throw"]][k + "_iso"] = v
         print(f"## {rate} Hz\n")
         for line in open(f"{d}/extract.txt").read().strip().splitlines():
             print(f"- {line}")
@@ -89,7 +96,8 @@ def table_cmd(out_dir, y_hp):
                                 continue
                             v = statistics.mean(others)
                         else:
-                            s = pr[i].get(col + p, "")
+                            key = col + p[:-4] + "_iso" if p.endswith("_iso") else col + p
+                            s = pr[i].get(key, "")
                             if s == "":
                                 continue
                             v = float(s)

@@ -29,6 +29,14 @@ fi
       -e "s/^description: .*/description: \"Eq. 9-12 verbatim with the real MPI physics constants (scripts\/predict-real.sh)\"/" \
       configs/paper-regressors.yml
   awk '/^physics:/ { on = 1 } /^uncertainty:/ { on = 0 } on' "$OUT/physics-real.yml"
+} > "$OUT/regressors-physics-iso.yml"
+# The physics estimator's spin prior from the launcher's measured spin-axis scatter
+# (reports/predict/fit-physics-real.md: gyro 2.6 / 0.8 deg, sidespin 5.1 / 2.5 deg of
+# |w| 156 / 214 rad/s, k_M 0.0022: k_M w sd ~0.01-0.03 /s): 0.03 /s along the flight and vertical.
+{
+  cat "$OUT/regressors-physics-iso.yml"
+  printf 'estimator:\n   position_sd_cm: 0.3\n   kw_prior_sd_per_s: 0.5\n   kw_prior_along_sd_per_s: 0.03\n'
+  printf '   kw_prior_vertical_sd_per_s: 0.03\n   max_iterations: 8\n   step_ms: 4\n'
 } > "$OUT/regressors-physics.yml"
 awk -F, 'NR == 1 { print; next } (NR - 2) % 3 == 0' "$REAL/positions.csv" > "$OUT/positions_60hz.csv"
 for rate in 60 180; do
@@ -41,6 +49,8 @@ for rate in 60 180; do
   python3 scripts/predict-real-table.py label "$d/extracted.csv" "$d/dataset.csv" "$REAL/throws.csv" | tee -a "$d/extract.txt"
   "$BIN" evaluate-dataset --dataset "$d/dataset.csv" --regressors "$OUT/regressors-physics.yml" \
     --predictions "$d/predictions.csv" --report "$REP/$rate" --quiet > "$d/evaluate.txt"
+  "$BIN" evaluate-dataset --dataset "$d/dataset.csv" --regressors "$OUT/regressors-physics-iso.yml" \
+    --predictions "$d/predictions_iso.csv" --quiet > /dev/null
 done
 step "table"
 python3 scripts/predict-real-table.py table "$OUT" "$YHP" | tee "$REP/README.md"

@@ -11,7 +11,8 @@ namespace {
 void RegisterFitRegressors(CLI::App& app, Runner& runner) {
   struct Args {
     std::string dataset, out, report, physics, features, primary = "hybrid";
-    double test_fraction = 0.23, y_hp = table::kDefaultHittingPlaneYCm, deadline_ms = 100.0;
+    double test_fraction = 0.23, y_hp = table::kDefaultHittingPlaneYCm, deadline_ms = 100.0, kw_along_sd = 0.0,
+           kw_vertical_sd = 0.0;
     long long seed = 1;
     int folds = 5, min_throws = 30;
     bool robust = false, no_hybrid = false;
@@ -42,6 +43,12 @@ void RegisterFitRegressors(CLI::App& app, Runner& runner) {
       ->check(CLI::IsMember({"paper", "physics", "hybrid"}));
   sub->add_option("--deadline-ms", args->deadline_ms, "Refinement commit deadline before contact (ms)")
       ->check(CLI::Range(0.0, 2000.0));
+  sub->add_option("--kw-prior-along-sd", args->kw_along_sd,
+                  "Physics estimator: prior sd (1/s) of k_M w along the flight direction (0: as the other components)")
+      ->check(CLI::Range(0.0, 10.0));
+  sub->add_option("--kw-prior-vertical-sd", args->kw_vertical_sd,
+                  "Physics estimator: prior sd (1/s) of the vertical k_M w (sidespin; 0: as the other components)")
+      ->check(CLI::Range(0.0, 10.0));
   sub->add_flag("--robust", args->robust, "Huber fits (Ceres) instead of least squares");
   sub->add_flag("--no-hybrid", args->no_hybrid, "Fit the paper models only (no points file needed)");
   AddCommonOptions(*sub, args->common);
@@ -57,6 +64,8 @@ void RegisterFitRegressors(CLI::App& app, Runner& runner) {
       o.y_hp_cm = args->y_hp;
       o.hybrid = !args->no_hybrid;
       o.refine.deadline_ms = args->deadline_ms;
+      o.estimator.kw_prior_along_sd_per_s = args->kw_along_sd;
+      o.estimator.kw_prior_vertical_sd_per_s = args->kw_vertical_sd;
       PredictorKindFromString(args->primary, &o.primary);
       if (!args->features.empty()) {
         std::stringstream ss(args->features);

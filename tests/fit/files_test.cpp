@@ -56,6 +56,8 @@ TEST(RegressorsFile, RoundTripsThroughSaveAndLoad) {
   ASSERT_TRUE(file.ok());
   file->split["top_test"] = {3, 5, 8};
   file->scores["top.paper.z_hp"].test = {3, 1.5, 2.0};
+  file->regs.estimator.kw_prior_along_sd_per_s = 0.03;
+  file->regs.estimator.kw_prior_vertical_sd_per_s = 0.02;
   const std::string path = Temp("roundtrip.yml");
   ASSERT_TRUE(SaveRegressors(path, *file).ok());
   auto back = LoadRegressors(path);
@@ -63,6 +65,8 @@ TEST(RegressorsFile, RoundTripsThroughSaveAndLoad) {
   EXPECT_EQ(back->regs.models[0].paper_t_h.coef, file->regs.models[0].paper_t_h.coef);
   EXPECT_EQ(back->split["top_test"], (std::vector<int>{3, 5, 8}));
   EXPECT_DOUBLE_EQ(back->scores["top.paper.z_hp"].test.mae, 1.5);
+  EXPECT_DOUBLE_EQ(back->regs.estimator.kw_prior_along_sd_per_s, 0.03);
+  EXPECT_DOUBLE_EQ(back->regs.estimator.kw_prior_vertical_sd_per_s, 0.02);
 }
 
 void ExpectLoadError(const std::string& text, const std::string& name, const std::string& expected) {

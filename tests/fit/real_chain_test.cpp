@@ -1,7 +1,7 @@
 // The predictors on the bundled real MPI launcher flights through the real commands, as
 // scripts/predict-real.sh runs them at 60 Hz: fit-physics, extract-dataset --y-hp 10 on the
 // every-3rd-sample log, evaluate-dataset with the paper's config carrying the fitted
-// constants; errors against the measured crossings, next to a leave-one-out mean baseline.
+// constants and the measured-scatter spin prior; errors against the measured crossings, next to a leave-one-out mean baseline.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -86,6 +86,10 @@ TEST(RealFlightsChain, RefinedBeatsTheMeanBaselineAndPhysicsIsSaneAt60Hz) {
   const size_t a = pf.find("physics:"), b = pf.find("uncertainty:");
   ASSERT_NE(a, std::string::npos);
   regs += pf.substr(a, b - a);
+  // The spin prior from the launcher's measured spin-axis scatter (scripts/predict-real.sh).
+  regs +=
+      "estimator:\n   position_sd_cm: 0.3\n   kw_prior_sd_per_s: 0.5\n   kw_prior_along_sd_per_s: 0.03\n"
+      "   kw_prior_vertical_sd_per_s: 0.03\n   max_iterations: 8\n   step_ms: 4\n";
   std::ofstream(dir + "/regs.yml") << regs;
   r = RunSpinstrike("evaluate-dataset --dataset " + dir + "/ds.csv --regressors " + dir + "/regs.yml --predictions " +
                         dir + "/pred.csv --quiet",
@@ -119,9 +123,13 @@ TEST(RealFlightsChain, RefinedBeatsTheMeanBaselineAndPhysicsIsSaneAt60Hz) {
     SCOPED_TRACE(q.label);
     // Measured (docs/predict.md): baseline z 0.90 cm, T 24 ms, x 2.5 cm; refined 0.22 / 0.84 / 0.11.
     EXPECT_LT(refined, 0.4 * base) << "refined " << refined << " baseline " << base;
-    // Physics at point 11 is 1.9 cm / 29 ms / 4.9 cm (worse than the baseline on these very
-    // repeatable serves, docs/predict.md); a broken model (units, no bounce) is far off.
-    EXPECT_LT(phys_e, 4.0 * base + 1.0) << "physics " << phys_e << " baseline " << base;
+    // Physics at point 11 is 1.9 cm / 30 ms / 2.2 cm: z and T_h worse than the baseline on
+    // these very repeatable serves (docs/predict.md); a broken model (units, no bounce, the
+    // isotropic spin prior's sideways kicks: x 4.9 cm) is far off.
+    EXPECT_LT(phys_e, 3.0 * base + 1.0) << "physics " << phys_e << " baseline " << base;
+    if (std::string(q.label) == "x_hit") {
+      EXPECT_LT(phys_e, 1.2 * base) << "physics " << phys_e << " baseline " << base;
+    }
   }
 }
 

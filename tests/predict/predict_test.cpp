@@ -149,6 +149,35 @@ TEST(EstimateFlight, NoisyPointsGiveASpinEstimateWithinItsExpectedSpread) {
   EXPECT_LT(sd, 0.25);
 }
 
+TEST(EstimateFlight, AlongFlightAndVerticalPriorsShrinkOnlyTheirComponents) {
+  // Noisy points of a serve with no spin along the flight and no sidespin: the isotropic
+  // prior lets noise into kw_y and kw_z; the tight along/vertical priors keep them near 0
+  // and leave the topspin component as it was.
+  const PhysicsParams p = Physics();
+  const FlightPath truth = Truth(p, Serve(250.0));
+  EstimatorOptions iso, tight = iso;
+  tight.kw_prior_along_sd_per_s = 0.01;
+  tight.kw_prior_vertical_sd_per_s = 0.01;
+  double iso_y = 0, tight_y = 0, iso_z = 0, tight_z = 0, dx = 0;
+  const int n = 40;
+  for (int k = 0; k < n; ++k) {
+    const auto pts = Sample(truth, 11, 0.3, 500 + k);
+    const FlightEstimate a = EstimateFlight(p, pts.data(), 11, iso);
+    const FlightEstimate b = EstimateFlight(p, pts.data(), 11, tight);
+    ASSERT_TRUE(a.ok && b.ok);
+    iso_y += std::abs(a.kw_per_s.y()) / n, tight_y += std::abs(b.kw_per_s.y()) / n;
+    iso_z += std::abs(a.kw_per_s.z()) / n, tight_z += std::abs(b.kw_per_s.z()) / n;
+    dx += std::abs(a.kw_per_s.x() - b.kw_per_s.x()) / n;
+  }
+  EXPECT_LT(tight_y, 0.3 * iso_y) << iso_y << " " << tight_y;
+  EXPECT_LT(tight_z, 0.3 * iso_z) << iso_z << " " << tight_z;
+  EXPECT_LT(tight_y, 0.015);
+  EXPECT_LT(dx, 0.05);
+  EstimatorOptions bad;
+  bad.kw_prior_along_sd_per_s = -1;
+  EXPECT_NE(bad.Validate().find("kw_prior_along_sd_per_s"), std::string::npos);
+}
+
 TEST(EstimateFlight, RejectsTooFewOrUnorderedPoints) {
   const PhysicsParams p = Physics();
   std::vector<MeasuredPoint> pts = {{0, 0, 300, 40}, {16, 0, 290, 41}};

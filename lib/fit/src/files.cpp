@@ -121,7 +121,8 @@ Status SaveRegressors(const std::string& path, const RegressorsFile& f) {
     fs << "primary" << ToString(r.primary) << "none_uses" << ToString(r.none_uses);
     WritePhysicsNode(fs, r.physics, f.physics_source);
     fs << "estimator" << "{" << "position_sd_cm" << r.estimator.position_sd_cm << "kw_prior_sd_per_s"
-       << r.estimator.kw_prior_sd_per_s << "max_iterations" << r.estimator.max_iterations << "step_ms"
+       << r.estimator.kw_prior_sd_per_s << "kw_prior_along_sd_per_s" << r.estimator.kw_prior_along_sd_per_s
+       << "kw_prior_vertical_sd_per_s" << r.estimator.kw_prior_vertical_sd_per_s << "max_iterations" << r.estimator.max_iterations << "step_ms"
        << r.estimator.step_ms << "}";
     fs << "refine" << "{" << "deadline_ms" << r.refine.deadline_ms << "min_post_bounce_points"
        << r.refine.min_post_bounce_points << "bounce_guard_ms" << r.refine.bounce_guard_ms << "}";
@@ -183,10 +184,17 @@ Result<RegressorsFile> LoadRegressors(const std::string& path) {
     rd.Fail("none_uses", "expected top or back");
   r.physics = ReadPhysicsNode(rd, root, "physics", false, &f.physics_source);
   if (const cv::FileNode e = root["estimator"]; !e.empty() && !e.isNone()) {
-    rd.RejectUnknownKeys(e, "estimator", {"position_sd_cm", "kw_prior_sd_per_s", "max_iterations", "step_ms"});
+    rd.RejectUnknownKeys(e, "estimator",
+                         {"position_sd_cm", "kw_prior_sd_per_s", "kw_prior_along_sd_per_s", "kw_prior_vertical_sd_per_s",
+                          "max_iterations", "step_ms"});
     r.estimator.position_sd_cm = rd.Number(e, "position_sd_cm", "estimator.position_sd_cm", r.estimator.position_sd_cm);
     r.estimator.kw_prior_sd_per_s =
         rd.Number(e, "kw_prior_sd_per_s", "estimator.kw_prior_sd_per_s", r.estimator.kw_prior_sd_per_s);
+    r.estimator.kw_prior_along_sd_per_s = rd.Number(e, "kw_prior_along_sd_per_s", "estimator.kw_prior_along_sd_per_s",
+                                                    r.estimator.kw_prior_along_sd_per_s);
+    r.estimator.kw_prior_vertical_sd_per_s = rd.Number(e, "kw_prior_vertical_sd_per_s",
+                                                       "estimator.kw_prior_vertical_sd_per_s",
+                                                       r.estimator.kw_prior_vertical_sd_per_s);
     r.estimator.max_iterations = rd.Integer(e, "max_iterations", "estimator.max_iterations", r.estimator.max_iterations);
     r.estimator.step_ms = rd.Number(e, "step_ms", "estimator.step_ms", r.estimator.step_ms);
     if (std::string why = r.estimator.Validate(); !why.empty()) rd.Fail("estimator", why);

@@ -39,13 +39,17 @@ struct Workspace {
 
 // Cost of theta; fills ws.base with the model positions.
 bool Evaluate(const PhysicsParams& ph, const Vec9& theta, int n, double t0_ms, const EstimatorOptions& o,
-              Workspace& ws, std::array<Eigen::Vector3d, kMaxEstimatorPoints>& out, double* cost) {
+              const Eigen::Matrix3d& prior_precision, Workspace& ws,
+              std::array<Eigen::Vector3d, kMaxEstimatorPoints>& out, double* cost) {
   if (!PositionsAt(ph, ToState(ph, theta), t0_ms, ws.t_ms.data(), n, out.data(), BounceMode::kNone, o.step_ms))
     return false;
   double c = 0.0;
   for (int i = 0; i < n; ++i) c += (out[static_cast<size_t>(i)] - ws.meas_cm[static_cast<size_t>(i)]).squaredNorm();
   c /= o.position_sd_cm * o.position_sd_cm;
-  if (o.fit_spin) c += ((theta.segment<3>(6) - o.kw_prior_per_s) / o.kw_prior_sd_per_s).squaredNorm();
+  if (o.fit_spin) {
+    const Eigen::Vector3d d = theta.segment<3>(6) - o.kw_prior_per_s;
+    c += d.dot(prior_precision * d);
+  }
   *cost = c;
   return std::isfinite(c);
 }
@@ -55,6 +59,8 @@ bool Evaluate(const PhysicsParams& ph, const Vec9& theta, int n, double t0_ms, c
 std::string EstimatorOptions::Validate() const {
   if (!(position_sd_cm > 0.0)) return "position_sd_cm must be > 0";
   if (!(kw_prior_sd_per_s > 0.0)) return "kw_prior_sd_per_s must be > 0";
+  if (!(kw_prior_along_sd_per_s >= 0.0)) return "kw_prior_along_sd_per_s must be >= 0";
+  if (!(kw_prior_vertical_sd_per_s >= 0.0)) return "kw_prior_vertical_sd_per_s must be >= 0";
   if (!kw_prior_per_s.allFinite()) return "kw_prior_per_s must be finite";
   if (max_iterations < 1 || max_iterations > 100) return "max_iterations must be in 1..100";
   if (!(step_ms > 0.0 && step_ms <= 20.0)) return "step_ms must be in (0, 20]";
@@ -101,9 +107,22 @@ FlightEstimate EstimateFlight(const PhysicsParams& physics, const MeasuredPoint*
     }
     if (!theta.allFinite()) return est;
   }
+  // Prior precision of kw: isotropic, or tighter along the horizontal heading and/or vertical.
+  const double wp = 1.0 / o.kw_prior_sd_per_s;
+  Eigen::Matrix3d prior = Eigen::Matrix3d::Identity() * (wp * wp);
+  const Eigen::Vector3d h_xy(theta(3), theta(4), 0.0);
+  if (o.kw_prior_along_sd_per_s > 0.0 && h_xy.norm() > 1e-3) {
+    const Eigen::Vector3d h = h_xy.normalized();
+    const double wa = 1.0 / o.kw_prior_along_sd_per_s;
+    prior += (wa * wa - wp * wp) * h * h.transpose();
+  }
+  if (o.kw_prior_vertical_sd_per_s > 0.0) {
+    const double wv = 1.0 / o.kw_prior_vertical_sd_per_s;
+    prior(2, 2) += wv * wv - wp * wp;  // e_z is orthogonal to the horizontal heading
+  }
 
   double cost = 0.0;
-  if (!Evaluate(ph, theta, n, t0, o, ws, ws.base, &cost)) return est;
+  if (!Evaluate(ph, theta, n, t0, o, prior, ws, ws.base, &cost)) return est;
   double lambda = 1e-4;
   constexpr double kDv = 1e-4;   // m/s
   constexpr double kDkw = 1e-4;  // 1/s
@@ -124,7 +143,7 @@ FlightEstimate EstimateFlight(const PhysicsParams& physics, const MeasuredPoint*
       const double d = c < 6 ? kDv : kDkw;
       tp[c] += d;
       double unused = 0.0;
-      if (!Evaluate(ph, tp, n, t0, o, ws, ws.pert, &unused)) return est;
+      if (!Evaluate(ph, tp, n, t0, o, prior, ws, ws.pert, &unused)) return est;
       for (int i = 0; i < n; ++i)
         jac_block[i].col(c) = (ws.pert[static_cast<size_t>(i)] - ws.base[static_cast<size_t>(i)]) * (w_res / d);
     }
@@ -134,11 +153,8 @@ FlightEstimate EstimateFlight(const PhysicsParams& physics, const MeasuredPoint*
       jtr.noalias() += jac_block[i].transpose() * r;
     }
     if (o.fit_spin) {
-      const double wp = 1.0 / o.kw_prior_sd_per_s;
-      for (int k = 0; k < 3; ++k) {
-        jtj(6 + k, 6 + k) += wp * wp;
-        jtr(6 + k) += wp * wp * (theta(6 + k) - o.kw_prior_per_s(k));
-      }
+      jtj.block<3, 3>(6, 6) += prior;
+      jtr.segment<3>(6) += prior * (theta.segment<3>(6) - o.kw_prior_per_s);
     } else {
       for (int k = 6; k < 9; ++k) jtj(k, k) = 1.0;  // kw held: zero step
     }
@@ -151,7 +167,7 @@ FlightEstimate EstimateFlight(const PhysicsParams& physics, const MeasuredPoint*
       Vec9 trial = theta + step;
       if (!o.fit_spin) trial.segment<3>(6) = theta.segment<3>(6);
       double trial_cost = 0.0;
-      if (Evaluate(ph, trial, n, t0, o, ws, ws.pert, &trial_cost) && trial_cost <= cost) {
+      if (Evaluate(ph, trial, n, t0, o, prior, ws, ws.pert, &trial_cost) && trial_cost <= cost) {
         const double gain = cost - trial_cost;
         theta = trial;
         ws.base = ws.pert;

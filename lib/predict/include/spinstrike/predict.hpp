@@ -143,6 +143,13 @@ struct FlightEstimate {
 struct EstimatorOptions {
   double position_sd_cm = 0.3;     // expected measurement noise (weights the prior)
   double kw_prior_sd_per_s = 0.5;  // prior sd of each kw component around kw_prior
+  // Prior sd of the kw component along the horizontal flight direction (spin along the
+  // flight: the flight barely shows it, the bounce turns it into a sideways kick); 0 = the
+  // same as the others. The heading is taken from the initial guess's velocity.
+  double kw_prior_along_sd_per_s = 0.0;
+  // Prior sd of the vertical kw component (sidespin: curves the flight sideways); 0 = the same
+  // as the others.
+  double kw_prior_vertical_sd_per_s = 0.0;
   Eigen::Vector3d kw_prior_per_s = Eigen::Vector3d::Zero();
   bool fit_spin = true;            // false: kw is fixed at kw_prior
   int max_iterations = 8;
