@@ -15,3 +15,8 @@ function(spinstrike_install target)
     install(DIRECTORY ${dir}/include/spinstrike DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   endif()
 endfunction()
+
+# The camera side of the package is spinstrike::vision (ball detector and ROI tracker) and
+# spinstrike::io, the parameter-file reader vision loads its config with: a link-only
+# dependency of the static vision library, so it is exported too (lib/vision/CMakeLists.txt
+# installs both). The config file finds OpenCV for them (cmake/spinstrikeConfig.cmake.in).

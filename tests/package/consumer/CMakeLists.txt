@@ -3,6 +3,7 @@
 cmake_minimum_required(VERSION 3.22)
 project(spinstrike_consumer CXX)
 set(CMAKE_CXX_STANDARD 17)
-find_package(spinstrike REQUIRED)
+# The camera side too: spinstrike::vision (the config file finds OpenCV for it).
+find_package(spinstrike REQUIRED COMPONENTS vision)
 add_executable(consumer main.cpp)
-target_link_libraries(consumer PRIVATE spinstrike::runtime)
+target_link_libraries(consumer PRIVATE spinstrike::runtime spinstrike::vision)

@@ -1,8 +1,12 @@
 // Links the installed spinstrike runtime (spinstrike::runtime, <spinstrike/runtime.hpp>):
 // parameters built in code (the paper's Eq. 9-12, uniform fuzzy sets, the default robot),
 // one simulated topspin serve through the controller at 60 fps; exits 0 when a strike
-// command was planned and committed with joint targets.
+// command was planned and committed with joint targets, and the installed detector
+// (spinstrike::vision) finds an orange disc drawn into a 1280x1024 frame where it is.
 #include <spinstrike/runtime.hpp>
+#include <spinstrike/vision.hpp>
+
+#include <cmath>
 
 #include <algorithm>
 #include <cstdio>
@@ -29,6 +33,20 @@ LinearModel Paper(std::vector<double> coef) {
   m.features = PaperFeatures();
   m.coef = std::move(coef);
   return m;
+}
+
+// An orange disc (BGR 20, 120, 250) of radius r_px at (u, v) on a grey 1280x1024 frame;
+// the detector must find it to a fraction of a pixel.
+bool DetectorFindsADisc(double u, double v, double r_px) {
+  cv::Mat frame(1024, 1280, CV_8UC3, cv::Scalar(90, 90, 90));
+  for (int y = 0; y < frame.rows; ++y)
+    for (int x = 0; x < frame.cols; ++x)
+      if (std::hypot(x - u, y - v) <= r_px) frame.at<cv::Vec3b>(y, x) = cv::Vec3b(20, 120, 250);
+  BallDetector detector;
+  const Detection d = detector.DetectFullFrame(frame);
+  std::printf("detector: %s at (%.2f, %.2f) px, radius %.2f px (drawn at (%.2f, %.2f), %.1f)\n", ToString(d.status),
+              d.u_px, d.v_px, d.radius_px, u, v, r_px);
+  return d.found && std::hypot(d.u_px - u, d.v_px - v) < 0.5 && std::abs(d.radius_px - r_px) < 1.0;
 }
 
 }  // namespace
@@ -72,5 +90,6 @@ int main() {
   std::printf("spin %s, x_hp %.1f cm, z_hp %.1f cm, contact at %.1f ms, tilt %.1f deg, rail %.1f cm, swing start %.1f ms (%s)\n",
               ToString(c.spin), c.refined.x_hp_cm, c.refined.z_hp_cm, c.t_contact_ms, c.tilt_deg, c.plan.rail_x_cm,
               c.plan.swing_start_ms, ToString(controller.state()));
-  return planned && c.ok && controller.state() == ThrowState::kCommitted ? 0 : 1;
+  const bool detected = DetectorFindsADisc(640.3, 512.7, 8.0);
+  return planned && c.ok && controller.state() == ThrowState::kCommitted && detected ? 0 : 1;
 }
