@@ -55,6 +55,22 @@ StadiumFit FitStadium(double area, double cxx, double cyy, double cxy) {
   return f;
 }
 
+// Angular sector (of kSectors) of an offset from a blob's centre, for the local background.
+// A polynomial atan2 (error < 0.005 rad): the sectors are 30 degrees wide.
+constexpr int kSectors = 12;
+constexpr int kRingCapacity = 4096;  // background ring pixels kept per blob
+inline int Sector(double dx, double dy) {
+  const double ax = std::abs(dx), ay = std::abs(dy);
+  if (ax + ay < 1e-12) return 0;
+  const double z = std::min(ax, ay) / std::max(ax, ay);
+  double a = z * (0.25 * kPi + 0.273 * (1.0 - z));  // atan(z) on [0, 1]
+  if (ay > ax) a = 0.5 * kPi - a;
+  if (dx < 0) a = kPi - a;
+  if (dy < 0) a = 2.0 * kPi - a;
+  const int k = static_cast<int>(a * (kSectors / (2.0 * kPi)));
+  return std::clamp(k, 0, kSectors - 1);
+}
+
 // Distance of (x, y) from the segment of half length h along (ca, sa) through (cx, cy).
 inline double SegmentDistance(double x, double y, double cx, double cy, const StadiumFit& f) {
   const double dx = x - cx, dy = y - cy;
@@ -258,11 +274,15 @@ bool BallDetector::Measure(const cv::Mat& bgr, const View& view, const Blob& blo
 
 // Sub-pixel centre from the ball's coverage of each pixel near the blob: every pixel's
 // colour is unmixed between the local background (median of a ring around the blob) and
-// the ball (mean of the blob's core). Pixels that are no mix of the two (a white line)
-// weigh nothing. For a disc of radius r blurred along a segment of length L the coverage
-// has area pi r^2 and second moments r^2/4 across and r^2/4 + L^2/12 along, whatever the
-// threshold cut off; the region is re-fitted to the coverage twice so the blurred tails
-// are inside it. Leaves u, v, fit unchanged when the colours do not separate.
+// the local ball colour. The ball colour is a linear field fitted to the blob's core
+// (per channel, c(x, y) = c0 + gx dx + gy dy), evaluated at the nearest point of the core:
+// a lit ball is brighter on one side, and unmixing its dark side against the mean ball
+// colour would count fully covered pixels there as partly covered and pull the centre
+// toward the light. Pixels that are no mix of the two (a white line) weigh nothing. For a
+// disc of radius r blurred along a segment of length L the coverage has area pi r^2 and
+// second moments r^2/4 across and r^2/4 + L^2/12 along, whatever the threshold cut off;
+// the region is re-fitted to the coverage twice so the blurred tails are inside it.
+// Leaves u, v, fit unchanged when the colours do not separate.
 void BallDetector::SoftMoments(const cv::Mat& bgr, const View& view, const Blob& blob, int label, double cx,
                                double cy, const StadiumFit& mask_fit, double& u, double& v, StadiumFit& fit) const {
   const int w = view.width;
@@ -270,38 +290,102 @@ void BallDetector::SoftMoments(const cv::Mat& bgr, const View& view, const Blob&
   const double r = mask_fit.radius;
   const int x0 = std::max(blob.min_x - 6, 0), x1 = std::min(blob.max_x + 6, view.width - 1);
   const int y0 = std::max(blob.min_y - 6, 0), y1 = std::min(blob.max_y + 6, view.height - 1);
-  double core[3] = {0, 0, 0};
+  // Core sums about the mask centroid: colour, colour x offset, offset second moments.
+  double core[3] = {0, 0, 0}, core_x[3] = {0, 0, 0}, core_y[3] = {0, 0, 0};
+  double sxx = 0, syy = 0, sxy = 0, sx = 0, sy = 0;
   int n_core = 0;
-  std::array<std::array<int, 256>, 3> hist{};
+  double core_r = 0.0;
+  // Ring pixels (colour and angular sector about the mask centroid) for the background.
+  std::array<std::array<std::uint8_t, 3>, kRingCapacity> ring;
+  std::array<std::uint8_t, kRingCapacity> ring_sector;
   int n_bg = 0;
   for (int pass = 0; pass < 2 && n_core == 0; ++pass) {
-    const double core_r = pass == 0 ? r - 1.5 : r + 1.0;
+    core_r = pass == 0 ? r - 1.5 : r + 1.0;
     for (int y = y0; y <= y1; ++y) {
       for (int x = x0; x <= x1; ++x) {
         const int idx = y * w + x;
         const double d = SegmentDistance(x, y, cx, cy, mask_fit);
         const std::uint8_t* p = pixel(x, y);
         if (view.labels[idx] == label && d <= core_r) {
-          for (int c = 0; c < 3; ++c) core[c] += p[c];
+          const double dx = x - cx, dy = y - cy;
+          for (int c = 0; c < 3; ++c) {
+            core[c] += p[c];
+            core_x[c] += p[c] * dx;
+            core_y[c] += p[c] * dy;
+          }
+          sx += dx;
+          sy += dy;
+          sxx += dx * dx;
+          syy += dy * dy;
+          sxy += dx * dy;
           ++n_core;
         } else if (pass == 0 && !view.mask[idx] && d >= r + 2.5 && d <= r + 4.5) {
-          for (int c = 0; c < 3; ++c) ++hist[static_cast<size_t>(c)][p[c]];
-          ++n_bg;
+          if (n_bg < kRingCapacity) {  // enough for the largest accepted streak's ring
+            ring[static_cast<size_t>(n_bg)] = {p[0], p[1], p[2]};
+            ring_sector[static_cast<size_t>(n_bg)] = static_cast<std::uint8_t>(Sector(x - cx, y - cy));
+            ++n_bg;
+          }
         }
       }
     }
   }
   if (n_core == 0 || n_bg < 8) return;
-  double bg[3], dir[3], dir2 = 0.0;
+  // Background: per-channel median of the whole ring, and of each angular sector that has
+  // enough pixels (a ball in front of the table's edge has two backgrounds).
+  double bg[3], sector_bg[kSectors][3], mean[3], gx[3] = {0, 0, 0}, gy[3] = {0, 0, 0}, dir2 = 0.0;
+  {
+    std::array<std::uint8_t, kRingCapacity> values;
+    for (int c = 0; c < 3; ++c) {
+      for (int i = 0; i < n_bg; ++i) values[static_cast<size_t>(i)] = ring[static_cast<size_t>(i)][static_cast<size_t>(c)];
+      std::nth_element(values.begin(), values.begin() + n_bg / 2, values.begin() + n_bg);
+      bg[c] = values[static_cast<size_t>(n_bg / 2)];
+    }
+    for (int k = 0; k < kSectors; ++k) {
+      for (int c = 0; c < 3; ++c) {
+        int m = 0;
+        for (int i = 0; i < n_bg; ++i)
+          if (ring_sector[static_cast<size_t>(i)] == k) values[static_cast<size_t>(m++)] = ring[static_cast<size_t>(i)][static_cast<size_t>(c)];
+        if (m < 4) {
+          sector_bg[k][c] = bg[c];
+          continue;
+        }
+        std::nth_element(values.begin(), values.begin() + m / 2, values.begin() + m);
+        sector_bg[k][c] = values[static_cast<size_t>(m / 2)];
+      }
+    }
+  }
+  // Linear colour field by least squares about the core's own centroid (mx, my).
+  const double mx = sx / n_core, my = sy / n_core;
+  const double cxx = sxx / n_core - mx * mx, cyy = syy / n_core - my * my, cxy_ = sxy / n_core - mx * my;
+  const double det = cxx * cyy - cxy_ * cxy_;
+  const bool gradient = n_core >= 12 && det > 0.25;  // core at least a few pixels across both ways
   for (int c = 0; c < 3; ++c) {
-    int seen = 0, level = 0;
-    while (level < 255 && (seen += hist[static_cast<size_t>(c)][static_cast<size_t>(level)]) * 2 < n_bg) ++level;
-    bg[c] = level;
-    dir[c] = core[c] / n_core - bg[c];
-    dir2 += dir[c] * dir[c];
+    mean[c] = core[c] / n_core;
+    if (gradient) {
+      const double bx = core_x[c] / n_core - mean[c] * mx, by = core_y[c] / n_core - mean[c] * my;
+      gx[c] = (cyy * bx - cxy_ * by) / det;
+      gy[c] = (cxx * by - cxy_ * bx) / det;
+    }
+    const double d = mean[c] - bg[c];
+    dir2 += d * d;
   }
   if (dir2 < 900.0) return;  // ball and background colours closer than ~30 levels
-  const double max_residual2 = 0.04 * dir2 + 100.0;  // 20 % of the colour step plus noise
+  // A sector whose median lies on the line from the ring's median toward the ball colour
+  // (within 10 % of the step) sees the ball's own blurred tail, not another background.
+  for (int k = 0; k < kSectors; ++k) {
+    double t = 0.0, diff[3];
+    for (int c = 0; c < 3; ++c) {
+      diff[c] = sector_bg[k][c] - bg[c];
+      t += diff[c] * (mean[c] - bg[c]);
+    }
+    t /= dir2;
+    double res2 = 0.0;
+    for (int c = 0; c < 3; ++c) res2 += (diff[c] - t * (mean[c] - bg[c])) * (diff[c] - t * (mean[c] - bg[c]));
+    if (t > 0.05 && res2 < 0.01 * dir2 + 100.0)
+      for (int c = 0; c < 3; ++c) sector_bg[k][c] = bg[c];
+  }
+  // The core stadium the field is trusted in (about the mask centroid, the mask's axis).
+  const double core_half = mask_fit.half_length, core_reach = std::max(core_r, 0.5);
   double ru = cx, rv = cy;  // region: a stadium around the coverage
   StadiumFit region = mask_fit;
   double region_r = r + 2.0;
@@ -317,16 +401,31 @@ void BallDetector::SoftMoments(const cv::Mat& bgr, const View& view, const Blob&
         const int idx = y * w + x;
         if (view.mask[idx] && view.labels[idx] != label) continue;
         if (SegmentDistance(x, y, ru, rv, region) > region_r) continue;
-        const std::uint8_t* p = pixel(x, y);
-        double diff[3], t = 0.0;
-        for (int c = 0; c < 3; ++c) {
-          diff[c] = p[c] - bg[c];
-          t += diff[c] * dir[c];
+        // Nearest point of the core stadium, relative to the core centroid.
+        const double ox = x - cx, oy = y - cy;
+        double a = ox * mask_fit.cos_a + oy * mask_fit.sin_a, b = -ox * mask_fit.sin_a + oy * mask_fit.cos_a;
+        const double a_seg = std::clamp(a, -core_half, core_half);
+        const double off = std::hypot(a - a_seg, b);
+        if (off > core_reach) {
+          const double k = core_reach / off;
+          a = a_seg + (a - a_seg) * k;
+          b *= k;
         }
-        t /= dir2;
+        const double ex = a * mask_fit.cos_a - b * mask_fit.sin_a - mx, ey = a * mask_fit.sin_a + b * mask_fit.cos_a - my;
+        const std::uint8_t* p = pixel(x, y);
+        const double* local_bg = sector_bg[Sector(x - cx, y - cy)];
+        double diff[3], dir[3], t = 0.0, d2 = 0.0;
+        for (int c = 0; c < 3; ++c) {
+          dir[c] = mean[c] + gx[c] * ex + gy[c] * ey - local_bg[c];
+          diff[c] = p[c] - local_bg[c];
+          t += diff[c] * dir[c];
+          d2 += dir[c] * dir[c];
+        }
+        if (d2 < 0.25 * dir2) d2 = 0.25 * dir2;  // a field gone dark near the background: keep the mean step
+        t /= d2;
         double res2 = 0.0;
         for (int c = 0; c < 3; ++c) res2 += (diff[c] - t * dir[c]) * (diff[c] - t * dir[c]);
-        if (res2 > max_residual2 && view.labels[idx] != label) continue;
+        if (res2 > 0.04 * d2 + 100.0 && view.labels[idx] != label) continue;  // 20 % of the step plus noise
         const double wgt = std::clamp(t, 0.0, 1.0);
         const double dx = x - ru, dy = y - rv;  // about the region centre, for precision
         sw += wgt;
@@ -339,11 +438,11 @@ void BallDetector::SoftMoments(const cv::Mat& bgr, const View& view, const Blob&
     }
     if (sw < 1.0) return;
     const double mu = swx / sw, mv = swy / sw;
-    const double cxx = swxx / sw - mu * mu, cyy = swyy / sw - mv * mv, cxy = swxy / sw - mu * mv;
+    const double vxx = swxx / sw - mu * mu, vyy = swyy / sw - mv * mv, vxy = swxy / sw - mu * mv;
     ru += mu;
     rv += mv;
-    const double spread = std::sqrt(0.25 * (cxx - cyy) * (cxx - cyy) + cxy * cxy);
-    const double angle = 0.5 * std::atan2(2.0 * cxy, cxx - cyy);
+    const double spread = std::sqrt(0.25 * (vxx - vyy) * (vxx - vyy) + vxy * vxy);
+    const double angle = 0.5 * std::atan2(2.0 * vxy, vxx - vyy);
     region.cos_a = std::cos(angle);
     region.sin_a = std::sin(angle);
     region.radius = std::sqrt(sw / kPi);
