@@ -24,16 +24,15 @@ namespace fs = std::filesystem;
 
 // The default suite renders one throw (LABELS cli); the slow variant four (LABELS slow).
 constexpr int kThrows = SPINSTRIKE_VIDEO_THROWS;
-// Centre error bound. The goal is a mean <= 0.3 px; the shaded rendered ball measures
-// ~0.5 px (soft-moment unmixing against the mean ball colour is pulled toward the lit side,
-// docs/vision.md), so the slow variant asserts the goal (open) and the default suite guards
-// the measured level against regressions.
+// Centre error bound. The goal is a mean <= 0.3 px, asserted by the slow variant; the
+// default suite guards the measured level (~0.075 px since the shading-aware unmixing,
+// docs/vision.md; 0.5 px before).
 #if SPINSTRIKE_VIDEO_THROWS > 1
 #define VIDEO_SUITE RenderedVideoFourThrows
 constexpr double kCentreMeanPx = 0.3;
 #else
 #define VIDEO_SUITE RenderedVideo
-constexpr double kCentreMeanPx = 0.6;
+constexpr double kCentreMeanPx = 0.15;
 #endif
 constexpr double kExposureMs = 4.0;  // configs/paper-scenario.yml cameras.exposure_ms
 
@@ -118,10 +117,14 @@ TEST(VIDEO_SUITE, TrackerFindsTheBallInNearlyEveryVisibleFrameNearTheProjectedTr
   const size_t n = truth.at("frame").size();
   ASSERT_GT(n, 50u * kThrows);
   std::vector<bool> both(n);
-  // Visible: the whole disc (projected radius + 1 px) inside the 1280x1024 image; a ball cut
-  // by the border is refused by design (at_image_border) and counted in neither group.
+  // Visible: the whole blurred ball (projected radius + half the exposure's streak + 1 px)
+  // inside the 1280x1024 image; a ball cut by the border is refused by design
+  // (at_image_border) and counted in neither group. (Counting the disc without its streak
+  // once counted a ball whose smear touched the bottom edge as visible and missed.)
   auto inside = [&](const std::string& c, size_t i) {
-    const double u = truth.at(c + "u")[i], v = truth.at(c + "v")[i], r = truth.at(c + "r")[i] + 1.0;
+    const double blur = truth.at(c + "_blur_px")[i];
+    const double u = truth.at(c + "u")[i], v = truth.at(c + "v")[i],
+                 r = truth.at(c + "r")[i] + 0.5 * (std::isfinite(blur) ? blur : 0.0) + 1.0;
     return std::isfinite(u) && u - r >= 0 && u + r <= 1279 && v - r >= 0 && v + r <= 1023;
   };
   for (size_t i = 0; i < n; ++i) both[i] = inside("l", i) && inside("r", i);
@@ -156,9 +159,8 @@ TEST(VIDEO_SUITE, TrackerFindsTheBallInNearlyEveryVisibleFrameNearTheProjectedTr
     std::printf("camera %s: found %d/%d visible-in-both frames, centre error mean %.3f max %.3f px; "
                 "%d false detections on %d frames without the ball\n",
                 side.c_str(), c.found, c.visible, c.err_sum / std::max(1, c.found), c.err_max, c.false_found, c.idle);
-    // 99 % of one throw's ~55 frames allows no miss; the right camera misses one ball near the
-    // image's edge (at_image_border, open), so the one-throw variant allows a single miss.
-    EXPECT_GE(c.found, std::min(0.99 * c.visible, c.visible - 1.0)) << side;
+    // 99 % of one throw's ~55 frames allows no miss.
+    EXPECT_GE(c.found, 0.99 * c.visible) << side;
     EXPECT_LE(c.err_sum / std::max(1, c.found), kCentreMeanPx) << side;
     EXPECT_LE(c.err_max, 1.5) << side;
     EXPECT_EQ(c.false_found, 0) << side;

@@ -49,7 +49,7 @@ struct Figures {
 };
 
 // Tracks `throws` served balls (seeded) in one camera at 60 fps over each whole flight;
-// counts frames where the whole ball (projected radius + 1 px) is inside the image.
+// counts frames where the whole blurred ball is inside the image.
 Figures Measure(CentreMethod method, int cam, int throws, std::uint64_t seed, bool verbose) {
   const Rig& s = TheRig();
   const PinholeCamera& c = cam == 0 ? s.rig.left : s.rig.right;
@@ -68,7 +68,10 @@ Figures Measure(CentreMethod method, int cam, int throws, std::uint64_t seed, bo
       const auto mid = ExposureSamples(&th, t + e_ms / 2, 0.0, 1);
       if (mid.empty() || !c.Sees(mid[0], r_cm)) continue;
       const Eigen::Vector2d uv = c.Project(mid[0]);
-      const double r = c.ApparentRadiusPx(mid[0], r_cm) + 1.0;
+      // The whole blurred ball: radius + half the streak over the exposure + 1 px.
+      const auto ends = ExposureSamples(&th, t - e_ms / 2, 2 * e_ms, 2);
+      const double streak = ends.size() == 2 ? (c.Project(ends[1]) - c.Project(ends[0])).norm() : 0.0;
+      const double r = c.ApparentRadiusPx(mid[0], r_cm) + 0.5 * streak + 1.0;
       const cv::Mat img = renderer.RenderBall(ExposureSamples(&th, t, e_ms, n_sub), n_sub, r_cm,
                                               seed * 1000 + static_cast<std::uint64_t>(k * 100 + frame));
       const Detection d = tracker.Track(img, t);

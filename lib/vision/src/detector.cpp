@@ -405,7 +405,7 @@ void BallDetector::SoftMoments(const cv::Mat& bgr, const View& view, const Blob&
         const double ox = x - cx, oy = y - cy;
         double a = ox * mask_fit.cos_a + oy * mask_fit.sin_a, b = -ox * mask_fit.sin_a + oy * mask_fit.cos_a;
         const double a_seg = std::clamp(a, -core_half, core_half);
-        const double off = std::hypot(a - a_seg, b);
+        const double off = std::sqrt((a - a_seg) * (a - a_seg) + b * b);
         if (off > core_reach) {
           const double k = core_reach / off;
           a = a_seg + (a - a_seg) * k;
