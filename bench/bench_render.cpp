@@ -3,7 +3,10 @@
 // Run: build/bench/bench_render
 #include <benchmark/benchmark.h>
 
+#include <cstdio>
+#include <filesystem>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
 #include <optional>
 
 #include "spinstrike/render.hpp"
@@ -78,6 +81,32 @@ void BM_EncodeStereoPng(benchmark::State& state) {
   state.counters["bytes_per_image"] = static_cast<double>(bytes.size());
 }
 BENCHMARK(BM_EncodeStereoPng)->Unit(benchmark::kMillisecond);
+
+// FFV1 encoding and writing of rendered stereo frames (what `simulate --render video`
+// does per frame after rendering), into a scratch AVI.
+void BM_WriteStereoFfv1(benchmark::State& state) {
+  const Setup* s = Shared();
+  if (s == nullptr) return state.SkipWithError("setup failed");
+  Rng rng(3);
+  const SimulatedThrow th = LaunchThrow(s->scenario, rng, 0.0);
+  const int n = s->options.motion_samples;
+  std::vector<cv::Mat> frames;
+  for (int k = 0; k < 8; ++k)
+    frames.push_back(s->left->RenderBall(ExposureSamples(&th, 350.0 + 16.7 * k, s->options.exposure_ms, n), n, 2.0, k + 1));
+  const std::string path = (std::filesystem::temp_directory_path() / "spinstrike_bench_ffv1.avi").string();
+  cv::VideoWriter writer;
+  if (!writer.open(path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('F', 'F', 'V', '1'), 60.0, frames[0].size(), true))
+    return state.SkipWithError("no FFV1 writer");
+  size_t i = 0;
+  for (auto _ : state) {
+    writer.write(frames[i++ % frames.size()]);
+    writer.write(frames[i++ % frames.size()]);
+  }
+  writer.release();
+  state.counters["bytes_per_image"] = static_cast<double>(std::filesystem::file_size(path)) / (2.0 * state.iterations());
+  std::filesystem::remove(path);
+}
+BENCHMARK(BM_WriteStereoFfv1)->Unit(benchmark::kMillisecond);
 
 void BM_RenderChessboardPair(benchmark::State& state) {
   const Setup* s = Shared();

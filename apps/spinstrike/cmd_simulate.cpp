@@ -75,7 +75,7 @@ void RegisterSimulate(CLI::App& app, Runner& runner) {
       "Simulate launcher serves, ball flight (drag + Magnus, Nakashima bounce) and the 60 fps stereo rig.\n"
       "Writes into --out: detections.csv, positions.csv, truth.csv (per throw), truth_frames.csv,\n"
       "stereo.yml (the true rig) and summary.md; prints kept/rejected counts per reason.\n"
-      "With --render images|video also left/ right/ PNG frames or left.avi right.avi (FFV1, lossless),\n"
+      "With --render images|video also left/ right/ PNG frames or left.avi right.avi (HuffYUV or FFV1, lossless),\n"
       "frames.csv (frame,t_ms timestamps) and render_truth.csv; with --chessboards N, chessboards/ with\n"
       "N stereo pairs, stereo_calib.xml (image list), stereo.yml and truth.yml (poses, true corners).\n"
       "With --params DIR --strike (closed loop): every kept throw is predicted, the fuzzy tilt and the\n"

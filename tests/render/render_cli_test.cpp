@@ -76,7 +76,7 @@ TEST(RenderCli, VideoOfOneThrowHasOneTimestampRowPerFrameMatchingTheLog) {
   const RunResult r = Spinstrike("simulate --config " + kPaper + " --out " + out +
                                  " --throws 2 --seed 4 --render video --render-throws 1 --quiet");
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find("FFV1"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(lossless)"), std::string::npos) << r.out;  // HuffYUV where it reads back bit-exact, else FFV1
   auto frames = Table(out + "/frames.csv");
   auto truth = Table(out + "/render_truth.csv");
   auto det = Table(out + "/detections.csv");

@@ -42,17 +42,46 @@ struct VideoFile {
   }
 };
 
-// Opens a video with the best codec this OpenCV has: FFV1 (lossless) or MJPG at quality 100.
+// True when a HuffYUV AVI written by this OpenCV/FFmpeg reads back bit-exact (it does on
+// Debian 12's OpenCV 4.6 + FFmpeg 5.1, which store it as RGB; a build that converted it to
+// YUV 4:2:2 would not). Probed once per process with two noisy frames.
+bool HuffYuvIsLossless(const std::string& probe_path, cv::Size size) {
+  cv::Mat frame(size, CV_8UC3);
+  cv::randu(frame, 0, 256);
+  {
+    cv::VideoWriter w;
+    if (!w.open(probe_path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('H', 'F', 'Y', 'U'), 60.0, size, true)) return false;
+    w.write(frame);
+    w.write(255 - frame);
+  }
+  bool exact = true;
+  {
+    cv::VideoCapture r(probe_path, cv::CAP_FFMPEG);
+    cv::Mat a, b;
+    exact = r.read(a) && r.read(b) && a.size() == size && a.type() == CV_8UC3 &&
+            cv::norm(a, frame, cv::NORM_INF) == 0 && cv::norm(b, 255 - frame, cv::NORM_INF) == 0;
+  }
+  std::error_code ec;
+  std::filesystem::remove(probe_path, ec);
+  return exact;
+}
+
+// Opens a video with the fastest lossless codec this OpenCV has: HuffYUV (~12 ms CPU per
+// 1280x1024 frame, 2.2 MB), else FFV1 (~80 ms, 1.8 MB), else MJPG at quality 100 (lossy).
 Result<std::string> OpenVideo(VideoFile& video, const std::string& path, double fps, cv::Size size) {
   video.path = path;
   video.tmp_path = path.substr(0, path.size() - 4) + ".tmp-render.avi";
+  static const bool huffyuv = HuffYuvIsLossless(path.substr(0, path.size() - 4) + ".tmp-probe.avi", size);
+  if (huffyuv &&
+      video.writer.open(video.tmp_path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('H', 'F', 'Y', 'U'), fps, size, true))
+    return std::string("HuffYUV (lossless)");
   if (video.writer.open(video.tmp_path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('F', 'F', 'V', '1'), fps, size, true))
     return std::string("FFV1 (lossless)");
   if (video.writer.open(video.tmp_path, cv::CAP_ANY, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps, size, true)) {
     video.writer.set(cv::VIDEOWRITER_PROP_QUALITY, 100);
     return std::string("MJPG (quality 100)");
   }
-  return Error{path + ": cannot open a video writer (neither FFV1 nor MJPG is available in this OpenCV)"};
+  return Error{path + ": cannot open a video writer (none of HuffYUV, FFV1, MJPG is available in this OpenCV)"};
 }
 
 // A frame appears complete or not at all (temporary name, then rename). Unlike

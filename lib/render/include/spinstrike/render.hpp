@@ -149,7 +149,7 @@ struct LogRenderSettings {
 
 struct LogRenderSummary {
   long long frames = 0;      // stereo frames rendered
-  std::string codec;         // video: "FFV1 (lossless)" or "MJPG (quality 100)"; images: "PNG"
+  std::string codec;         // video: "HuffYUV (lossless)", "FFV1 (lossless)" or "MJPG (quality 100)"; images: "PNG"
   std::vector<std::string> files;
   double render_ms = 0, write_ms = 0;  // wall time spent rendering and encoding/writing
   std::string BriefReport() const;
