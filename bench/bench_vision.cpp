@@ -1,15 +1,20 @@
 // Ball detection per 1280x1024 frame: our tracker (window search) and full-frame search
 // against the straightforward OpenCV pipeline (full-frame cvtColor to HSV, inRange,
-// findContours, minEnclosingCircle of the largest contour), on the same synthetic throw
-// with known centres. Prints the accuracy of each against the truth first.
+// findContours, minEnclosingCircle of the largest contour), on the same frames with known
+// centres: a synthetic throw (flat-coloured disc, tests/vision/synthetic_scene.hpp; argument
+// 0) and a served ball from the real renderer (Lambert-shaded, lib/render, against the
+// projection of the simulator's position at mid-exposure; argument 1). Prints the accuracy
+// of each against the truth first.
 // Run: build/bench/bench_vision   (OpenCV runs single-threaded, as a per-camera thread would)
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "spinstrike/render.hpp"
 #include "spinstrike/vision.hpp"
 #include "synthetic_scene.hpp"
 
@@ -52,6 +57,46 @@ const Throw& TheThrow() {
   return th;
 }
 
+// The left camera's frames of one served ball (paper scenario) while it is wholly in the
+// image, with the projected truth at each exposure's midpoint.
+const Throw& RenderedThrow() {
+  static const Throw th = [] {
+    Throw t;
+    auto sc = LoadScenario(std::string(SPINSTRIKE_SOURCE_DIR) + "/configs/paper-scenario.yml");
+    if (!sc) std::abort();
+    const StereoRig rig = MakeRig(sc->rig);
+    RenderOptions o;
+    o.exposure_ms = sc->rig.exposure_ms;
+    auto renderer = CameraRenderer::Create(rig.left, sc->geometry, o);
+    if (!renderer) std::abort();
+    Rng rng(21);
+    const SimulatedThrow ball = LaunchThrow(*sc, rng, 0.0);
+    const double r_cm = MToCm(sc->ball.radius_m);
+    for (double time = 0; time + o.exposure_ms < ball.t_end_ms(); time += 1000.0 / 60.0) {
+      const auto mid = ExposureSamples(&ball, time + o.exposure_ms / 2, 0.0, 1);
+      const auto ends = ExposureSamples(&ball, time - o.exposure_ms / 2, 2 * o.exposure_ms, 2);
+      if (mid.empty() || ends.size() != 2 || !rig.left.Sees(mid[0], r_cm)) continue;
+      const Eigen::Vector2d uv = rig.left.Project(mid[0]);
+      const double streak = (rig.left.Project(ends[1]) - rig.left.Project(ends[0])).norm();
+      const double reach = rig.left.ApparentRadiusPx(mid[0], r_cm) + 0.5 * streak + 1.0;
+      if (uv.x() < reach || uv.y() < reach || uv.x() + reach > 1279 || uv.y() + reach > 1023) continue;
+      synthetic::Ball b;
+      b.u_px = uv.x();
+      b.v_px = uv.y();
+      b.radius_px = rig.left.ApparentRadiusPx(mid[0], r_cm);
+      b.blur_du_px = streak;  // length only (for the printout)
+      t.frames.push_back(renderer->RenderBall(ExposureSamples(&ball, time, o.exposure_ms, o.motion_samples),
+                                              o.motion_samples, r_cm, 1000 + t.frames.size()));
+      t.truth.push_back(b);
+      t.t_ms.push_back(time);
+    }
+    return t;
+  }();
+  return th;
+}
+
+const Throw& Frames(int which) { return which == 0 ? TheThrow() : RenderedThrow(); }
+
 // The straightforward pipeline; the hue box is the detector's (no wrap in the defaults).
 struct Baseline {
   cv::Mat hsv, mask;
@@ -74,7 +119,7 @@ struct Baseline {
 };
 
 void BM_OpenCvBaseline(benchmark::State& state) {
-  const Throw& th = TheThrow();
+  const Throw& th = Frames(static_cast<int>(state.range(0)));
   Baseline baseline;
   DetectorConfig config;
   for (auto _ : state) {
@@ -87,10 +132,10 @@ void BM_OpenCvBaseline(benchmark::State& state) {
   state.counters["per_frame"] = benchmark::Counter(static_cast<double>(th.frames.size()),
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_OpenCvBaseline)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OpenCvBaseline)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_OursTracked(benchmark::State& state) {
-  const Throw& th = TheThrow();
+  const Throw& th = Frames(static_cast<int>(state.range(0)));
   BallTracker tracker;
   for (auto _ : state) {
     tracker.Reset();  // each pass starts untracked: frame 1 is a full-frame search
@@ -99,21 +144,21 @@ void BM_OursTracked(benchmark::State& state) {
   state.counters["per_frame"] = benchmark::Counter(static_cast<double>(th.frames.size()),
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_OursTracked)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_OursTracked)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 void BM_OursFullFrame(benchmark::State& state) {
-  const Throw& th = TheThrow();
+  const Throw& th = Frames(static_cast<int>(state.range(0)));
   BallDetector detector;
   for (auto _ : state)
     for (const cv::Mat& f : th.frames) benchmark::DoNotOptimize(detector.DetectFullFrame(f));
   state.counters["per_frame"] = benchmark::Counter(static_cast<double>(th.frames.size()),
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_OursFullFrame)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OursFullFrame)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // The window search alone, predicted from the truth of the two previous frames.
 void BM_OursWindowOnly(benchmark::State& state) {
-  const Throw& th = TheThrow();
+  const Throw& th = Frames(static_cast<int>(state.range(0)));
   BallDetector detector;
   for (auto _ : state) {
     for (size_t i = 2; i < th.frames.size(); ++i) {
@@ -129,14 +174,18 @@ void BM_OursWindowOnly(benchmark::State& state) {
   state.counters["per_frame"] = benchmark::Counter(static_cast<double>(th.frames.size() - 2),
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_OursWindowOnly)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_OursWindowOnly)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
-void PrintAccuracy() {
-  const Throw& th = TheThrow();
+void PrintAccuracy(int which) {
+  const Throw& th = Frames(which);
   const size_t n = th.frames.size();
-  std::printf("Accuracy on %zu synthetic 1280x1024 frames (radius 5-8 px, blur %.1f-%.1f px, noise sd 3):\n", n,
-              std::hypot(th.truth.front().blur_du_px, th.truth.front().blur_dv_px),
-              std::hypot(th.truth.back().blur_du_px, th.truth.back().blur_dv_px));
+  if (which == 0)
+    std::printf("Accuracy on %zu synthetic 1280x1024 frames (radius 5-8 px, blur %.1f-%.1f px, noise sd 3), arg 0:\n", n,
+                std::hypot(th.truth.front().blur_du_px, th.truth.front().blur_dv_px),
+                std::hypot(th.truth.back().blur_du_px, th.truth.back().blur_dv_px));
+  else
+    std::printf("Accuracy on %zu rendered 1280x1024 frames of one serve (left camera, radius %.1f-%.1f px, shaded, "
+                "4 ms blur, noise sd 2), arg 1:\n", n, th.truth.front().radius_px, th.truth.back().radius_px);
   std::vector<cv::Point2f> base(n);
   std::vector<bool> base_ok(n);
   {
@@ -190,7 +239,8 @@ void PrintAccuracy() {
 
 int main(int argc, char** argv) {
   cv::setNumThreads(1);
-  PrintAccuracy();
+  PrintAccuracy(0);
+  PrintAccuracy(1);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();
