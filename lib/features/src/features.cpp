@@ -1,5 +1,7 @@
 #include "spinstrike/features.hpp"
 
+#include "rk4_lanes.hpp"
+
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
@@ -44,6 +46,20 @@ void Advance(const DragModel& m, const Vector3d& a, double ref_speed, double dt_
   const int steps = std::max(1, static_cast<int>(std::ceil(std::abs(dt_ms) / kMaxStepMs)));
   const double h = MsToS(dt_ms) / steps;
   for (int i = 0; i < steps; ++i) Rk4(m, a, ref_speed, h, p, v);
+}
+
+using detail::kLanes;
+using detail::Lanes;
+
+void AdvanceLanes(const DragModel& m, double ref_speed, double dt_ms, Lanes& s) {
+  if (dt_ms == 0.0) return;
+  const int steps = std::max(1, static_cast<int>(std::ceil(std::abs(dt_ms) / kMaxStepMs)));
+  const double k = KPerCm(m), g = MToCm(m.gravity_m_s2), inv_ref = 1.0 / ref_speed, h = MsToS(dt_ms) / steps;
+#if defined(__x86_64__) && defined(__GNUC__)
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (avx2) return detail::Rk4LanesAvx2(k, g, inv_ref, h, steps, s);
+#endif
+  detail::Rk4Lanes(k, g, inv_ref, h, steps, s);
 }
 
 FitStatus CheckPoints(const TrackPoint* pts, int n) {
@@ -105,6 +121,18 @@ bool FitPolynomial(const TrackPoint* pts, int n, double t_ref_ms, int order, Pol
 
 }  // namespace
 
+namespace detail {
+namespace {
+typedef double V2 __attribute__((vector_size(16)));
+struct Sqrt2 {  // two scalar sqrts: GCC emits sqrtpd for them (x86-64) without errno
+  V2 operator()(V2 x) const { return V2{std::sqrt(x[0]), std::sqrt(x[1])}; }
+};
+}  // namespace
+void Rk4Lanes(double k, double g, double inv_ref, double h, int steps, Lanes& s) noexcept {
+  Rk4LanesImpl<V2, Sqrt2>(k, g, inv_ref, h, steps, s);
+}
+}  // namespace detail
+
 Vector3d DragAcceleration(const DragModel& model, const Vector3d& v_cm_s) noexcept {
   Vector3d a = -KPerCm(model) * v_cm_s.norm() * v_cm_s;
   a.z() -= MToCm(model.gravity_m_s2);
@@ -157,8 +185,12 @@ DragFit FitDragModel(const DragModel& model, const TrackPoint* pts, int n, doubl
   while (split < n && pts[split].t_ms < t_ref_ms) ++split;
 
   Vector3d weight = Vector3d::Ones();
-  constexpr int kPerturbed = 6;  // v (3) and a (3) by finite differences; p is exactly linear
+  // v (3) and a (3) by finite differences (p is exactly linear), walked together with the
+  // base trajectory as the 8 lanes of Lanes (lane 0 the base, lane 7 a copy of it).
+  constexpr int kPerturbed = 6;
   const double step[kPerturbed] = {1e-2, 1e-2, 1e-2, 1e-1, 1e-1, 1e-1};
+  double inv_step[kPerturbed];
+  for (int k = 0; k < kPerturbed; ++k) inv_step[k] = 1.0 / step[k];
   Mat9 JtWJ;
   Vector3d rss;
   for (int iter = 0; iter < kGaussNewtonIterations; ++iter) {
@@ -170,28 +202,44 @@ DragFit FitDragModel(const DragModel& model, const TrackPoint* pts, int n, doubl
     rss.setZero();
     // Walk each direction once, carrying the base and the perturbed states along.
     for (int dir = 0; dir < 2; ++dir) {
-      Vector3d p[kPerturbed + 1], v[kPerturbed + 1], a[kPerturbed + 1];
-      for (int k = 0; k <= kPerturbed; ++k) {
-        p[k] = theta.segment<3>(0);
-        v[k] = theta.segment<3>(3);
-        a[k] = theta.segment<3>(6);
-        if (k >= 1 && k <= 3) v[k](k - 1) += step[k - 1];
-        if (k >= 4) a[k](k - 4) += step[k - 1];
+      Lanes s;
+      for (int c = 0; c < 3; ++c) {
+        for (int l = 0; l < kLanes; ++l) {
+          s.p[c][l] = theta(c);
+          s.v[c][l] = theta(3 + c);
+          s.a[c][l] = theta(6 + c);
+        }
+        s.v[c][1 + c] += step[c];
+        s.a[c][4 + c] += step[3 + c];
       }
       double t = t_ref_ms;
       const int begin = dir == 0 ? split : split - 1, end = dir == 0 ? n : -1, inc = dir == 0 ? 1 : -1;
       for (int i = begin; i != end; i += inc) {
-        for (int k = 0; k <= kPerturbed; ++k) Advance(model, a[k], ref_speed, pts[i].t_ms - t, p[k], v[k]);
+        AdvanceLanes(model, ref_speed, pts[i].t_ms - t, s);
         t = pts[i].t_ms;
-        Eigen::Matrix<double, 3, 9> J;
-        J.block<3, 3>(0, 0).setIdentity();
-        for (int k = 1; k <= kPerturbed; ++k) J.col(2 + k) = (p[k] - p[0]) / step[k - 1];
-        const Vector3d r = Pos(pts[i]) - p[0];
-        rss += r.cwiseAbs2();
-        JtWJ.noalias() += J.transpose() * weight.asDiagonal() * J;
-        JtWr.noalias() += J.transpose() * weight.cwiseProduct(r);
+        // J = [I | D] with D = (dp/dv, dp/da) (3 x 6); accumulate the upper triangle of
+        // J^T W J and J^T W r (W = diag(weight)).
+        double D[3][kPerturbed], WD[3][kPerturbed];
+        for (int c = 0; c < 3; ++c) {
+          const double r = Pos(pts[i])(c) - s.p[c][0];
+          const double wr = weight(c) * r;
+          rss(c) += r * r;
+          JtWJ(c, c) += weight(c);
+          JtWr(c) += wr;
+          for (int k = 0; k < kPerturbed; ++k) {
+            D[c][k] = (s.p[c][1 + k] - s.p[c][0]) * inv_step[k];
+            WD[c][k] = weight(c) * D[c][k];
+            JtWJ(c, 3 + k) += WD[c][k];
+            JtWr(3 + k) += D[c][k] * wr;
+          }
+        }
+        for (int k = 0; k < kPerturbed; ++k)
+          for (int l = k; l < kPerturbed; ++l)
+            JtWJ(3 + k, 3 + l) += D[0][k] * WD[0][l] + D[1][k] * WD[1][l] + D[2][k] * WD[2][l];
       }
     }
+    for (int k = 0; k < 9; ++k)
+      for (int l = k + 1; l < 9; ++l) JtWJ(l, k) = JtWJ(k, l);
     // Jacobi-scaled solve (positions, velocities and accelerations differ in scale).
     const Vec9 d = JtWJ.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
     const Mat9 S = d.asDiagonal() * JtWJ * d.asDiagonal();
@@ -326,6 +374,164 @@ SpinResult ClassifySpin(const TrackPoint* pts, int count, const SpinOptions& o) 
   if (std::abs(r.score) >= o.threshold_sigmas && std::abs(r.az_cm_s2) >= o.min_abs_cm_s2)
     r.spin = r.az_cm_s2 < 0 ? SpinClass::kTop : SpinClass::kBack;
   return r;
+}
+
+}  // namespace spinstrike
+
+// ---------------------------------------------------------------------------------------
+// Segmenter
+
+namespace spinstrike {
+
+std::string SegmentOptions::Validate() const {
+  auto positive = [](double v) { return v > 0 && std::isfinite(v); };
+  if (!positive(max_gap_ms)) return "max_gap_ms: expected > 0";
+  if (!positive(gate_cm)) return "gate_cm: expected > 0";
+  if (!(gate_cm_per_s >= 0) || !std::isfinite(gate_cm_per_s)) return "gate_cm_per_s: expected >= 0";
+  if (!positive(max_speed_cm_s)) return "max_speed_cm_s: expected > 0";
+  if (!positive(new_launch_dy_cm)) return "new_launch_dy_cm: expected > 0";
+  if (min_points < 3) return "min_points: expected >= 3";
+  if (max_points < min_points) return "max_points: expected >= min_points";
+  if (!positive(ball_radius_cm)) return "ball_radius_cm: expected > 0";
+  return {};
+}
+
+Segmenter::Segmenter(const SegmentOptions& options, double gravity_cm_s2) noexcept
+    : o_(options), g_cm_s2_(gravity_cm_s2) {}
+
+void Segmenter::Reset() noexcept {
+  n_ = 0;
+  pool_n_ = 0;
+  close_pending_ = false;
+  outliers_ = fragments_ = 0;
+}
+
+const TrackPoint& Segmenter::Recent(int back) const noexcept { return recent_[(n_ - 1 - back) & 3]; }
+
+void Segmenter::Push(const TrackPoint& p) noexcept {
+  recent_[n_ & 3] = p;
+  ++n_;
+}
+
+void Segmenter::PopPool() noexcept {
+  for (int i = 1; i < pool_n_; ++i) pool_[i - 1] = pool_[i];
+  --pool_n_;
+}
+
+// Prediction from the last few points: mean velocity, corrected to the last point's time
+// with gravity, plus the gravity arc.
+bool Segmenter::Consistent(const TrackPoint& p) const noexcept {
+  const TrackPoint& last = Recent(0);
+  const double dt = MsToS(p.t_ms - last.t_ms);
+  const Vector3d a(0, 0, -g_cm_s2_);
+  Vector3d pred = Pos(last);
+  if (n_ >= 2) {
+    const TrackPoint& first = Recent(std::min(n_, 4) - 1);
+    const double span = MsToS(last.t_ms - first.t_ms);
+    const Vector3d v = (Pos(last) - Pos(first)) / span + a * (0.5 * span);
+    pred += v * dt + 0.5 * a * dt * dt;
+    // Through the table: reflect (a bounce between the frames; restitution ~0.9).
+    if (pred.z() < o_.ball_radius_cm) pred.z() = o_.ball_radius_cm + 0.9 * (o_.ball_radius_cm - pred.z());
+  }
+  const double gate = n_ >= 2 ? o_.gate_cm + o_.gate_cm_per_s * MsToS(p.t_ms - last.t_ms)
+                              : o_.max_speed_cm_s * dt + o_.gate_cm;
+  return (Pos(p) - pred).norm() <= gate;
+}
+
+bool Segmenter::Triple(const TrackPoint& a, const TrackPoint& b, const TrackPoint& c) const noexcept {
+  const double dab = MsToS(b.t_ms - a.t_ms), dbc = MsToS(c.t_ms - b.t_ms);
+  if (!(dab > 0) || !(dbc > 0)) return false;
+  const Vector3d v = (Pos(b) - Pos(a)) / dab;
+  if (v.norm() > o_.max_speed_cm_s) return false;
+  const Vector3d g(0, 0, -g_cm_s2_);
+  const Vector3d pred = Pos(b) + (v + g * (0.5 * dab)) * dbc + 0.5 * g * dbc * dbc;
+  return (Pos(c) - pred).norm() <= o_.gate_cm + o_.gate_cm_per_s * dbc;
+}
+
+void Segmenter::Close(Step* step) noexcept {
+  if (n_ == 0) return;
+  step->closed = true;
+  step->closed_points = n_;
+  if (n_ < o_.min_points) {
+    ++fragments_;
+    outliers_ += n_;
+  }
+  n_ = 0;
+}
+
+// Starts a track from three consistent pool points ending with the newest. While a track
+// is active, only a new launch (this far back toward the launcher) replaces it; otherwise
+// the active ball is re-acquired after the gating lost it (a bounce or a dropout it did
+// not predict well), if it could have got there.
+void Segmenter::TryStart(Step* step) noexcept {
+  const int m = pool_n_;
+  if (m < 3) return;
+  const Candidate c = pool_[m - 1];
+  for (int j = m - 1; j-- > 1;) {
+    for (int i = j; i-- > 0;) {
+      const Candidate a = pool_[i], b = pool_[j];
+      if (!Triple(a.p, b.p, c.p)) continue;
+      if (n_ > 0 && !(a.p.y_cm > Recent(0).y_cm + o_.new_launch_dy_cm)) {
+        const TrackPoint& last = Recent(0);
+        const double dt = MsToS(a.p.t_ms - last.t_ms);
+        if (!(dt > 0) || (Pos(a.p) - Pos(last)).norm() > o_.max_speed_cm_s * dt + o_.gate_cm) continue;
+      } else {
+        Close(step);
+        step->started = true;
+      }
+      outliers_ += m - 3;
+      pool_n_ = 0;
+      const Candidate joined[3] = {a, b, c};
+      step->count = 3;
+      for (int k = 0; k < 3; ++k) {
+        step->points[k] = joined[k].p;
+        step->ids[k] = joined[k].id;
+        Push(joined[k].p);
+      }
+      return;
+    }
+  }
+}
+
+Segmenter::Step Segmenter::Add(const TrackPoint& p, bool valid, long long id) noexcept {
+  Step step;
+  if (close_pending_) {
+    close_pending_ = false;
+    Close(&step);
+  }
+  // Expire pool points older than the gap: they joined nothing.
+  while (pool_n_ > 0 && p.t_ms - pool_[0].p.t_ms > o_.max_gap_ms) {
+    PopPool();
+    ++outliers_;
+  }
+  if (n_ > 0 && p.t_ms - Recent(0).t_ms > o_.max_gap_ms) Close(&step);
+  if (!valid) return step;
+  if (n_ > 0 && Consistent(p)) {
+    Push(p);
+    step.count = 1;
+    step.points[0] = p;
+    step.ids[0] = id;
+    if (n_ >= o_.max_points) close_pending_ = true;
+    return step;
+  }
+  step.rejected = n_ > 0;
+  if (pool_n_ == kPoolSize) {
+    PopPool();
+    ++outliers_;
+  }
+  pool_[pool_n_++] = {p, id};
+  TryStart(&step);
+  if (step.count > 0) step.rejected = false;
+  return step;
+}
+
+Segmenter::Step Segmenter::Finish() noexcept {
+  Step step;
+  close_pending_ = false;
+  Close(&step);
+  outliers_ += pool_n_;
+  pool_n_ = 0;
+  return step;
 }
 
 }  // namespace spinstrike
