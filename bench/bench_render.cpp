@@ -82,9 +82,10 @@ void BM_EncodeStereoPng(benchmark::State& state) {
 }
 BENCHMARK(BM_EncodeStereoPng)->Unit(benchmark::kMillisecond);
 
-// FFV1 encoding and writing of rendered stereo frames (what `simulate --render video`
-// does per frame after rendering), into a scratch AVI.
-void BM_WriteStereoFfv1(benchmark::State& state) {
+// Encoding and writing rendered stereo frames into a scratch AVI (what `simulate --render
+// video` does per frame after rendering): argument 0 FFV1, 1 HuffYUV (the default where it
+// reads back bit-exact, lib/render/src/log_renderer.cpp).
+void BM_WriteStereoVideo(benchmark::State& state) {
   const Setup* s = Shared();
   if (s == nullptr) return state.SkipWithError("setup failed");
   Rng rng(3);
@@ -93,10 +94,12 @@ void BM_WriteStereoFfv1(benchmark::State& state) {
   std::vector<cv::Mat> frames;
   for (int k = 0; k < 8; ++k)
     frames.push_back(s->left->RenderBall(ExposureSamples(&th, 350.0 + 16.7 * k, s->options.exposure_ms, n), n, 2.0, k + 1));
-  const std::string path = (std::filesystem::temp_directory_path() / "spinstrike_bench_ffv1.avi").string();
+  const std::string path = (std::filesystem::temp_directory_path() / "spinstrike_bench_video.avi").string();
   cv::VideoWriter writer;
-  if (!writer.open(path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('F', 'F', 'V', '1'), 60.0, frames[0].size(), true))
-    return state.SkipWithError("no FFV1 writer");
+  const int fourcc = state.range(0) == 0 ? cv::VideoWriter::fourcc('F', 'F', 'V', '1')
+                                         : cv::VideoWriter::fourcc('H', 'F', 'Y', 'U');
+  if (!writer.open(path, cv::CAP_FFMPEG, fourcc, 60.0, frames[0].size(), true))
+    return state.SkipWithError("no such video writer");
   size_t i = 0;
   for (auto _ : state) {
     writer.write(frames[i++ % frames.size()]);
@@ -106,7 +109,7 @@ void BM_WriteStereoFfv1(benchmark::State& state) {
   state.counters["bytes_per_image"] = static_cast<double>(std::filesystem::file_size(path)) / (2.0 * state.iterations());
   std::filesystem::remove(path);
 }
-BENCHMARK(BM_WriteStereoFfv1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WriteStereoVideo)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 void BM_RenderChessboardPair(benchmark::State& state) {
   const Setup* s = Shared();
