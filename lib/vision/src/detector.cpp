@@ -106,6 +106,8 @@ void BallDetector::EnsureCapacity(size_t pixels) {
   hsv_buf_.resize(3 * pixels);
   mask_buf_.resize(pixels);
   label_buf_.resize(pixels);
+  weight_buf_.resize(pixels);
+  weight_gen_.resize(pixels, 0u);
   pixels_.resize(pixels);
   points_.reserve(pixels);
 }
@@ -386,6 +388,10 @@ void BallDetector::SoftMoments(const cv::Mat& bgr, const View& view, const Blob&
   }
   // The core stadium the field is trusted in (about the mask centroid, the mask's axis).
   const double core_half = mask_fit.half_length, core_reach = std::max(core_r, 0.5);
+  if (++generation_ == 0) {  // wrapped: forget every cached weight
+    std::fill(weight_gen_.begin(), weight_gen_.end(), 0u);
+    generation_ = 1;
+  }
   double ru = cx, rv = cy;  // region: a stadium around the coverage
   StadiumFit region = mask_fit;
   double region_r = r + 2.0;
@@ -401,6 +407,20 @@ void BallDetector::SoftMoments(const cv::Mat& bgr, const View& view, const Blob&
         const int idx = y * w + x;
         if (view.mask[idx] && view.labels[idx] != label) continue;
         if (SegmentDistance(x, y, ru, rv, region) > region_r) continue;
+        // A pixel's weight does not depend on the region: computed once per blob.
+        if (weight_gen_[static_cast<size_t>(idx)] == generation_) {
+          const double wgt = weight_buf_[static_cast<size_t>(idx)];
+          const double dx = x - ru, dy = y - rv;
+          sw += wgt;
+          swx += wgt * dx;
+          swy += wgt * dy;
+          swxx += wgt * dx * dx;
+          swyy += wgt * dy * dy;
+          swxy += wgt * dx * dy;
+          continue;
+        }
+        weight_gen_[static_cast<size_t>(idx)] = generation_;
+        weight_buf_[static_cast<size_t>(idx)] = 0.0;
         // Nearest point of the core stadium, relative to the core centroid.
         const double ox = x - cx, oy = y - cy;
         double a = ox * mask_fit.cos_a + oy * mask_fit.sin_a, b = -ox * mask_fit.sin_a + oy * mask_fit.cos_a;
@@ -427,6 +447,7 @@ void BallDetector::SoftMoments(const cv::Mat& bgr, const View& view, const Blob&
         for (int c = 0; c < 3; ++c) res2 += (diff[c] - t * dir[c]) * (diff[c] - t * dir[c]);
         if (res2 > 0.04 * d2 + 100.0 && view.labels[idx] != label) continue;  // 20 % of the step plus noise
         const double wgt = std::clamp(t, 0.0, 1.0);
+        weight_buf_[static_cast<size_t>(idx)] = wgt;
         const double dx = x - ru, dy = y - rv;  // about the region centre, for precision
         sw += wgt;
         swx += wgt * dx;

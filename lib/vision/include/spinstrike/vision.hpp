@@ -179,6 +179,10 @@ class BallDetector {
   std::vector<int> pixels_;         // blob pixels (index y * width + x), flood-fill queue
   std::vector<Blob> blobs_;         // at most kMaxBlobs, the largest ones
   std::vector<cv::Point> points_;   // enclosing-circle input
+  // Soft-moment weights of the current blob's pixels, valid where weight_gen_ == generation_.
+  mutable std::vector<double> weight_buf_;
+  mutable std::vector<std::uint32_t> weight_gen_;
+  mutable std::uint32_t generation_ = 0;
   cv::Mat small_bgr_;               // the sampled frame
   static constexpr int kMaxBlobs = 64;
 };
