@@ -48,6 +48,59 @@ void Advance(const DragModel& m, const Vector3d& a, double ref_speed, double dt_
   for (int i = 0; i < steps; ++i) Rk4(m, a, ref_speed, h, p, v);
 }
 
+// LDL^T of a symmetric 9x9 matrix with Eigen::LDLT's pivoting (at step k the largest
+// |diagonal| among the remaining original diagonal entries, the first one on ties), so the
+// same pivots and the same D up to rounding, without Eigen's dynamic-size blocks (most of
+// its cost at this size). Factor() is false unless every pivot D_k > 1e-12 (the fit's
+// "singular" test on the unit-diagonal scaled matrix).
+struct Ldlt9 {
+  int idx[9];       // row k of the factored matrix is row idx[k] of the input
+  double L[9][9];   // unit lower triangle (below the diagonal)
+  double D[9];
+
+  bool Factor(const Mat9& a) noexcept {
+    for (int i = 0; i < 9; ++i) idx[i] = i;
+    for (int k = 0; k < 9; ++k) {
+      int p = k;
+      for (int i = k + 1; i < 9; ++i)
+        if (std::abs(a(idx[i], idx[i])) > std::abs(a(idx[p], idx[p]))) p = i;
+      std::swap(idx[k], idx[p]);
+    }
+    double ld[9];  // L(k, j) D_j for the current row k
+    for (int k = 0; k < 9; ++k) {
+      double dk = a(idx[k], idx[k]);
+      for (int j = 0; j < k; ++j) {
+        ld[j] = L[k][j] * D[j];
+        dk -= L[k][j] * ld[j];
+      }
+      if (!(dk > 1e-12)) return false;
+      D[k] = dk;
+      for (int i = k + 1; i < 9; ++i) {
+        const int r = idx[i], c = idx[k];
+        double v = r >= c ? a(r, c) : a(c, r);  // the lower triangle, as Eigen reads it
+        for (int j = 0; j < k; ++j) v -= L[i][j] * ld[j];
+        L[i][k] = v / dk;
+      }
+    }
+    return true;
+  }
+
+  Vec9 Solve(const Vec9& b) const noexcept {
+    double y[9];
+    for (int k = 0; k < 9; ++k) {
+      double v = b(idx[k]);
+      for (int j = 0; j < k; ++j) v -= L[k][j] * y[j];
+      y[k] = v;
+    }
+    for (int k = 0; k < 9; ++k) y[k] /= D[k];
+    for (int k = 8; k >= 0; --k)
+      for (int i = k + 1; i < 9; ++i) y[k] -= L[i][k] * y[i];
+    Vec9 x;
+    for (int k = 0; k < 9; ++k) x(idx[k]) = y[k];
+    return x;
+  }
+};
+
 using detail::kLanes;
 using detail::Lanes;
 
@@ -193,6 +246,8 @@ DragFit FitDragModel(const DragModel& model, const TrackPoint* pts, int n, doubl
   for (int k = 0; k < kPerturbed; ++k) inv_step[k] = 1.0 / step[k];
   Mat9 JtWJ;
   Vector3d rss;
+  Vec9 d;
+  Ldlt9 ldlt;
   for (int iter = 0; iter < kGaussNewtonIterations; ++iter) {
     // The extra acceleration scales with |v| (as Magnus does), theta's a being its value at
     // t_ref; the reference speed is frozen per iteration so the finite differences agree.
@@ -241,14 +296,13 @@ DragFit FitDragModel(const DragModel& model, const TrackPoint* pts, int n, doubl
     for (int k = 0; k < 9; ++k)
       for (int l = k + 1; l < 9; ++l) JtWJ(l, k) = JtWJ(k, l);
     // Jacobi-scaled solve (positions, velocities and accelerations differ in scale).
-    const Vec9 d = JtWJ.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+    d = JtWJ.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
     const Mat9 S = d.asDiagonal() * JtWJ * d.asDiagonal();
-    Eigen::LDLT<Mat9> ldlt(S);
-    if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 1e-12)) {
+    if (!ldlt.Factor(S)) {
       fit.status = FitStatus::kSingular;
       return fit;
     }
-    const Vec9 delta = d.asDiagonal() * ldlt.solve(d.asDiagonal() * JtWr);
+    const Vec9 delta = d.asDiagonal() * ldlt.Solve(d.asDiagonal() * JtWr);
     if (!delta.allFinite()) {
       fit.status = FitStatus::kSingular;
       return fit;
@@ -261,21 +315,17 @@ DragFit FitDragModel(const DragModel& model, const TrackPoint* pts, int n, doubl
     if (iter == kGaussNewtonIterations - 1) break;  // last pass: only the covariance
     theta += delta;
   }
-  // Covariance of theta: (J^T W J)^-1 with W from the residuals of the last pass.
-  Mat9 cov;
-  {
-    const Vec9 d = JtWJ.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
-    const Mat9 S = d.asDiagonal() * JtWJ * d.asDiagonal();
-    Eigen::LDLT<Mat9> ldlt(S);
-    cov = d.asDiagonal() * ldlt.solve(Mat9::Identity()) * d.asDiagonal();
-  }
+  // Covariance of theta: (J^T W J)^-1 with W from the residuals of the last pass (its
+  // factorization); only the velocity and acceleration variances are needed.
+  Vec9 var = Vec9::Zero();
+  for (int j = 3; j < 9; ++j) var(j) = d(j) * ldlt.Solve(Vec9::Unit(j))(j) * d(j);
   fit.state.t_ms = t_ref_ms;
   fit.state.p_cm = theta.segment<3>(0);
   fit.state.v_cm_s = theta.segment<3>(3);
   fit.a_extra_cm_s2 = theta.segment<3>(6);
   for (int k = 0; k < 3; ++k) {
-    fit.v_sd_cm_s(k) = std::sqrt(std::max(0.0, cov(3 + k, 3 + k)));
-    fit.a_extra_sd_cm_s2(k) = std::sqrt(std::max(0.0, cov(6 + k, 6 + k)));
+    fit.v_sd_cm_s(k) = std::sqrt(std::max(0.0, var(3 + k)));
+    fit.a_extra_sd_cm_s2(k) = std::sqrt(std::max(0.0, var(6 + k)));
     fit.rms_cm(k) = std::sqrt(rss(k) / n);
   }
   fit.status = theta.allFinite() ? FitStatus::kOk : FitStatus::kSingular;
