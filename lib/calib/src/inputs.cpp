@@ -103,11 +103,17 @@ Result<std::vector<ImagePair>> PairsFromGlobs(const std::string& left_glob, cons
 Result<std::vector<ImagePair>> PairsFromList(const std::string& list_path) {
   std::error_code ec;
   if (!fs::is_regular_file(list_path, ec)) return Error{list_path + ": image list not found"};
+  if (fs::file_size(list_path, ec) == 0) return Error{list_path + ": image list is an empty file"};
   cv::FileStorage fs_list;
   try {
     fs_list.open(list_path, cv::FileStorage::READ);
   } catch (const cv::Exception& e) {
-    return Error{list_path + ": cannot parse the image list: " + e.msg};
+    // e.err is OpenCV's reason without its source location; one line.
+    std::string why = e.err;
+    std::replace(why.begin(), why.end(), '\n', ' ');
+    return Error{list_path + ": cannot parse the image list (XML/YAML): " + why};
+  } catch (const std::exception& e) {
+    return Error{list_path + ": cannot parse the image list (XML/YAML): " + std::string(e.what())};
   }
   if (!fs_list.isOpened()) return Error{list_path + ": cannot open the image list"};
   const cv::FileNode node = fs_list["imagelist"];

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <limits>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "spinstrike/dataset.hpp"
@@ -32,8 +33,12 @@ class FrameReader {
       r->folder_ = true;
       return r;
     }
-    if (!r->capture_.open(path, cv::CAP_FFMPEG) && !r->capture_.open(path))
-      return Error{path + ": cannot open as a video (or image folder)"};
+    // OpenCV's backends log their own failures (GStreamer warnings, exceptions) on stderr;
+    // our one-line error says it, so they are silenced while opening.
+    const auto level = cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+    const bool opened = r->capture_.open(path, cv::CAP_FFMPEG) || r->capture_.open(path);
+    cv::utils::logging::setLogLevel(level);
+    if (!opened) return Error{path + ": cannot open as a video (or image folder)"};
     r->fps_ = r->capture_.get(cv::CAP_PROP_FPS);
     return r;
   }

@@ -174,6 +174,8 @@ Result<RegressorsFile> LoadRegressors(const std::string& path) {
   f.dataset = rd.Text(root, "dataset", "dataset", "");
   f.dataset_hash = rd.Text(root, "dataset_hash", "dataset_hash", "");
   r.y_hp_cm = rd.Number(root, "y_hp_cm", "y_hp_cm", r.y_hp_cm, true);
+  if (std::isfinite(r.y_hp_cm) && std::fabs(r.y_hp_cm) > 1000)
+    rd.Fail("y_hp_cm", "expected a hitting plane within 1000 cm of the table's end line");
   r.feature_point = rd.Integer(root, "feature_point", "feature_point", 11);
   if (r.feature_point < 3 || r.feature_point > kMaxEstimatorPoints) rd.Fail("feature_point", "expected 3..128");
   const std::string primary = rd.Text(root, "primary", "primary", "paper");

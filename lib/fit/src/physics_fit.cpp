@@ -167,6 +167,11 @@ Result<std::vector<LoggedFlight>> ReadFlights(const std::string& positions_csv, 
   if (!r) return r.error();
   std::vector<MeasuredPoint> all;
   const int ct = r->Column("t_ms"), cx = r->Column("x_cm"), cy = r->Column("y_cm"), cz = r->Column("z_cm");
+  // Every row's time must be finite and increase, measured or not (a NaN or out-of-order
+  // time in an unmeasured row is a broken log too); rows without a finite position are
+  // frames without a ball.
+  double last_t = 0.0;
+  bool have_t = false;
   while (true) {
     auto more = r->Next();
     if (!more) return more.error();
@@ -175,20 +180,24 @@ Result<std::vector<LoggedFlight>> ReadFlights(const std::string& positions_csv, 
     const int cols[4] = {ct, cx, cy, cz};
     bool finite = true;
     for (int k = 0; k < 4; ++k) {
-      auto n = r->Number(cols[k]);
+      auto n = k == 0 ? r->FiniteNumber(cols[k]) : r->Number(cols[k]);
       if (!n) return n.error();
       v[k] = *n;
       finite = finite && std::isfinite(v[k]);
     }
+    const std::string where = positions_csv + ":" + std::to_string(r->line()) + ": column 't_ms': ";
+    if (have_t && v[0] == last_t) return Error{where + "duplicate time " + std::to_string(v[0]) + " ms"};
+    if (have_t && !(v[0] > last_t)) return Error{where + "time does not increase"};
+    last_t = v[0];
+    have_t = true;
     if (!finite) continue;
-    if (!all.empty() && !(v[0] > all.back().t_ms))
-      return Error{positions_csv + ":" + std::to_string(r->line()) + ": column 't_ms': time does not increase"};
     all.push_back({v[0], v[1], v[2], v[3]});
   }
   std::vector<LoggedFlight> flights;
   if (!throws_csv.empty()) {
     auto t = CsvReader::Open(throws_csv, {"throw", "spin", "t_first_ms", "t_last_ms"});
     if (!t) return t.error();
+    int listed = 0;
     while (true) {
       auto more = t->Next();
       if (!more) return more.error();
@@ -199,6 +208,13 @@ Result<std::vector<LoggedFlight>> ReadFlights(const std::string& positions_csv, 
       if (!id) return id.error();
       if (!t0) return t0.error();
       if (!t1) return t1.error();
+      if (!(*t1 > *t0))
+        return Error{throws_csv + ":" + std::to_string(t->line()) + ": column 't_last_ms': not after t_first_ms"};
+      const std::string& spin = t->Text(t->Column("spin"));
+      if (spin != "top" && spin != "back" && spin != "none")
+        return Error{throws_csv + ":" + std::to_string(t->line()) + ": column 'spin': expected top, back or none, got '" +
+                     spin + "'"};
+      ++listed;
       LoggedFlight f;
       f.id = static_cast<int>(*id);
       f.spin = t->Text(t->Column("spin"));
@@ -206,6 +222,7 @@ Result<std::vector<LoggedFlight>> ReadFlights(const std::string& positions_csv, 
         if (p.t_ms >= *t0 - 1e-6 && p.t_ms <= *t1 + 1e-6) f.points.push_back(p);
       if (static_cast<int>(f.points.size()) >= min_points) flights.push_back(std::move(f));
     }
+    if (listed == 0) return Error{throws_csv + ": no flights listed (header only)"};
   } else {
     LoggedFlight cur;
     for (size_t i = 0; i < all.size(); ++i) {

@@ -5,6 +5,10 @@
 
 namespace spinstrike {
 
+namespace {
+constexpr double kImplausible = 1e15;
+}  // namespace
+
 const std::vector<std::string>& DatasetColumns() {
   static const std::vector<std::string> cols = {"throw", "spin",  "n_points", "t11_ms", "x2",    "y2",
                                                 "z2",    "x11",   "y11",      "z11",    "vx11",  "vy11",
@@ -61,6 +65,11 @@ Result<Dataset> ReadDataset(const std::string& path) {
     for (size_t k = 0; k < 15; ++k) {
       auto v = r.FiniteNumber(col[3 + k]);
       if (!v) return v.error();
+      // Beyond any unit's plausible range (an epoch time in ms is ~1.7e12): such values
+      // overflow the fits' squares to inf, so they are rejected here, naming the field.
+      if (std::fabs(*v) >= kImplausible)
+        return Error{path + ":" + std::to_string(r.line()) + ": column '" + DatasetColumns()[3 + k] +
+                     "': implausible value " + r.Text(col[3 + k]) + " (|value| must be < 1e15)"};
       *numeric[k] = *v;
     }
     for (int idx : extra_index) {

@@ -21,6 +21,8 @@ std::vector<std::string> ValidateRobotParams(const RobotParams& r) {
   for (const auto& [key, v] : values)
     if (!std::isfinite(v)) out.push_back(std::string(key) + ": expected finite numbers");
   if (!out.empty()) return out;
+  if (std::fabs(r.hitting_plane_y_cm) > 1000)
+    out.push_back("hitting_plane_y_cm: expected a plane within 1000 cm of the table's end line");
   auto range = [&](const char* key, double lo, double hi) {
     if (!(lo < hi)) out.push_back(std::string(key) + ": expected [min, max] with min < max");
   };

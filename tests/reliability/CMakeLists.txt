@@ -1,0 +1,6 @@
+# The bad-input suite (docs/reliability.md): one table per command, one ctest case per row,
+# each running the spinstrike executable on a broken file. The valid fixture the rows are
+# made from is built once per build of the executable under the build tree.
+spinstrike_test(reliability_test SOURCES bad_input_test.cpp fixture.cpp tables.cpp LIBS spinstrike_base LABELS cli)
+target_include_directories(reliability_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
+target_compile_definitions(reliability_test PRIVATE SPINSTRIKE_RELIABILITY_DIR="${CMAKE_CURRENT_BINARY_DIR}/work")
