@@ -4,3 +4,7 @@
 spinstrike_test(reliability_test SOURCES bad_input_test.cpp fixture.cpp tables.cpp LIBS spinstrike_base LABELS cli)
 target_include_directories(reliability_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
 target_compile_definitions(reliability_test PRIVATE SPINSTRIKE_RELIABILITY_DIR="${CMAKE_CURRENT_BINARY_DIR}/work")
+# The runtime controller on random and adversarial frame streams; counts operator new in
+# its own binary (tests/common/allocation_counter.hpp). Also run under ASan/UBSan.
+spinstrike_test(controller_robustness_test SOURCES controller_robustness_test.cpp ../common/allocation_counter.cpp
+  LIBS spinstrike_runtime spinstrike_fit spinstrike_fuzzy_io spinstrike_kinematics_io)

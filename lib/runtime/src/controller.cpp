@@ -270,7 +270,16 @@ void Controller::Finish() noexcept {
 FrameStatus Controller::Update(const Frame& f) noexcept {
   events_ = 0;
   if (!Finite(f.t_ms)) return FrameStatus::kNotFinite;
-  if (have_last_t_ && !(f.t_ms > last_t_ms_)) return FrameStatus::kTimeBackwards;
+  if (have_last_t_ && !(f.t_ms > last_t_ms_)) {
+    // One corrupt far-future time would otherwise make every later frame "backwards" and
+    // stop the controller for good (found by tests/reliability): after a run of them the
+    // clock counts as reset, the current throw is closed and tracking starts again.
+    if (++backwards_run_ < kClockResyncFrames) return FrameStatus::kTimeBackwards;
+    Close();
+    pool_n_ = 0;
+    have_last_t_ = false;
+  }
+  backwards_run_ = 0;
   if (f.valid && !(Finite(f.x_cm) && Finite(f.y_cm) && Finite(f.z_cm))) return FrameStatus::kNotFinite;
   have_last_t_ = true;
   last_t_ms_ = f.t_ms;

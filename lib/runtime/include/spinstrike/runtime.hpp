@@ -72,7 +72,7 @@ enum class FrameStatus {
   kPending,        // kept as a candidate start of a throw
   kNoMeasurement,  // frame.valid == false
   kNotFinite,      // a NaN/inf time or coordinate: ignored
-  kTimeBackwards,  // t_ms not after the previous frame's: ignored
+  kTimeBackwards,  // t_ms not after the previous frame's: ignored (5 in a row: clock reset)
   kImpossibleJump, // no ball of the current throw can be there (gating): kept as a candidate
 };
 const char* ToString(FrameStatus status) noexcept;
@@ -168,6 +168,10 @@ class Controller {
   int pool_n_ = 0;
   bool have_last_t_ = false;
   double last_t_ms_ = 0;
+  // Consecutive frames not after last_t_ms_; at kClockResyncFrames the frame clock is taken
+  // to have been reset (or one corrupt far-future time was seen) and tracking restarts.
+  static constexpr int kClockResyncFrames = 5;
+  int backwards_run_ = 0;
   ThrowState state_ = ThrowState::kIdle;
   unsigned events_ = 0;
   StrikeCommand command_, last_command_;
