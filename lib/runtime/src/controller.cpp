@@ -193,8 +193,7 @@ FrameStatus Controller::Update(const Frame& f) noexcept {
     // stop the controller for good (found by tests/reliability): after a run of them the
     // clock counts as reset, the current throw is closed and tracking starts again.
     if (++backwards_run_ < kClockResyncFrames) return FrameStatus::kTimeBackwards;
-    Close();
-    pool_n_ = 0;
+    Apply(segmenter_.Finish());  // closes the throw (events say so), drops the candidates
     have_last_t_ = false;
   }
   backwards_run_ = 0;
