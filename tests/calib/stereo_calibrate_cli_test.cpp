@@ -9,6 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "../common/run_spinstrike.hpp"
 #include "spinstrike/io.hpp"
 
 namespace {
@@ -16,10 +17,7 @@ namespace {
 namespace fs = std::filesystem;
 const std::string kData = "/usr/share/doc/opencv-doc/examples/data";
 
-struct RunResult {
-  int code = -1;
-  std::string out, err;
-};
+using RunResult = spinstrike::test::CliResult;
 
 fs::path TempDir() {
   const fs::path d = fs::temp_directory_path() / ("spinstrike_calib_cli_" + std::to_string(::getpid()));
@@ -28,15 +26,7 @@ fs::path TempDir() {
 }
 
 RunResult Spinstrike(const std::string& args) {
-  const fs::path dir = TempDir();
-  const std::string out = (dir / "stdout").string(), err = (dir / "stderr").string();
-  const std::string cmd = std::string(SPINSTRIKE_BINARY) + " " + args + " >" + out + " 2>" + err + " </dev/null";
-  const int status = std::system(cmd.c_str());
-  RunResult r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = *spinstrike::ReadFile(out);
-  r.err = *spinstrike::ReadFile(err);
-  return r;
+  return spinstrike::test::RunSpinstrike(args, TempDir().string());
 }
 
 const char* kBoard = " --board-cols 9 --board-rows 6 --square-cm 1 --quiet";

@@ -8,28 +8,19 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../common/run_spinstrike.hpp"
 #include "spinstrike/io.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct RunResult {
-  int code = -1;
-  std::string out, err;
-};
+using RunResult = spinstrike::test::CliResult;
 
 RunResult Spinstrike(const std::string& args) {
   const fs::path dir = fs::temp_directory_path() / ("spinstrike_cli_" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  const std::string out = (dir / "stdout").string(), err = (dir / "stderr").string();
-  const std::string cmd = std::string(SPINSTRIKE_BINARY) + " " + args + " >" + out + " 2>" + err + " </dev/null";
-  const int status = std::system(cmd.c_str());
-  RunResult r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = *spinstrike::ReadFile(out);
-  r.err = *spinstrike::ReadFile(err);
-  return r;
+  return spinstrike::test::RunSpinstrike(args, dir.string());
 }
 
 const std::string kPaper = std::string(SPINSTRIKE_SOURCE_DIR) + "/configs/paper-scenario.yml";

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../common/run_spinstrike.hpp"
 #include "spinstrike/dataset.hpp"
 #include "spinstrike/sim.hpp"
 
@@ -149,9 +150,8 @@ struct CliRun {
   std::string err;
 };
 CliRun Spinstrike(const std::string& args) {
-  const std::string err = Dir() + "/stderr";
-  const int status = std::system((std::string(SPINSTRIKE_BINARY) + " " + args + " >/dev/null 2>" + err).c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, *ReadFile(err)};
+  const test::CliResult r = test::RunSpinstrike(args, Dir());
+  return {r.code, r.err};
 }
 
 TEST(BadInputCli, FailuresExitOneAndLeaveNoDataset) {

@@ -14,6 +14,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "../common/run_spinstrike.hpp"
 #include "spinstrike/io.hpp"
 #include "spinstrike/vision.hpp"
 
@@ -37,10 +38,7 @@ constexpr double kCentreMeanPx = 0.6;
 #endif
 constexpr double kExposureMs = 4.0;  // configs/paper-scenario.yml cameras.exposure_ms
 
-struct RunResult {
-  int code = -1;
-  std::string out, err;
-};
+using RunResult = test::CliResult;
 
 std::string Scratch() {
   const fs::path dir = fs::temp_directory_path() / ("spinstrike_video_test_" + std::to_string(::getpid()));
@@ -48,21 +46,7 @@ std::string Scratch() {
   return dir.string();
 }
 
-std::string Text(const std::string& path) {
-  auto t = ReadFile(path);
-  return t.ok() ? *t : std::string("(unreadable ") + path + ")";
-}
-
-RunResult Spinstrike(const std::string& args) {
-  const std::string out = Scratch() + "/stdout", err = Scratch() + "/stderr";
-  const std::string cmd = std::string(SPINSTRIKE_BINARY) + " " + args + " >" + out + " 2>" + err + " </dev/null";
-  const int status = std::system(cmd.c_str());
-  RunResult r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = Text(out);
-  r.err = Text(err);
-  return r;
-}
+RunResult Spinstrike(const std::string& args) { return test::RunSpinstrike(args, Scratch()); }
 
 // column -> values (NaN for empty or text fields); `texts` collects one text column.
 using Table = std::map<std::string, std::vector<double>>;

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "sim_dataset.hpp"
+#include "../common/run_spinstrike.hpp"
 #include "spinstrike/fit.hpp"
 
 namespace {
@@ -13,10 +14,7 @@ namespace {
 namespace fs = std::filesystem;
 using spinstrike::ReadFile;
 
-struct RunResult {
-  int code = -1;
-  std::string out, err;
-};
+using RunResult = spinstrike::test::CliResult;
 
 std::string Temp(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("spinstrike_fitcli_" + std::to_string(::getpid()));
@@ -25,10 +23,7 @@ std::string Temp(const std::string& name) {
 }
 
 RunResult Spinstrike(const std::string& args) {
-  const std::string out = Temp("stdout"), err = Temp("stderr");
-  const std::string cmd = std::string(SPINSTRIKE_BINARY) + " " + args + " >" + out + " 2>" + err + " </dev/null";
-  const int status = std::system(cmd.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, *ReadFile(out), *ReadFile(err)};
+  return spinstrike::test::RunSpinstrike(args, std::filesystem::path(Temp("stdout")).parent_path().string());
 }
 
 const std::string& Dataset() {

@@ -8,16 +8,14 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "../common/run_spinstrike.hpp"
 #include "spinstrike/io.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct RunResult {
-  int code = -1;
-  std::string out, err;
-};
+using RunResult = spinstrike::test::CliResult;
 
 std::string Temp(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("spinstrike_render_cli_" + std::to_string(::getpid()));
@@ -26,14 +24,7 @@ std::string Temp(const std::string& name) {
 }
 
 RunResult Spinstrike(const std::string& args) {
-  const std::string out = Temp("stdout"), err = Temp("stderr");
-  const std::string cmd = std::string(SPINSTRIKE_BINARY) + " " + args + " >" + out + " 2>" + err + " </dev/null";
-  const int status = std::system(cmd.c_str());
-  RunResult r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = *spinstrike::ReadFile(out);
-  r.err = *spinstrike::ReadFile(err);
-  return r;
+  return spinstrike::test::RunSpinstrike(args, std::filesystem::path(Temp("stdout")).parent_path().string());
 }
 
 const std::string kPaper = std::string(SPINSTRIKE_SOURCE_DIR) + "/configs/paper-scenario.yml";

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sys/wait.h>
 
+#include "../common/run_spinstrike.hpp"
 #include "spinstrike/io.hpp"
 #include "spinstrike/runtime_io.hpp"
 #include "spinstrike/sim.hpp"
@@ -16,9 +17,11 @@ namespace {
 namespace fs = std::filesystem;
 const std::string kConfigs = std::string(SPINSTRIKE_SOURCE_DIR) + "/configs/";
 
+// Exit code; stderr is copied to err_file.
 int RunCli(const std::string& args, const std::string& err_file) {
-  const int rc = std::system((std::string(SPINSTRIKE_BINARY) + " " + args + " >/dev/null 2>" + err_file).c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  const test::CliResult r = test::RunSpinstrike(args, fs::path(err_file).parent_path().string());
+  std::ofstream(err_file) << r.err;
+  return r.code;
 }
 
 TEST(ReplayCommand, WritesOneCommandPerThrowAndRejectsBadInput) {

@@ -5,26 +5,16 @@
 #include <filesystem>
 
 #include "sim_dataset.hpp"
+#include "../common/run_spinstrike.hpp"
 #include "spinstrike/fuzzy.hpp"
 
 namespace spinstrike {
 namespace {
 
-struct RunResult {
-  int code = -1;
-  std::string out, err;
-};
+using RunResult = test::CliResult;
 
 RunResult Spinstrike(const std::string& args) {
-  const std::string out = test::TempPath("stdout"), err = test::TempPath("stderr");
-  const std::string cmd = "cd " + test::kSource + " && " + std::string(SPINSTRIKE_BINARY) + " " + args + " >" + out +
-                          " 2>" + err + " </dev/null";
-  const int status = std::system(cmd.c_str());
-  RunResult r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = *ReadFile(out);
-  r.err = *ReadFile(err);
-  return r;
+  return test::RunSpinstrike(args, std::filesystem::path(test::TempPath("stdout")).parent_path().string(), test::kSource);
 }
 
 const test::SimulatedData& Data() {
