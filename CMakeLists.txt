@@ -27,6 +27,11 @@ if(SPINSTRIKE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(SPINSTRIKE_FUZZ)
+  # Coverage instrumentation of every library the fuzzers call: without it libFuzzer only
+  # sees the harness' own edges and mutates blindly.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d videoio)

@@ -104,6 +104,15 @@ Result<std::vector<ImagePair>> PairsFromList(const std::string& list_path) {
   std::error_code ec;
   if (!fs::is_regular_file(list_path, ec)) return Error{list_path + ": image list not found"};
   if (fs::file_size(list_path, ec) == 0) return Error{list_path + ": image list is an empty file"};
+  {
+    // OpenCV 4.6's XML parser dereferences NULL on a processing instruction ("<?...")
+    // after the prolog (found by fuzz_imagelist); image lists never have one.
+    std::ifstream in(list_path, std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const size_t first = text.find("<?");
+    if (first != std::string::npos && text.find("<?", first + 2) != std::string::npos)
+      return Error{list_path + ": cannot parse the image list (XML/YAML): '<?' after the XML declaration"};
+  }
   cv::FileStorage fs_list;
   try {
     fs_list.open(list_path, cv::FileStorage::READ);

@@ -31,6 +31,10 @@ LinearModel ReadModel(NodeReader& rd, const cv::FileNode& parent, const std::str
     rd.Fail(path, "missing model");
     return m;
   }
+  if (!n.isMap()) {  // operator[] on a scalar throws (found by fuzz_models)
+    rd.Fail(path, "expected a map (features, coef, ...)");
+    return m;
+  }
   rd.RejectUnknownKeys(n, path,
                        {"features", "coef", "se", "train_n", "train_mae", "train_sd", "test_n", "test_mae", "test_sd",
                         "cv_folds", "cv_mae", "cv_sd"});
@@ -229,6 +233,10 @@ Result<RegressorsFile> LoadRegressors(const std::string& path) {
         if (c != static_cast<int>(SpinClass::kNone)) rd.Fail("models." + cls, "missing");
         continue;
       }
+      if (!m.isMap()) {
+        rd.Fail("models." + cls, "expected a map with paper (and hybrid)");
+        continue;
+      }
       rd.RejectUnknownKeys(m, "models." + cls, {"paper", "hybrid"});
       ClassModels& cm = r.models[static_cast<size_t>(c)];
       r.has_class[static_cast<size_t>(c)] = true;
@@ -242,7 +250,9 @@ Result<RegressorsFile> LoadRegressors(const std::string& path) {
         cm.paper_t_h = ReadModel(rd, paper, "t_h", base + ".paper.t_h", &f.scores[cls + ".paper.t_h"]);
       }
       const cv::FileNode hybrid = m["hybrid"];
-      if (!hybrid.empty() && !hybrid.isNone()) {
+      if (!hybrid.empty() && !hybrid.isNone() && !hybrid.isMap()) {
+        rd.Fail(base + ".hybrid", "expected a map with z_hp, t_h and x_hp");
+      } else if (!hybrid.empty() && !hybrid.isNone()) {
         rd.RejectUnknownKeys(hybrid, base + ".hybrid", {"z_hp", "t_h", "x_hp"});
         LinearModel* targets[] = {&cm.hybrid_z_hp, &cm.hybrid_t_h, &cm.hybrid_x_hp};
         for (int k = 0; k < 3; ++k)

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -60,9 +61,28 @@ Result<ParamFile> OpenParamFile(const std::string& path, const std::string& expe
 
 void NodeReader::Fail(const std::string& path, const std::string& what) { problems_.push_back(path + ": " + what); }
 
+namespace {
+// parent[key], or an empty node when `parent` is not a map: cv::FileNode::operator[] on a
+// scalar or a sequence throws (found by fuzz_params: "ball: 3" crashed every loader).
+// The problem is recorded once, on the parent's path.
+bool ChildOf(const cv::FileNode& parent, const std::string& key, const std::string& path,
+             std::vector<std::string>& problems, cv::FileNode* out) {
+  if (parent.isMap()) {
+    *out = parent[key];
+    return true;
+  }
+  const size_t dot = path.rfind('.');
+  const std::string msg = (dot == std::string::npos ? std::string("(top level)") : path.substr(0, dot)) +
+                          ": expected a map of keys (with " + key + ")";
+  if (std::find(problems.begin(), problems.end(), msg) == problems.end()) problems.push_back(msg);
+  return false;
+}
+}  // namespace
+
 double NodeReader::Number(const cv::FileNode& parent, const std::string& key, const std::string& path,
                           double fallback, bool required) {
-  const cv::FileNode n = parent[key];
+  cv::FileNode n;
+  if (!ChildOf(parent, key, path, problems_, &n)) return fallback;
   if (n.empty() || n.isNone()) {
     if (required) Fail(path, "missing, expected a number");
     return fallback;
@@ -81,7 +101,8 @@ double NodeReader::Number(const cv::FileNode& parent, const std::string& key, co
 
 int NodeReader::Integer(const cv::FileNode& parent, const std::string& key, const std::string& path, int fallback,
                         bool required) {
-  const cv::FileNode n = parent[key];
+  cv::FileNode n;
+  if (!ChildOf(parent, key, path, problems_, &n)) return fallback;
   if (n.empty() || n.isNone()) {
     if (required) Fail(path, "missing, expected an integer");
     return fallback;
@@ -95,7 +116,8 @@ int NodeReader::Integer(const cv::FileNode& parent, const std::string& key, cons
 
 std::string NodeReader::Text(const cv::FileNode& parent, const std::string& key, const std::string& path,
                              const std::string& fallback, bool required) {
-  const cv::FileNode n = parent[key];
+  cv::FileNode n;
+  if (!ChildOf(parent, key, path, problems_, &n)) return fallback;
   if (n.empty() || n.isNone()) {
     if (required) Fail(path, "missing, expected text");
     return fallback;
@@ -110,7 +132,8 @@ std::string NodeReader::Text(const cv::FileNode& parent, const std::string& key,
 std::vector<double> NodeReader::Numbers(const cv::FileNode& parent, const std::string& key,
                                         const std::string& path, const std::vector<double>& fallback,
                                         bool required) {
-  const cv::FileNode n = parent[key];
+  cv::FileNode n;
+  if (!ChildOf(parent, key, path, problems_, &n)) return fallback;
   if (n.empty() || n.isNone()) {
     if (required) Fail(path, "missing, expected a list of numbers");
     return fallback;
@@ -137,7 +160,8 @@ std::vector<double> NodeReader::Numbers(const cv::FileNode& parent, const std::s
 
 cv::Mat NodeReader::Matrix(const cv::FileNode& parent, const std::string& key, const std::string& path, int rows,
                            int cols, bool required) {
-  const cv::FileNode n = parent[key];
+  cv::FileNode n;
+  if (!ChildOf(parent, key, path, problems_, &n)) return {};
   if (n.empty() || n.isNone()) {
     if (required) Fail(path, "missing, expected a " + std::to_string(rows) + "x" + std::to_string(cols) + " matrix");
     return {};
@@ -155,9 +179,21 @@ cv::Mat NodeReader::Matrix(const cv::FileNode& parent, const std::string& key, c
       }
       m = cv::Mat(v, true).reshape(1, rows > 0 ? rows : 1);
     } else {
+      // OpenCV allocates rows x cols before it reads the data: rows: 1e9 would ask for
+      // gigabytes (found by fuzz_params). The header must match the data first.
+      if (!n.isMap()) {
+        Fail(path, "expected an OpenCV matrix (!!opencv-matrix) or a list of numbers");
+        return {};
+      }
+      const cv::FileNode nr = n["rows"], nc = n["cols"], nd = n["data"];
+      if (!nr.isInt() || !nc.isInt() || !nd.isSeq() || static_cast<int>(nr) < 0 || static_cast<int>(nc) < 0 ||
+          static_cast<long long>(static_cast<int>(nr)) * static_cast<int>(nc) != static_cast<long long>(nd.size())) {
+        Fail(path, "expected an OpenCV matrix whose rows x cols equals the number of data values");
+        return {};
+      }
       n >> m;
     }
-  } catch (const cv::Exception&) {
+  } catch (const std::exception&) {  // cv::Exception, or bad_alloc
     Fail(path, "expected an OpenCV matrix (!!opencv-matrix)");
     return {};
   }

@@ -8,6 +8,12 @@ namespace {
 // Reads a Distribution from a number or a {dist: ...} map at parent[key].
 Distribution ReadDistribution(NodeReader& r, const cv::FileNode& parent, const std::string& key,
                               const std::string& path, const Distribution& fallback) {
+  // operator[] on a scalar or a list throws (found by fuzz_params); NodeReader's own reads
+  // of `parent` say it is not a map.
+  if (!parent.isMap()) {
+    if (!parent.empty() && !parent.isNone()) r.Fail(path, "its parent is not a map of keys");
+    return fallback;
+  }
   const cv::FileNode n = parent[key];
   if (n.empty() || n.isNone()) return fallback;
   if (n.isInt() || n.isReal()) return Distribution::Constant(r.Number(parent, key, path, 0.0));
@@ -199,7 +205,7 @@ Result<Scenario> LoadScenario(const std::string& path) {
   s.launcher.x_cm = ReadDistribution(r, launcher, "x_cm", "launcher.x_cm", Distribution::Constant(0));
   s.launcher.y_cm = ReadDistribution(r, launcher, "y_cm", "launcher.y_cm", Distribution::Constant(300));
   s.launcher.z_cm = ReadDistribution(r, launcher, "z_cm", "launcher.z_cm", Distribution::Constant(25));
-  const cv::FileNode profiles = launcher["profiles"];
+  const cv::FileNode profiles = launcher.isMap() ? launcher["profiles"] : cv::FileNode();
   if (profiles.empty() || profiles.isNone()) {
     r.Fail("launcher.profiles", "missing: give at least one launch profile");
   } else if (!profiles.isSeq()) {
@@ -242,8 +248,8 @@ Result<Scenario> LoadScenario(const std::string& path) {
   left_default.look_at_cm = {0, 160, 0};
   right_default.position_cm = {50, -200, 150};
   right_default.look_at_cm = {0, 160, 0};
-  s.rig.left = ReadCamera(r, cams["left"], "cameras.left", left_default);
-  s.rig.right = ReadCamera(r, cams["right"], "cameras.right", right_default);
+  s.rig.left = ReadCamera(r, cams.isMap() ? cams["left"] : cv::FileNode(), "cameras.left", left_default);
+  s.rig.right = ReadCamera(r, cams.isMap() ? cams["right"] : cv::FileNode(), "cameras.right", right_default);
 
   const cv::FileNode noise = root["noise"];
   r.RejectUnknownKeys(noise, "noise", {"pixel_sd_px", "radius_sd_px", "dropout_prob", "false_detection_prob"});
