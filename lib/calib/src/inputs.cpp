@@ -109,7 +109,16 @@ Result<std::vector<ImagePair>> PairsFromList(const std::string& list_path) {
     // after the prolog (found by fuzz_imagelist); image lists never have one.
     std::ifstream in(list_path, std::ios::binary);
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    // An image list is text: a NUL or other control byte is corrupt data (and OpenCV's
+    // parser, which reads up to a NUL, crashes on some).
+    for (unsigned char ch : text)
+      if (ch < 0x20 && ch != '\t' && ch != '\n' && ch != '\r')
+        return Error{list_path + ": cannot parse the image list (XML/YAML): control byte " + std::to_string(ch) +
+                     " in the text"};
+    // Likewise on a declaration without its closing "?>" ("<?xml version=").
     const size_t first = text.find("<?");
+    if (first != std::string::npos && text.find("?>", first + 2) == std::string::npos)
+      return Error{list_path + ": cannot parse the image list (XML/YAML): unterminated '<?'"};
     if (first != std::string::npos && text.find("<?", first + 2) != std::string::npos)
       return Error{list_path + ": cannot parse the image list (XML/YAML): '<?' after the XML declaration"};
   }
