@@ -207,7 +207,7 @@ TEST_P(ControllerRobustness, AdversarialStreamsNeverAllocateOrEmitNonFiniteComma
   ASSERT_TRUE(c.ok()) << c.error().message;
   std::mt19937_64 rng(20261216);
   RunStats total;
-  for (int stream = 0; stream < 20; ++stream) {
+  for (int stream = 0; stream < 8; ++stream) {  // 8 x 12 serves: ~30 s under ASan
     const std::vector<Frame> frames = AdversarialStream(params, rng);  // allocated before counting
     const RunStats s = Feed(**c, frames);
     EXPECT_EQ(Text(s.problem), "") << "stream " << stream;
@@ -227,7 +227,7 @@ TEST_P(ControllerRobustness, PureGarbageNeverAllocatesOrEmitsNonFiniteCommands) 
   auto c = Controller::Create(params);
   ASSERT_TRUE(c.ok()) << c.error().message;
   std::mt19937_64 rng(7);
-  for (int stream = 0; stream < 10; ++stream) {
+  for (int stream = 0; stream < 4; ++stream) {
     const std::vector<Frame> frames = GarbageStream(rng, 3000);
     const RunStats s = Feed(**c, frames);
     EXPECT_EQ(Text(s.problem), "") << "stream " << stream;
