@@ -103,11 +103,35 @@ Result<std::vector<ImagePair>> PairsFromGlobs(const std::string& left_glob, cons
 Result<std::vector<ImagePair>> PairsFromList(const std::string& list_path) {
   std::error_code ec;
   if (!fs::is_regular_file(list_path, ec)) return Error{list_path + ": image list not found"};
+  if (fs::file_size(list_path, ec) == 0) return Error{list_path + ": image list is an empty file"};
+  {
+    // OpenCV 4.6's XML parser dereferences NULL on a processing instruction ("<?...")
+    // after the prolog (found by fuzz_imagelist); image lists never have one.
+    std::ifstream in(list_path, std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    // An image list is text: a NUL or other control byte is corrupt data (and OpenCV's
+    // parser, which reads up to a NUL, crashes on some).
+    for (unsigned char ch : text)
+      if (ch < 0x20 && ch != '\t' && ch != '\n' && ch != '\r')
+        return Error{list_path + ": cannot parse the image list (XML/YAML): control byte " + std::to_string(ch) +
+                     " in the text"};
+    // Likewise on a declaration without its closing "?>" ("<?xml version=").
+    const size_t first = text.find("<?");
+    if (first != std::string::npos && text.find("?>", first + 2) == std::string::npos)
+      return Error{list_path + ": cannot parse the image list (XML/YAML): unterminated '<?'"};
+    if (first != std::string::npos && text.find("<?", first + 2) != std::string::npos)
+      return Error{list_path + ": cannot parse the image list (XML/YAML): '<?' after the XML declaration"};
+  }
   cv::FileStorage fs_list;
   try {
     fs_list.open(list_path, cv::FileStorage::READ);
   } catch (const cv::Exception& e) {
-    return Error{list_path + ": cannot parse the image list: " + e.msg};
+    // e.err is OpenCV's reason without its source location; one line.
+    std::string why = e.err;
+    std::replace(why.begin(), why.end(), '\n', ' ');
+    return Error{list_path + ": cannot parse the image list (XML/YAML): " + why};
+  } catch (const std::exception& e) {
+    return Error{list_path + ": cannot parse the image list (XML/YAML): " + std::string(e.what())};
   }
   if (!fs_list.isOpened()) return Error{list_path + ": cannot open the image list"};
   const cv::FileNode node = fs_list["imagelist"];
