@@ -39,6 +39,11 @@ constexpr double kExposureMs = 4.0;  // configs/paper-scenario.yml cameras.expos
 
 using RunResult = test::CliResult;
 
+[[maybe_unused]] std::string Text(const std::string& path) {
+  auto t = ReadFile(path);
+  return t.ok() ? *t : std::string("(unreadable ") + path + ")";
+}
+
 std::string Scratch() {
   const fs::path dir = fs::temp_directory_path() / ("spinstrike_video_test_" + std::to_string(::getpid()));
   fs::create_directories(dir);
