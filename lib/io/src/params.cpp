@@ -71,6 +71,10 @@ bool ChildOf(const cv::FileNode& parent, const std::string& key, const std::stri
     *out = parent[key];
     return true;
   }
+  if (parent.empty() || parent.isNone()) {  // an absent optional section: its keys are absent too
+    *out = cv::FileNode();
+    return true;
+  }
   const size_t dot = path.rfind('.');
   const std::string msg = (dot == std::string::npos ? std::string("(top level)") : path.substr(0, dot)) +
                           ": expected a map of keys (with " + key + ")";
