@@ -1,6 +1,7 @@
 // spinstrike — calibration, dataset, fitting and simulation tools for a table-tennis robot
 // that returns topspin and backspin balls. See README.md and docs/.
 #include <iostream>
+#include <string>
 
 #include "cli.hpp"
 
@@ -23,6 +24,18 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
+  } catch (const CLI::ValidationError& e) {
+    // A named input file that does not exist is bad input (exit 1, one line), like every
+    // other unreadable input; other validation failures are bad usage.
+    const std::string what = e.what();
+    if (what.find("does not exist") != std::string::npos) {
+      const auto subs = app.get_subcommands();
+      std::cerr << "spinstrike" << (subs.empty() ? std::string() : " " + subs.front()->get_name())
+                << ": error: " << what << std::endl;
+      return kExitBadInput;
+    }
+    app.exit(e);  // prints the message and a hint to stderr
+    return kExitBadUsage;
   } catch (const CLI::ParseError& e) {
     app.exit(e);  // prints the message and a hint to stderr
     return kExitBadUsage;

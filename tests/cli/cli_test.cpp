@@ -48,10 +48,10 @@ TEST(Cli, BadUsageExitsTwo) {
   EXPECT_EQ(Spinstrike("simulate --config " + kPaper + " --out x --throws 0").code, 2);
 }
 
-TEST(Cli, MissingConfigFileIsBadUsageNamingIt) {
+TEST(Cli, MissingConfigFileIsBadInputOnOneLineNamingIt) {
   const RunResult r = Spinstrike("simulate --config /nonexistent.yml --out x");
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("/nonexistent.yml"), std::string::npos);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.err, "spinstrike simulate: error: --config: File does not exist: /nonexistent.yml\n");
 }
 
 TEST(Cli, BadScenarioExitsOneWithOneLineNamingFileAndKey) {

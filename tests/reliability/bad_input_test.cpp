@@ -1,5 +1,5 @@
 // The bad-input suite: one parameterised case per table row (tables.cpp), every command.
-// A rejected input must exit 1 (2: a path the flag parser checks; CLI11 adds a --help hint) with one line on
+// A rejected input must exit 1 (a path that does not exist too) with one line on
 // stderr that names the file and the line or key; it must not crash or hang (60 s limit),
 // and the output that existed before the run must be byte for byte unchanged, with no
 // temporary file left next to it. An accepted input (code 0, e.g. CRLF line endings) must

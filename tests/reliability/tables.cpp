@@ -135,7 +135,7 @@ Table Simulate() {
                                                "distortion: [ -0.12, 0.08 ]");
                               })}},
                {"{C}/s.yml", "cameras.left.distortion"}});
-  r.push_back({"config_missing", run + "--config {C}/none.yml", {}, {"{C}/none.yml"}, 2});
+  r.push_back({"config_missing", run + "--config {C}/none.yml", {}, {"{C}/none.yml"}});
   r.push_back(Unwritable("out_unwritable", "simulate --throws 2 --config {S}/configs/paper-scenario.yml --out " +
                                                std::string(kUnwritableFile)));
   // The closed loop reads a parameter folder.
@@ -248,7 +248,7 @@ Table ExtractDataset() {
                "--timestamps {C}/ts.csv",
                {{"l.avi", Text("not a video")}, {"ts.csv", Text("frame,t_ms\n0,0\n1,16.7\n")}},
                {"{C}/l.avi"}});
-  r.push_back({"positions_missing", "extract-dataset --out {OUT} --positions {C}/none.csv", {}, {"{C}/none.csv"}, 2});
+  r.push_back({"positions_missing", "extract-dataset --out {OUT} --positions {C}/none.csv", {}, {"{C}/none.csv"}});
   r.push_back(Unwritable("out_unwritable",
                          "extract-dataset --positions {F}/sim/positions.csv --out " + std::string(kUnwritableFile) + ".csv"));
   return t;
