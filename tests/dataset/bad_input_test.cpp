@@ -175,7 +175,10 @@ TEST(BadInputCli, UsageErrorsExitTwo) {
   EXPECT_EQ(Spinstrike("extract-dataset --out x.csv").code, 2);  // no input
   const std::string det = Write("d2.csv", "frame,t_ms,lu,lv,lr,ru,rv,rr\n");
   EXPECT_EQ(Spinstrike("extract-dataset --detections " + det + " --out x.csv").code, 2);  // no --stereo
-  EXPECT_EQ(Spinstrike("extract-dataset --positions " + Dir() + "/missing.csv --out x.csv").code, 2);
+  // A named input that does not exist is bad input, not bad usage (docs/decisions.md).
+  const CliRun missing = Spinstrike("extract-dataset --positions " + Dir() + "/missing.csv --out x.csv");
+  EXPECT_EQ(missing.code, 1);
+  EXPECT_NE(missing.err.find("missing.csv"), std::string::npos) << missing.err;
   const CliRun help = Spinstrike("extract-dataset --help");
   EXPECT_EQ(help.code, 0);
 }
