@@ -8,11 +8,8 @@
 // Run: build/bench/bench_pipeline   (OpenCV single-threaded, as a per-camera thread would)
 #include <benchmark/benchmark.h>
 
-#include <atomic>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <new>
 #include <opencv2/core.hpp>
 
 #include "spinstrike/fit.hpp"
@@ -21,32 +18,7 @@
 #include "spinstrike/sim.hpp"
 #include "spinstrike/stereo.hpp"
 #include "spinstrike/vision.hpp"
-
-namespace {
-std::atomic<long long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void* operator new(std::size_t n, std::align_val_t a) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  const std::size_t al = static_cast<std::size_t>(a);
-  if (void* p = std::aligned_alloc(al, (n + al - 1) / al * al)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n, std::align_val_t a) { return operator new(n, a); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+#include "../tests/common/allocation_counter.hpp"
 
 namespace spinstrike {
 namespace {
@@ -151,7 +123,7 @@ void BM_StereoFrameWholeThrow(benchmark::State& state) {
   const Scene& s = TheScene();
   Pipeline p = MakePipeline(s, state.range(0) != 0);
   double offset = 0;
-  const long long before = g_allocations.load();
+  const long long before = test::Allocations();
   for (auto _ : state) {
     p.NewThrow();
     for (size_t i = 0; i < s.t_ms.size(); ++i) benchmark::DoNotOptimize(p.Frame(s, i, offset));
@@ -160,7 +132,7 @@ void BM_StereoFrameWholeThrow(benchmark::State& state) {
   const double frames = static_cast<double>(s.t_ms.size());
   state.counters["per_frame"] =
       benchmark::Counter(frames, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
-  state.counters["allocs"] = benchmark::Counter(static_cast<double>(g_allocations.load() - before) / frames,
+  state.counters["allocs"] = benchmark::Counter(static_cast<double>(test::Allocations() - before) / frames,
                                                 benchmark::Counter::kAvgIterations);
   state.counters["frames"] = frames;
   state.counters["found"] = p.found / (frames * static_cast<double>(state.iterations()));
@@ -185,9 +157,9 @@ void BM_StereoFrameTracked(benchmark::State& state) {
       for (i = 0; i < kWarm; ++i) p.Frame(s, i, offset);
       state.ResumeTiming();
     }
-    const long long before = g_allocations.load();
+    const long long before = test::Allocations();
     benchmark::DoNotOptimize(p.Frame(s, i++, offset));
-    allocs += g_allocations.load() - before;
+    allocs += test::Allocations() - before;
   }
   state.counters["allocs"] = benchmark::Counter(static_cast<double>(allocs), benchmark::Counter::kAvgIterations);
   state.SetLabel(state.range(0) ? "refine" : "no refine");
@@ -220,9 +192,9 @@ void BM_Triangulate(benchmark::State& state) {
   const StereoTriangulator tri = Must(StereoTriangulator::Create(s.rig.ToCalibration(), TriangulationOptions{}));
   const Eigen::Vector2d l = s.rig.left.Project(Eigen::Vector3d(10, 150, 40));
   const Eigen::Vector2d r = s.rig.right.Project(Eigen::Vector3d(10, 150, 40));
-  const long long before = g_allocations.load();
+  const long long before = test::Allocations();
   for (auto _ : state) benchmark::DoNotOptimize(tri.Triangulate(l.x(), l.y(), r.x(), r.y()));
-  state.counters["allocs"] = benchmark::Counter(static_cast<double>(g_allocations.load() - before),
+  state.counters["allocs"] = benchmark::Counter(static_cast<double>(test::Allocations() - before),
                                                 benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_Triangulate);

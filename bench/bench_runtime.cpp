@@ -3,38 +3,10 @@
 // operator new below (must be 0: the per-frame path allocates nothing).
 #include <benchmark/benchmark.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
 
 #include "spinstrike/fit.hpp"
 #include "spinstrike/runtime.hpp"
-
-namespace {
-std::atomic<long long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void* operator new(std::size_t n, std::align_val_t a) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  const std::size_t al = static_cast<std::size_t>(a);
-  if (void* p = std::aligned_alloc(al, (n + al - 1) / al * al)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n, std::align_val_t a) { return operator new(n, a); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+#include "../tests/common/allocation_counter.hpp"
 
 namespace spinstrike {
 namespace {
@@ -84,7 +56,7 @@ void BM_UpdateTracking(benchmark::State& state) {
   flight.resize(static_cast<size_t>(p.regressors.feature_point - 1));
   size_t i = 0;
   double offset = 0;
-  const long long before = g_allocations.load();
+  const long long before = test::Allocations();
   for (auto _ : state) {
     Frame f = flight[i];
     f.t_ms += offset;
@@ -94,7 +66,7 @@ void BM_UpdateTracking(benchmark::State& state) {
       offset += 1000.0;
     }
   }
-  Report(state, g_allocations.load() - before);
+  Report(state, test::Allocations() - before);
   state.SetLabel("frame");
 }
 BENCHMARK(BM_UpdateTracking);
@@ -107,12 +79,12 @@ void BM_Plan(benchmark::State& state, PredictorKind kind) {
   const std::vector<Frame> flight = Flight(p, 0.0, 1000.0 / 60.0);
   std::vector<TrackPoint> pts;
   for (const Frame& f : flight) pts.push_back({f.t_ms, f.x_cm, f.y_cm, f.z_cm});
-  const long long before = g_allocations.load();
+  const long long before = test::Allocations();
   for (auto _ : state) {
     StrikeCommand cmd = (*c)->Plan(pts.data(), 11);
     benchmark::DoNotOptimize(cmd);
   }
-  Report(state, g_allocations.load() - before);
+  Report(state, test::Allocations() - before);
 }
 BENCHMARK_CAPTURE(BM_Plan, paper_regressors, PredictorKind::kPaper)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Plan, physics, PredictorKind::kPhysics)->Unit(benchmark::kMicrosecond);
@@ -126,7 +98,7 @@ void BM_UpdateThrowPerFrame(benchmark::State& state) {
   const std::vector<Frame> flight = Flight(p, 0.0, 1000.0 / 60.0);
   double offset = 0;
   size_t i = 0;
-  const long long before = g_allocations.load();
+  const long long before = test::Allocations();
   for (auto _ : state) {
     Frame f = flight[i];
     f.t_ms += offset;
@@ -136,7 +108,7 @@ void BM_UpdateThrowPerFrame(benchmark::State& state) {
       offset += 1000.0;
     }
   }
-  Report(state, g_allocations.load() - before);
+  Report(state, test::Allocations() - before);
   state.counters["frames"] = static_cast<double>(flight.size());
   state.SetLabel("frame");
 }
@@ -150,7 +122,7 @@ void BM_ThrowRefined(benchmark::State& state) {
   Controller& ctl = **c;
   const std::vector<Frame> flight = Flight(p, 0.0, 1000.0 / 60.0);
   double offset = 0;
-  const long long before = g_allocations.load();
+  const long long before = test::Allocations();
   for (auto _ : state) {
     for (Frame f : flight) {
       f.t_ms += offset;
@@ -158,7 +130,7 @@ void BM_ThrowRefined(benchmark::State& state) {
     }
     offset += 1000.0;
   }
-  Report(state, g_allocations.load() - before);
+  Report(state, test::Allocations() - before);
   state.counters["frames"] = static_cast<double>(flight.size());
 }
 BENCHMARK(BM_ThrowRefined)->Unit(benchmark::kMicrosecond);

@@ -1,8 +1,6 @@
 # The whole pipeline per stereo frame (detection in two rendered 1280x1024 images,
 # triangulation, the runtime controller), with heap allocations counted per frame.
 spinstrike_bench(bench_pipeline SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/bench_pipeline.cpp
+    ${PROJECT_SOURCE_DIR}/tests/common/allocation_counter.cpp
   LIBS spinstrike_runtime spinstrike_vision spinstrike_stereo spinstrike_render spinstrike_sim spinstrike_fit
        spinstrike_fuzzy_io spinstrike_kinematics_io opencv_core)
-# The replaced operator new/delete pair malloc/free by design; GCC cannot see that.
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/bench_pipeline.cpp PROPERTIES
-  COMPILE_OPTIONS "-Wno-mismatched-new-delete")
