@@ -89,6 +89,27 @@ void BM_Plan(benchmark::State& state, PredictorKind kind) {
 BENCHMARK_CAPTURE(BM_Plan, paper_regressors, PredictorKind::kPaper)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Plan, physics, PredictorKind::kPhysics)->Unit(benchmark::kMicrosecond);
 
+// What Plan saves by fitting once (baseline in the same process): the point-11 features and
+// the spin class as two fits (ComputeFeatures, then ClassifySpin on the same 11 points, the
+// controller until 2026-12-16) against one fit serving both (ClassifySpin(fit)).
+void BM_PointElevenFits(benchmark::State& state, bool shared) {
+  const RuntimeParams p = Params(PredictorKind::kPaper, false);
+  const std::vector<Frame> flight = Flight(p, 0.0, 1000.0 / 60.0);
+  std::vector<TrackPoint> pts;
+  for (const Frame& f : flight) pts.push_back({f.t_ms, f.x_cm, f.y_cm, f.z_cm});
+  const long long before = test::Allocations();
+  for (auto _ : state) {
+    PointFeatures f;
+    DragFit fit;
+    benchmark::DoNotOptimize(ComputeFeatures(pts.data(), 11, p.features, &f, &fit));
+    SpinResult spin = shared ? ClassifySpin(fit, p.spin) : ClassifySpin(pts.data(), 11, p.spin);
+    benchmark::DoNotOptimize(spin);
+  }
+  Report(state, test::Allocations() - before);
+}
+BENCHMARK_CAPTURE(BM_PointElevenFits, two_fits_baseline, false)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PointElevenFits, one_shared_fit, true)->Unit(benchmark::kMicrosecond);
+
 // Every frame of a whole 60 fps throw through Update without refinement (tracking frames
 // and the one planning frame), per frame.
 void BM_UpdateThrowPerFrame(benchmark::State& state) {

@@ -142,6 +142,13 @@ TEST(Features, BadPointsGiveAStatusNotACrash) {
   for (auto& p : bad) p.t_ms = 0;  // all at one time
   EXPECT_NE(ComputeFeatures(bad.data(), 11, FeatureOptions{}, &out), FitStatus::kOk);
   EXPECT_EQ(ClassifySpin(f.points.data(), 3, SpinOptions{}).status, FitStatus::kTooFewPoints);
+  // A fit over fewer than min_points points does not classify either.
+  SpinOptions eight;
+  eight.min_points = 8;
+  const DragFit six = FitDragModel(DragModel{}, f.points.data(), 6, f.points[5].t_ms);
+  ASSERT_TRUE(six.ok());
+  EXPECT_EQ(ClassifySpin(six, eight).status, FitStatus::kTooFewPoints);
+  EXPECT_EQ(ClassifySpin(six, eight).spin, SpinClass::kNone);
 }
 
 TEST(Features, PropagateForwardThenBackwardReturnsToTheStart) {

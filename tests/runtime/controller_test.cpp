@@ -106,6 +106,38 @@ TEST(Controller, BackspinServeIsClassifiedAndOpensTheFace) {
   EXPECT_GE((*c)->command().tilt_deg, 0.0);
 }
 
+// Plan fits the drag model once when the features' window is points 1..11: the spin class
+// and score must be bit-for-bit those of ClassifySpin on the same points (the extract-dataset
+// call), and a configuration where the fits differ (a shorter window) still classifies with
+// its own fit.
+TEST(Controller, PlanSpinEqualsClassifySpinOnTheSamePoints) {
+  for (int window : {11, 9}) {
+    RuntimeParams params = DefaultParams();
+    params.features.window = window;
+    auto c = Controller::Create(params);
+    ASSERT_TRUE(c.ok()) << c.error().message;
+    for (double w_x : {150.0, -150.0, 20.0}) {
+      const Flight flight = MakeFlight(params, 0.0, w_x);
+      std::vector<TrackPoint> pts;
+      uint64_t state = 12345;
+      for (const Frame& f : flight.frames) {
+        // Deterministic +-0.3 cm noise so the fit has residuals (and a finite sd).
+        auto noise = [&state] {
+          state = state * 6364136223846793005ull + 1442695040888963407ull;
+          return (static_cast<double>(state >> 11) / 9007199254740992.0 - 0.5) * 0.6;
+        };
+        pts.push_back({f.t_ms, f.x_cm + noise(), f.y_cm + noise(), f.z_cm + noise()});
+      }
+      ASSERT_GE(pts.size(), 11u);
+      const StrikeCommand cmd = (*c)->Plan(pts.data(), static_cast<int>(pts.size()));
+      const SpinResult direct = ClassifySpin(pts.data(), 11, params.spin);
+      ASSERT_EQ(direct.status, FitStatus::kOk);
+      EXPECT_EQ(cmd.spin, direct.spin) << "window " << window << " w_x " << w_x;
+      EXPECT_EQ(cmd.spin_score, direct.score) << "window " << window << " w_x " << w_x;
+    }
+  }
+}
+
 TEST(Controller, BadFramesGetTheirStatusAndLeaveTheTrackIntact) {
   const RuntimeParams params = DefaultParams();
   auto c = Controller::Create(params);

@@ -359,7 +359,8 @@ std::string FeatureOptions::Validate() const {
   return {};
 }
 
-FitStatus ComputeFeatures(const TrackPoint* pts, int count, const FeatureOptions& o, PointFeatures* out) noexcept {
+FitStatus ComputeFeatures(const TrackPoint* pts, int count, const FeatureOptions& o, PointFeatures* out,
+                          DragFit* fit_out) noexcept {
   if (count < o.point || o.point < 2 || o.window > o.point || o.window < 3) return FitStatus::kTooFewPoints;
   if (FitStatus s = CheckPoints(pts, o.point); s != FitStatus::kOk) return s;
   const TrackPoint* w = pts + (o.point - o.window);
@@ -371,6 +372,7 @@ FitStatus ComputeFeatures(const TrackPoint* pts, int count, const FeatureOptions
   const bool p2_in_window = o.point - o.window <= 1;
   if (o.method == AccelerationFit::kDragModel) {
     const DragFit fit = FitDragModel(o.model, w, o.window, t11);
+    if (fit_out != nullptr) *fit_out = fit;
     if (!fit.ok()) return fit.status;
     p11 = fit.state.p_cm;
     v11 = fit.state.v_cm_s;
@@ -409,18 +411,25 @@ std::string SpinOptions::Validate() const {
 }
 
 SpinResult ClassifySpin(const TrackPoint* pts, int count, const SpinOptions& o) noexcept {
-  SpinResult r;
-  r.points = count;
-  if (count < o.min_points || count < 5) return r;
+  if (count < o.min_points || count < 5) {
+    SpinResult r;
+    r.points = count;
+    return r;
+  }
   const int n = std::min(count, kMaxFitPoints);
-  r.fit = FitDragModel(o.model, pts, n, pts[0].t_ms);
-  r.status = r.fit.status;
-  if (!r.fit.ok()) return r;
-  r.points = n;
-  r.az_cm_s2 = r.fit.a_extra_cm_s2.z();
-  r.az_sd_cm_s2 = r.fit.a_extra_sd_cm_s2.z();
+  return ClassifySpin(FitDragModel(o.model, pts, n, pts[n - 1].t_ms), o);
+}
+
+SpinResult ClassifySpin(const DragFit& fit, const SpinOptions& o) noexcept {
+  SpinResult r;
+  r.points = fit.points;
+  r.fit = fit;
+  r.status = fit.points < o.min_points ? FitStatus::kTooFewPoints : fit.status;
+  if (r.status != FitStatus::kOk) return r;
+  r.az_cm_s2 = fit.a_extra_cm_s2.z();
+  r.az_sd_cm_s2 = fit.a_extra_sd_cm_s2.z();
   r.score = r.az_cm_s2 / std::max(r.az_sd_cm_s2, 1e-9);
-  r.rms_cm = r.fit.rms_cm.norm();
+  r.rms_cm = fit.rms_cm.norm();
   if (std::abs(r.score) >= o.threshold_sigmas && std::abs(r.az_cm_s2) >= o.min_abs_cm_s2)
     r.spin = r.az_cm_s2 < 0 ? SpinClass::kTop : SpinClass::kBack;
   return r;

@@ -106,7 +106,12 @@ Result<std::unique_ptr<Controller>> Controller::Create(const RuntimeParams& para
 
 Controller::Controller(const RuntimeParams& params, const TiltController& tilt) noexcept
     : params_(params), tilt_(tilt), refiner_(params_.regressors, SpinClass::kTop),
-      g_cm_s2_(MToCm(params.features.model.gravity_m_s2)), segmenter_(params_.tracker, g_cm_s2_) {}
+      g_cm_s2_(MToCm(params.features.model.gravity_m_s2)),
+      feature_fit_serves_spin_(params.features.method == AccelerationFit::kDragModel &&
+                               params.features.window == params.features.point &&
+                               params.features.model.k_drag_per_m == params.spin.model.k_drag_per_m &&
+                               params.features.model.gravity_m_s2 == params.spin.model.gravity_m_s2),
+      segmenter_(params_.tracker, g_cm_s2_) {}
 
 void Controller::StartTrack() noexcept {
   n_ = 0;
@@ -217,8 +222,11 @@ StrikeCommand Controller::Plan(const TrackPoint* pts, int count) const noexcept 
   c.t_latest_ms = c.t11_ms;
   // Features and spin class: the extract-dataset calls, on the first k points.
   PointFeatures f;
-  if (ComputeFeatures(pts, k, params_.features, &f) != FitStatus::kOk) return c;
-  const SpinResult spin = ClassifySpin(pts, k, params_.spin);
+  DragFit fit;
+  if (ComputeFeatures(pts, k, params_.features, &f, &fit) != FitStatus::kOk) return c;
+  // ClassifySpin(pts, k) fits the same points with the same model at the same reference
+  // time as the features did when the window is points 1..k: fit once (half the planning).
+  const SpinResult spin = feature_fit_serves_spin_ ? ClassifySpin(fit, params_.spin) : ClassifySpin(pts, k, params_.spin);
   c.spin = spin.spin;
   c.spin_score = spin.score;
   c.spin_az_vy_per_s = f.az_vy11;

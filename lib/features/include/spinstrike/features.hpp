@@ -118,9 +118,11 @@ struct PointFeatures {
 };
 
 // Features from the first `count` points of a throw (point 1 = points[0]); needs count >=
-// options.point and a valid `options` (check Validate() once at configuration).
+// options.point and a valid `options` (check Validate() once at configuration). With the
+// drag_model method and `fit` given, *fit receives the window's FitDragModel (referenced
+// to the feature point), e.g. for ClassifySpin(const DragFit&, ...).
 FitStatus ComputeFeatures(const TrackPoint* points, int count, const FeatureOptions& options,
-                          PointFeatures* out) noexcept;
+                          PointFeatures* out, DragFit* fit = nullptr) noexcept;
 
 // ---------------------------------------------------------------------------------------
 // Spin classifier (the paper's §3.1)
@@ -128,8 +130,8 @@ FitStatus ComputeFeatures(const TrackPoint* points, int count, const FeatureOpti
 // SpinClass (top, back, none) and ToString come from spinstrike/base.hpp.
 
 // The measured flight is compared with the drag-only model by fitting FitDragModel to the
-// pre-bounce points: the extra vertical acceleration a_z and its standard error sd (from
-// the residuals) give the score a_z / sd. Topspin pushes the ball down (a_z < 0), backspin
+// pre-bounce points, referenced to the LAST of them: the extra vertical acceleration a_z and
+// its standard error sd (from the residuals) give the score a_z / sd. Topspin pushes the ball down (a_z < 0), backspin
 // lifts it. `none` when |score| < threshold_sigmas (the difference is within the noise) or
 // |a_z| < min_abs_cm_s2 (a floor for model error, e.g. an uncertain k_D).
 struct SpinOptions {
@@ -148,11 +150,15 @@ struct SpinResult {
   double score = 0;        // az / sd
   double rms_cm = 0;       // residual rms over all axes
   int points = 0;
-  DragFit fit;             // referenced to the first point
+  DragFit fit;             // referenced to the last point
 };
 
 // Classifies from `count` pre-bounce points (any frame rate). status != kOk: spin = none.
 SpinResult ClassifySpin(const TrackPoint* points, int count, const SpinOptions& options) noexcept;
+// Classifies from a fit the caller already has. ClassifySpin(points, n, o) is exactly
+// ClassifySpin(FitDragModel(o.model, points, n, points[n-1].t_ms), o); ComputeFeatures'
+// fit over points 1..11 is that fit for n = 11, so the runtime controller fits once.
+SpinResult ClassifySpin(const DragFit& fit, const SpinOptions& options) noexcept;
 
 // ---------------------------------------------------------------------------------------
 // Segmentation: the sample stream into tracks of one ball each (rules: docs/dataset.md).

@@ -146,6 +146,9 @@ class Controller {
   TiltController tilt_;
   RefiningPredictor refiner_;
   double g_cm_s2_ = 981;
+  // The features' drag-model fit over points 1..k is the spin classifier's fit (same
+  // points, model and reference time): Plan fits once.
+  bool feature_fit_serves_spin_ = false;
 
   Segmenter segmenter_;                        // the extract-dataset segmentation
   std::array<TrackPoint, kMaxTrack> track_{};  // the first kMaxTrack points of the throw
