@@ -7,20 +7,14 @@
 #include "spinstrike/fit.hpp"
 #include "spinstrike/runtime.hpp"
 #include "../tests/common/allocation_counter.hpp"
+#include "../tests/common/shipped_params.hpp"
 
 namespace spinstrike {
 namespace {
 
-const std::string kConfigs = std::string(SPINSTRIKE_SOURCE_DIR) + "/configs/";
 
 RuntimeParams Params(PredictorKind primary, bool refine) {
-  RuntimeParams p;
-  p.regressors = LoadRegressors(kConfigs + "paper-regressors.yml")->regs;
-  p.regressors.primary = primary;
-  p.fuzzy = *LoadFuzzyParams(kConfigs + "fuzzy-default.yml");
-  p.robot = *LoadRobotParams(kConfigs + "robot.yml");
-  p.refine = refine;
-  return p;
+  return test::ShippedRuntimeParams(primary, refine, /*all_predictors=*/false);
 }
 
 // A topspin serve sampled every dt_ms from t0_ms until it passes the hitting plane.

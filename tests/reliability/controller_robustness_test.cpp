@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "../common/allocation_counter.hpp"
+#include "../common/shipped_params.hpp"
 #include "spinstrike/fit.hpp"
 #include "spinstrike/fuzzy.hpp"
 #include "spinstrike/kinematics.hpp"
@@ -23,26 +24,10 @@
 namespace spinstrike {
 namespace {
 
-const std::string kConfigs = std::string(SPINSTRIKE_SOURCE_DIR) + "/configs/";
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-RuntimeParams Params(bool refine, PredictorKind primary) {
-  RuntimeParams p;
-  auto regs = LoadRegressors(kConfigs + "paper-regressors.yml");
-  EXPECT_TRUE(regs.ok()) << (regs.ok() ? "" : regs.error().message);
-  p.regressors = regs->regs;
-  p.regressors.primary = primary;
-  auto fuzzy = LoadFuzzyParams(kConfigs + "fuzzy-default.yml");
-  EXPECT_TRUE(fuzzy.ok());
-  p.fuzzy = *fuzzy;
-  auto robot = LoadRobotParams(kConfigs + "robot.yml");
-  EXPECT_TRUE(robot.ok());
-  p.robot = *robot;
-  p.refine = refine;
-  p.all_predictors = true;
-  return p;
-}
+RuntimeParams Params(bool refine, PredictorKind primary) { return test::ShippedRuntimeParams(primary, refine); }
 
 // A serve of the physics model sampled at 60 fps from t0_ms (randomised launch).
 std::vector<Frame> Serve(const RuntimeParams& params, double t0_ms, std::mt19937_64& rng) {

@@ -6,35 +6,14 @@
 #include <optional>
 #include <opencv2/imgproc.hpp>
 
+#include "../common/rendered_rig.hpp"
 #include "spinstrike/render.hpp"
 
 namespace spinstrike {
 namespace {
 
-struct Shared {
-  Scenario scenario;
-  StereoRig rig;
-  RenderOptions options;
-  std::optional<CameraRenderer> left, right;
-};
-
-const Shared& Rig() {
-  static const Shared shared = [] {
-    Shared s;
-    auto sc = LoadScenario(std::string(SPINSTRIKE_SOURCE_DIR) + "/configs/paper-scenario.yml");
-    EXPECT_TRUE(sc.ok());
-    s.scenario = *sc;
-    s.rig = MakeRig(s.scenario.rig);
-    s.options.exposure_ms = s.scenario.rig.exposure_ms;
-    auto l = CameraRenderer::Create(s.rig.left, s.scenario.geometry, s.options);
-    auto r = CameraRenderer::Create(s.rig.right, s.scenario.geometry, s.options);
-    EXPECT_TRUE(l.ok() && r.ok());
-    s.left.emplace(std::move(*l));
-    s.right.emplace(std::move(*r));
-    return s;
-  }();
-  return shared;
-}
+using Shared = test::RenderedRig;
+const Shared& Rig() { return test::PaperRenderedRig(); }
 
 // What a colour detector with a background model measures. The ball pixels are found by
 // colour alone (orange: red well above green and blue); each pixel's ball coverage c is

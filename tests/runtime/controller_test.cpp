@@ -4,28 +4,15 @@
 
 #include <cmath>
 
+#include "../common/shipped_params.hpp"
 #include "spinstrike/fit.hpp"
 #include "spinstrike/runtime_io.hpp"
 
 namespace spinstrike {
 namespace {
 
-const std::string kConfigs = std::string(SPINSTRIKE_SOURCE_DIR) + "/configs/";
 
-RuntimeParams DefaultParams() {
-  RuntimeParams p;
-  auto regs = LoadRegressors(kConfigs + "paper-regressors.yml");
-  EXPECT_TRUE(regs.ok()) << (regs.ok() ? "" : regs.error().message);
-  p.regressors = regs->regs;
-  auto fuzzy = LoadFuzzyParams(kConfigs + "fuzzy-default.yml");
-  EXPECT_TRUE(fuzzy.ok());
-  p.fuzzy = *fuzzy;
-  auto robot = LoadRobotParams(kConfigs + "robot.yml");
-  EXPECT_TRUE(robot.ok());
-  p.robot = *robot;
-  p.all_predictors = true;
-  return p;
-}
+RuntimeParams DefaultParams() { return test::ShippedRuntimeParams(); }
 
 // A topspin serve sampled at 60 fps from t0_ms, with its true plane crossing.
 struct Flight {

@@ -9,36 +9,15 @@
 #include <cstdlib>
 #include <optional>
 
+#include "../common/rendered_rig.hpp"
 #include "spinstrike/render.hpp"
 #include "spinstrike/vision.hpp"
 
 namespace spinstrike {
 namespace {
 
-struct Rig {
-  Scenario scenario;
-  StereoRig rig;
-  RenderOptions options;
-  std::optional<CameraRenderer> left, right;
-};
-
-const Rig& TheRig() {
-  static const Rig shared = [] {
-    Rig s;
-    auto sc = LoadScenario(std::string(SPINSTRIKE_SOURCE_DIR) + "/configs/paper-scenario.yml");
-    EXPECT_TRUE(sc.ok());
-    s.scenario = *sc;
-    s.rig = MakeRig(s.scenario.rig);
-    s.options.exposure_ms = s.scenario.rig.exposure_ms;
-    auto l = CameraRenderer::Create(s.rig.left, s.scenario.geometry, s.options);
-    auto r = CameraRenderer::Create(s.rig.right, s.scenario.geometry, s.options);
-    EXPECT_TRUE(l.ok() && r.ok());
-    s.left.emplace(std::move(*l));
-    s.right.emplace(std::move(*r));
-    return s;
-  }();
-  return shared;
-}
+using Rig = test::RenderedRig;
+const Rig& TheRig() { return test::PaperRenderedRig(); }
 
 struct Figures {
   int visible = 0, found = 0;
