@@ -5,18 +5,22 @@
 # fitted on ANOTHER simulated run. Regenerates reports/predict/.
 #   scripts/predict-evidence.sh [OUT (default out/predict-evidence)] [SEED (default 20261216)]
 # Steps whose output exists are skipped (delete OUT to redo everything).
+# SCENARIO=FILE (default configs/paper-scenario.yml) and REPORT_DIR=DIR (default
+# reports/predict) run the same evidence on another scenario, e.g. the sensitivity run of
+# docs/predict.md (the real launcher's spin rates).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BIN="${SPINSTRIKE_BUILD_DIR:-build}/apps/spinstrike/spinstrike"
 OUT="${1:-out/predict-evidence}"
 SEED="${2:-20261216}"
-REP=reports/predict
-mkdir -p "$OUT"
+REP="${REPORT_DIR:-reports/predict}"
+SCENARIO="${SCENARIO:-configs/paper-scenario.yml}"
+mkdir -p "$OUT" "$REP"
 step() { echo "== $*" >&2; }
 
 if [ ! -f "$OUT/physics-sim/physics.yml" ]; then
   step "fit-physics on a separate simulated run (150 throws, seed 9002)"
-  "$BIN" simulate --config configs/paper-scenario.yml --out "$OUT/physics-sim" --throws 150 --seed 9002 --quiet
+  "$BIN" simulate --config "$SCENARIO" --out "$OUT/physics-sim" --throws 150 --seed 9002 --quiet
   # the extracted points (outliers dropped): the raw positions log has the false detections
   "$BIN" extract-dataset --detections "$OUT/physics-sim/detections.csv" --stereo "$OUT/physics-sim/stereo.yml" \
     --out "$OUT/physics-sim/dataset.csv" --quiet
@@ -27,7 +31,7 @@ if [ ! -f "$OUT/physics-sim/physics.yml" ]; then
 fi
 if [ ! -f "$OUT/sim/truth.csv" ]; then
   step "simulate 1000 throws, seed $SEED"
-  "$BIN" simulate --config configs/paper-scenario.yml --out "$OUT/sim" --throws 1000 --seed "$SEED" --quiet
+  "$BIN" simulate --config "$SCENARIO" --out "$OUT/sim" --throws 1000 --seed "$SEED" --quiet
 fi
 if [ ! -f "$OUT/dataset.csv" ]; then
   step "extract-dataset from the detections log with the true rig"

@@ -10,6 +10,9 @@ Nakashima bounce; constants of configs/paper-scenario.yml) to the plane:
   exact       : everything true                     (checks this integrator: ~0 error)
   no gyro     : w_y (spin along the flight) set to 0 -> what an ideal predictor that cannot
                 see spin along the flight misses (mostly the bounce's sideways kick)
+  no gyro (heading): only the spin component along the launch's horizontal heading set to 0;
+                the rest of w_y (w sin(azimuth) for a spin axis across the heading) follows
+                from the heading, which the flight shows: the floor of a point-11 predictor
   no side     : w_z set to 0 as well -> the part of the lateral Magnus curve (observable)
 and compares with each predictor's x error in PREDICTIONS_CSV (x_hp_<p> - x_hit). The
 rest (predictor error not explained by w_y) is measurement noise plus model/fit error.
@@ -106,16 +109,20 @@ def main():
         x_hit = float(d["x_hit"])
         xe = 100 * to_plane(p, v, w, y_hp) - x_hit
         xg = 100 * to_plane(p, v, [w[0], 0.0, w[2]], y_hp) - x_hit
+        az = math.radians(float(t["azimuth_deg"]))
+        h = (math.sin(az), -math.cos(az), 0.0)
+        wh = w[0] * h[0] + w[1] * h[1]
+        xh = 100 * to_plane(p, v, [w[i] - wh * h[i] for i in range(3)], y_hp) - x_hit
         xs = 100 * to_plane(p, v, [w[0], 0.0, 0.0], y_hp) - x_hit
         errs = {q: float(pred[tid]["x_hp_" + q]) - x_hit for q in predictors if pred[tid].get("x_hp_" + q)}
-        out.setdefault(d["spin"], []).append((xe, xg, xs, errs, w))
+        out.setdefault(d["spin"], []).append((xe, xg, xs, errs, w, xh))
     mae = lambda a: statistics.mean(abs(x) for x in a)
-    print("| spin | n | exact (check) | no gyro: w_y unknown | no side: w_y, w_z unknown | " +
+    print("| spin | n | exact (check) | no gyro: w_y unknown | no gyro (heading): spin along the heading unknown | no side: w_y, w_z unknown | " +
           " | ".join(f"{q} | {q} - (no gyro)" for q in predictors) + " |")
-    print("|---" * (5 + 2 * len(predictors)) + "|")
+    print("|---" * (6 + 2 * len(predictors)) + "|")
     for spin, rows in sorted(out.items()):
         cells = [spin, str(len(rows)), f"{mae([r[0] for r in rows]):.3f}", f"{mae([r[1] for r in rows]):.2f}",
-                 f"{mae([r[2] for r in rows]):.2f}"]
+                 f"{mae([r[5] for r in rows]):.2f}", f"{mae([r[2] for r in rows]):.2f}"]
         for q in predictors:
             e = [(r[3][q], r[1]) for r in rows if q in r[3]]
             cells += [f"{mae([a for a, _ in e]):.2f}", f"{mae([a - b for a, b in e]):.2f}"]
