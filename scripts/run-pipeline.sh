@@ -33,6 +33,8 @@ step "extract-dataset: the rendered stereo video (detector + triangulation with 
 step "extract-dataset: the whole detections log with the same calibration"
 "$BIN" extract-dataset --detections "$OUT/sim/detections.csv" --stereo "$OUT/params/stereo.yml" \
   --out "$OUT/dataset.csv" --report "$REP/extraction" --quiet
+# The measured labels and spin classes against the simulator's exact crossings.
+python3 scripts/label-errors.py "$OUT/sim" "$OUT/dataset.csv" "$REP/extraction/labels-vs-truth.md"
 
 step "fit-physics: k_D, k_M, e, mu from the 88 real MPI launcher flights"
 "$BIN" fit-physics --positions data/real/mpi-launcher/positions.csv --throws data/real/mpi-launcher/throws.csv \
