@@ -71,6 +71,19 @@ inline int Sector(double dx, double dy) {
   return std::clamp(k, 0, kSectors - 1);
 }
 
+// Weighted first and second moments of pixel offsets (dx, dy) from a reference point.
+struct WeightedMoments {
+  double sw = 0, swx = 0, swy = 0, swxx = 0, swyy = 0, swxy = 0;
+  void Add(double w, double dx, double dy) {
+    sw += w;
+    swx += w * dx;
+    swy += w * dy;
+    swxx += w * dx * dx;
+    swyy += w * dy * dy;
+    swxy += w * dx * dy;
+  }
+};
+
 // Distance of (x, y) from the segment of half length h along (ca, sa) through (cx, cy).
 inline double SegmentDistance(double x, double y, double cx, double cy, const StadiumFit& f) {
   const double dx = x - cx, dy = y - cy;
@@ -401,7 +414,7 @@ void BallDetector::SoftMoments(const cv::Mat& bgr, const View& view, const Blob&
     const int bx1 = std::min(static_cast<int>(std::ceil(ru + reach)), view.width - 1);
     const int by0 = std::max(static_cast<int>(std::floor(rv - reach)), 0);
     const int by1 = std::min(static_cast<int>(std::ceil(rv + reach)), view.height - 1);
-    double sw = 0, swx = 0, swy = 0, swxx = 0, swyy = 0, swxy = 0;
+    WeightedMoments m;
     for (int y = by0; y <= by1; ++y) {
       for (int x = bx0; x <= bx1; ++x) {
         const int idx = y * w + x;
@@ -409,14 +422,7 @@ void BallDetector::SoftMoments(const cv::Mat& bgr, const View& view, const Blob&
         if (SegmentDistance(x, y, ru, rv, region) > region_r) continue;
         // A pixel's weight does not depend on the region: computed once per blob.
         if (weight_gen_[static_cast<size_t>(idx)] == generation_) {
-          const double wgt = weight_buf_[static_cast<size_t>(idx)];
-          const double dx = x - ru, dy = y - rv;
-          sw += wgt;
-          swx += wgt * dx;
-          swy += wgt * dy;
-          swxx += wgt * dx * dx;
-          swyy += wgt * dy * dy;
-          swxy += wgt * dx * dy;
+          m.Add(weight_buf_[static_cast<size_t>(idx)], x - ru, y - rv);
           continue;
         }
         weight_gen_[static_cast<size_t>(idx)] = generation_;
@@ -448,25 +454,19 @@ void BallDetector::SoftMoments(const cv::Mat& bgr, const View& view, const Blob&
         if (res2 > 0.04 * d2 + 100.0 && view.labels[idx] != label) continue;  // 20 % of the step plus noise
         const double wgt = std::clamp(t, 0.0, 1.0);
         weight_buf_[static_cast<size_t>(idx)] = wgt;
-        const double dx = x - ru, dy = y - rv;  // about the region centre, for precision
-        sw += wgt;
-        swx += wgt * dx;
-        swy += wgt * dy;
-        swxx += wgt * dx * dx;
-        swyy += wgt * dy * dy;
-        swxy += wgt * dx * dy;
+        m.Add(wgt, x - ru, y - rv);  // about the region centre, for precision
       }
     }
-    if (sw < 1.0) return;
-    const double mu = swx / sw, mv = swy / sw;
-    const double vxx = swxx / sw - mu * mu, vyy = swyy / sw - mv * mv, vxy = swxy / sw - mu * mv;
+    if (m.sw < 1.0) return;
+    const double mu = m.swx / m.sw, mv = m.swy / m.sw;
+    const double vxx = m.swxx / m.sw - mu * mu, vyy = m.swyy / m.sw - mv * mv, vxy = m.swxy / m.sw - mu * mv;
     ru += mu;
     rv += mv;
     const double spread = std::sqrt(0.25 * (vxx - vyy) * (vxx - vyy) + vxy * vxy);
     const double angle = 0.5 * std::atan2(2.0 * vxy, vxx - vyy);
     region.cos_a = std::cos(angle);
     region.sin_a = std::sin(angle);
-    region.radius = std::sqrt(sw / kPi);
+    region.radius = std::sqrt(m.sw / kPi);
     region.half_length = 0.5 * std::sqrt(std::max(0.0, 12.0 * 2.0 * spread));  // L^2/12 = major - minor
     region.k = region.half_length / std::max(region.radius, 1e-9);
     region_r = region.radius + 2.0;
