@@ -4,7 +4,7 @@
 
 #include <filesystem>
 
-#include "sim_dataset.hpp"
+#include "tuning_data.hpp"
 #include "../common/run_spinstrike.hpp"
 #include "spinstrike/fuzzy.hpp"
 

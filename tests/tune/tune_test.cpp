@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "sim_dataset.hpp"
+#include "tuning_data.hpp"
 #include "spinstrike/tune.hpp"
 
 namespace spinstrike {

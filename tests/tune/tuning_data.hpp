@@ -1,6 +1,7 @@
 // Simulated training data for the tuning tests: the paper scenario run through the
 // simulator, a dataset CSV written from its truth (what a perfect extraction would give,
 // plus |a_z/v_y| noise of the size PHYSICS.md expects) and the simulator's truth.csv.
+// (tests/fixtures/sim_dataset builds the predictors' datasets from measured points.)
 #pragma once
 
 #include <unistd.h>
