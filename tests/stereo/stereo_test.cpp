@@ -67,7 +67,7 @@ TEST(Stereo, EpipolarDistanceSpreadMatchesThePixelNoise) {
   EXPECT_LE(rejected, 4);  // 5 sigma: ~6e-7 expected
 }
 
-// Hartley-Sturm is the maximum-likelihood point: on average at least as close to the truth
+// The optimal correction (the maximum-likelihood point): on average at least as close to the truth
 // as OpenCV's linear triangulation of the same (undistorted) noisy pixels.
 TEST(Stereo, OptimalTriangulationIsNoWorseThanOpenCvLinear) {
   const StereoRig rig = PaperRig();

@@ -16,10 +16,11 @@
 // detections (least total squared pixel displacement, the maximum-likelihood pair under
 // Gaussian pixel noise; the same optimum as Hartley & Sturm's cv::correctMatches). The
 // corrected rays intersect exactly, so their closest point is the optimal (ML) point. Its
-// reprojection error (reported) equals the correction. Agreement with the OpenCV functions
-// (tests/stereo/stereo_opencv_test.cpp, docs/dataset.md): undistorted pixels, corrected
-// pixels and world points match cv::undistortPoints, cv::correctMatches and
-// cv::triangulatePoints to rounding level.
+// reprojection error (reported) equals the correction. Against the OpenCV functions it
+// replaced (tests/stereo/stereo_opencv_test.cpp, docs/dataset.md; random pairs over the
+// whole image, strong distortion of every size): undistorted pixels bit-identical to
+// cv::undistortPoints, corrected pixels within 5e-13 px of cv::correctMatches, world points
+// within 1e-10 cm of cv::triangulatePoints' on them.
 #pragma once
 
 #include <Eigen/Core>
