@@ -266,7 +266,8 @@ TEST(StereoOpenCv, ThinPrismAndTiltedSensorModelsAgreeWithOpenCv) {
 
 // Every raw pixel of a 16 px grid over the image, plus a margin outside it, where OpenCV's
 // iteration may stop early (negative radial factor) or not converge in 50 iterations: the
-// same iteration gives the same pixels there too.
+// same iteration gives the same pixels there too. (OpenCV 4.6's loop; releases after
+// OpenCV PR 27993 damp the iteration and can differ at exactly those pixels.)
 TEST(StereoOpenCv, UndistortionMatchesOpenCvOnAGridIncludingTheFarCorners) {
   const StereoCalibration c = WithD(PaperCalibration(), {-0.45, 0.25, 0.004, -0.003, -0.1, 0.0, 0.0, 0.0},
                                     {0.2, -0.4, 0.002, 0.001, 0.3, 0.1, -0.3, 0.2, 0.001, -0.002, 0.003, 0.0, 0.02, 0.01});
