@@ -122,17 +122,24 @@ Pipeline MakePipeline(const Scene& s, bool refine) {
 void BM_StereoFrameWholeThrow(benchmark::State& state) {
   const Scene& s = TheScene();
   Pipeline p = MakePipeline(s, state.range(0) != 0);
+  // One throw before counting: a fresh tracker sizes its full-frame buffers at its first
+  // untracked frame (once per tracker, then reused); the count is the steady state.
+  for (size_t i = 0; i < s.t_ms.size(); ++i) p.Frame(s, i, -10000.0);
+  p.found = p.accepted = p.planned = 0;
   double offset = 0;
-  const long long before = test::Allocations();
+  // Counted around the throws only: Google Benchmark's loop allocates once per run itself.
+  long long allocations = 0;
   for (auto _ : state) {
+    const long long before = test::Allocations();
     p.NewThrow();
     for (size_t i = 0; i < s.t_ms.size(); ++i) benchmark::DoNotOptimize(p.Frame(s, i, offset));
+    allocations += test::Allocations() - before;
     offset += 10000.0;
   }
   const double frames = static_cast<double>(s.t_ms.size());
   state.counters["per_frame"] =
       benchmark::Counter(frames, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
-  state.counters["allocs"] = benchmark::Counter(static_cast<double>(test::Allocations() - before) / frames,
+  state.counters["allocs"] = benchmark::Counter(static_cast<double>(allocations) / frames,
                                                 benchmark::Counter::kAvgIterations);
   state.counters["frames"] = frames;
   state.counters["found"] = p.found / (frames * static_cast<double>(state.iterations()));
