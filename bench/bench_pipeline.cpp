@@ -113,7 +113,7 @@ struct Pipeline {
 
 Pipeline MakePipeline(const Scene& s, bool refine) {
   Pipeline p{BallTracker{}, BallTracker{},
-             Must(StereoTriangulator::Create(s.rig.ToCalibration(), TriangulationOptions{})),
+             Must(MakeStereoTriangulator(s.rig.ToCalibration(), TriangulationOptions{})),
              Must(Controller::Create(Params(refine)))};
   return p;
 }
@@ -196,7 +196,7 @@ BENCHMARK(BM_DetectTracked)->Unit(benchmark::kMicrosecond);
 
 void BM_Triangulate(benchmark::State& state) {
   const Scene& s = TheScene();
-  const StereoTriangulator tri = Must(StereoTriangulator::Create(s.rig.ToCalibration(), TriangulationOptions{}));
+  const StereoTriangulator tri = Must(MakeStereoTriangulator(s.rig.ToCalibration(), TriangulationOptions{}));
   const Eigen::Vector2d l = s.rig.left.Project(Eigen::Vector3d(10, 150, 40));
   const Eigen::Vector2d r = s.rig.right.Project(Eigen::Vector3d(10, 150, 40));
   const long long before = test::Allocations();

@@ -8,6 +8,7 @@
 #include "spinstrike/runtime.hpp"
 #include "../tests/common/allocation_counter.hpp"
 #include "../tests/common/shipped_params.hpp"
+#include "../tests/common/simple_stereo.hpp"
 
 namespace spinstrike {
 namespace {
@@ -64,6 +65,38 @@ void BM_UpdateTracking(benchmark::State& state) {
   state.SetLabel("frame");
 }
 BENCHMARK(BM_UpdateTracking);
+
+// The same tracking frames as stereo pixel detections (tests/common/simple_stereo.hpp):
+// triangulation in the controller, then the tracking frame.
+void BM_UpdateStereoTracking(benchmark::State& state) {
+  RuntimeParams p = Params(PredictorKind::kPaper, false);
+  p.stereo = test::SimpleStereoGeometry();
+  auto c = Controller::Create(p);
+  Controller& ctl = **c;
+  std::vector<Frame> flight = Flight(p, 0.0, 1000.0 / 240.0);
+  flight.resize(static_cast<size_t>(p.regressors.feature_point - 1));
+  std::vector<StereoFrame> frames;
+  for (const Frame& f : flight) {
+    const Eigen::Vector3d w(f.x_cm, f.y_cm, f.z_cm);
+    const Eigen::Vector2d l = test::ProjectSimple(*p.stereo, w, false), r = test::ProjectSimple(*p.stereo, w, true);
+    frames.push_back({f.t_ms, l.x(), l.y(), r.x(), r.y()});
+  }
+  size_t i = 0;
+  double offset = 0;
+  const long long before = test::Allocations();
+  for (auto _ : state) {
+    StereoFrame f = frames[i];
+    f.t_ms += offset;
+    benchmark::DoNotOptimize(ctl.UpdateStereo(f));
+    if (++i == frames.size()) {
+      i = 0;
+      offset += 1000.0;
+    }
+  }
+  Report(state, test::Allocations() - before);
+  state.SetLabel("stereo frame");
+}
+BENCHMARK(BM_UpdateStereoTracking);
 
 // The planning step at point 11: features, spin class, the predictor(s), fuzzy tilt,
 // kinematics.

@@ -16,6 +16,7 @@
 
 #include "../common/allocation_counter.hpp"
 #include "../common/shipped_params.hpp"
+#include "../common/simple_stereo.hpp"
 #include "spinstrike/fit.hpp"
 #include "spinstrike/fuzzy.hpp"
 #include "spinstrike/kinematics.hpp"
@@ -242,6 +243,56 @@ TEST_P(ControllerRobustness, ExtremeClocksAreHarmless) {
   const RunStats after = Feed(**c, ok);
   EXPECT_GE(after.planned, 1);
   EXPECT_EQ(Text(after.problem), "");
+}
+
+// Stereo pixel frames: two undistorted cameras 1 m apart behind the robot, looking down the
+// table. Serves projected into both, with random garbage pairs (off the epipolar geometry,
+// NaN, inf, huge, one camera missing) mixed in: nothing allocates, commands stay finite, and
+// the serves are still planned.
+TEST_P(ControllerRobustness, StereoPixelFramesNeverAllocate) {
+  RuntimeParams params = Params(GetParam().refine, GetParam().primary);
+  const StereoGeometry g = test::SimpleStereoGeometry();
+  params.stereo = g;
+  auto c = Controller::Create(params);
+  ASSERT_TRUE(c.ok()) << c.error().message;
+  auto project = [&g](const Eigen::Vector3d& w, bool right) { return test::ProjectSimple(g, w, right); };
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::normal_distribution<double> noise(0.0, 0.3);
+  std::vector<StereoFrame> frames;
+  double t0 = 0;
+  for (int serve = 0; serve < 12; ++serve, t0 += 2000.0) {
+    for (const Frame& f : Serve(params, t0, rng)) {
+      const Eigen::Vector3d w(f.x_cm, f.y_cm, f.z_cm);
+      const Eigen::Vector2d l = project(w, false), r = project(w, true);
+      StereoFrame s{f.t_ms, l.x() + noise(rng), l.y() + noise(rng), r.x() + noise(rng), r.y() + noise(rng)};
+      const double d = u(rng);
+      if (d < 0.05) s.right_v_px += 50 + 500 * u(rng);                         // a false detection
+      else if (d < 0.08) s.left_u_px = std::numeric_limits<double>::quiet_NaN();  // one camera missed it
+      else if (d < 0.10) s.right_u_px = (u(rng) < 0.5 ? 1 : -1) * kInf;
+      else if (d < 0.12) s.left_v_px = 1e300;
+      else if (d < 0.14) s = {f.t_ms, 1280 * u(rng), 1024 * u(rng), 1280 * u(rng), 1024 * u(rng)};
+      frames.push_back(s);
+    }
+  }
+  Controller& ctl = **c;
+  long long planned = 0, rejected = 0;
+  const char* problem = nullptr;
+  const long long before = test::Allocations();
+  for (const StereoFrame& s : frames) {
+    rejected += ctl.UpdateStereo(s) == FrameStatus::kStereoRejected;
+    if (ctl.events() & kEventPlanned) {
+      ++planned;
+      if (const char* p = CheckCommand(ctl.command()); p && !problem) problem = p;
+    }
+  }
+  ctl.Finish();
+  const long long allocations = test::Allocations() - before;
+  EXPECT_EQ(allocations, 0);
+  EXPECT_EQ(Text(problem), "");
+  EXPECT_GE(planned, 8) << frames.size() << " frames";
+  EXPECT_GT(rejected, 10);
+  std::cout << "stereo frames " << frames.size() << ", planned " << planned << ", rejected pairs " << rejected << "\n";
 }
 
 INSTANTIATE_TEST_SUITE_P(Configs, ControllerRobustness,

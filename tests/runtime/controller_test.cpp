@@ -6,6 +6,8 @@
 
 #include "../common/shipped_params.hpp"
 #include "spinstrike/fit.hpp"
+#include "spinstrike/sim.hpp"
+#include "spinstrike/stereo.hpp"
 #include "spinstrike/runtime_io.hpp"
 
 namespace spinstrike {
@@ -123,6 +125,64 @@ TEST(Controller, PlanSpinEqualsClassifySpinOnTheSamePoints) {
       EXPECT_EQ(cmd.spin_score, direct.score) << "window " << window << " w_x " << w_x;
     }
   }
+}
+
+// Stereo pixel frames: the flight projected into the paper rig's two cameras (lib/sim's
+// camera model with its distortion) and fed as pixels gives the command of the same flight
+// fed as the triangulated 3-D points (one code path), close to the 3-D truth; a camera
+// missing the ball is no measurement, a pair off the epipolar geometry is rejected, and a
+// controller without stereo.yml refuses pixel frames.
+TEST(Controller, StereoPixelFramesAreTriangulatedAndPlannedLikeTheirPoints) {
+  auto scenario = LoadScenario(std::string(SPINSTRIKE_SOURCE_DIR) + "/configs/paper-scenario.yml");
+  ASSERT_TRUE(scenario.ok());
+  const StereoRig rig = MakeRig(scenario->rig);
+  auto geometry = ToStereoGeometry(rig.ToCalibration());
+  ASSERT_TRUE(geometry.ok()) << geometry.error().message;
+  RuntimeParams params = DefaultParams();
+  params.stereo = *geometry;
+  auto pixels = Controller::Create(params);
+  ASSERT_TRUE(pixels.ok()) << pixels.error().message;
+  auto points = Controller::Create(params);
+  const Flight flight = MakeFlight(params, 0.0);
+  for (const Frame& f : flight.frames) {
+    const Eigen::Vector3d p(f.x_cm, f.y_cm, f.z_cm);
+    ASSERT_TRUE(rig.left.Sees(p, 2.0) && rig.right.Sees(p, 2.0)) << "t " << f.t_ms;
+    const Eigen::Vector2d l = rig.left.Project(p), r = rig.right.Project(p);
+    const FrameStatus st = (*pixels)->UpdateStereo(StereoFrame{f.t_ms, l.x(), l.y(), r.x(), r.y()});
+    const StereoPoint& s = (*pixels)->last_stereo();
+    ASSERT_TRUE(s.ok()) << ToString(s.status);
+    EXPECT_LT((s.world_cm - p).norm(), 1e-3);
+    EXPECT_EQ(st, (*points)->Update(Frame{f.t_ms, true, s.world_cm.x(), s.world_cm.y(), s.world_cm.z()}));
+  }
+  const StrikeCommand& a = (*pixels)->command();
+  const StrikeCommand& b = (*points)->command();
+  ASSERT_TRUE(a.ok);
+  EXPECT_EQ(a.spin, b.spin);
+  EXPECT_EQ(a.refined.x_hp_cm, b.refined.x_hp_cm);
+  EXPECT_EQ(a.refined.z_hp_cm, b.refined.z_hp_cm);
+  EXPECT_EQ(a.t_contact_ms, b.t_contact_ms);
+  EXPECT_EQ(a.tilt_deg, b.tilt_deg);
+  EXPECT_EQ(a.plan.swing_start_ms, b.plan.swing_start_ms);
+  EXPECT_NEAR(a.refined.z_hp_cm, flight.truth.z_cm, 1.0);
+
+  const double t = flight.frames.back().t_ms + 5.0;
+  const Eigen::Vector2d l = rig.left.Project({0, 100, 30}), r = rig.right.Project({0, 100, 30});
+  EXPECT_EQ((*pixels)->UpdateStereo(StereoFrame{t, l.x(), l.y(), std::nan(""), std::nan("")}), FrameStatus::kNoMeasurement);
+  EXPECT_EQ((*pixels)->last_stereo().status, StereoStatus::kMissing);
+  EXPECT_EQ((*pixels)->UpdateStereo(StereoFrame{t + 5.0, l.x(), l.y(), r.x(), r.y() + 40.0}), FrameStatus::kStereoRejected);
+  EXPECT_EQ((*pixels)->last_stereo().status, StereoStatus::kEpipolar);
+  EXPECT_EQ((*pixels)->UpdateStereo(StereoFrame{std::nan(""), l.x(), l.y(), r.x(), r.y()}), FrameStatus::kNotFinite);
+
+  auto no_stereo = Controller::Create(DefaultParams());
+  ASSERT_TRUE(no_stereo.ok());
+  EXPECT_EQ((*no_stereo)->UpdateStereo(StereoFrame{t, l.x(), l.y(), r.x(), r.y()}), FrameStatus::kNoCalibration);
+  EXPECT_EQ((*no_stereo)->points(), 0);
+
+  // A geometry that cannot triangulate is a Create error naming stereo.yml.
+  params.stereo->T.setZero();
+  auto bad = Controller::Create(params);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("stereo.yml: stereo calibration"), std::string::npos) << bad.error().message;
 }
 
 TEST(Controller, BadFramesGetTheirStatusAndLeaveTheTrackIntact) {

@@ -43,6 +43,10 @@ StereoCalibration WithD(StereoCalibration c, const std::vector<double>& d1, cons
   return c;
 }
 
+// The Eigen types of spinstrike/triangulation.hpp and OpenCV's.
+Eigen::Vector2d E(const cv::Vec2d& v) { return {v[0], v[1]}; }
+cv::Vec2d Cv(const Eigen::Vector2d& v) { return {v[0], v[1]}; }
+
 const cv::TermCriteria kCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 50, 1e-10);
 
 cv::Vec2d OpenCvUndistort(const cv::Mat& K, const cv::Mat& D, const cv::Vec2d& raw) {
@@ -190,7 +194,7 @@ struct Agreement {
 Agreement Compare(const StereoCalibration& c, int n, double max_noise_px, std::uint64_t seed) {
   TriangulationOptions o;
   o.epipolar_threshold_px = 3.0;  // wide: the correction is checked on large displacements too
-  auto tri = StereoTriangulator::Create(c, o);
+  auto tri = MakeStereoTriangulator(c, o);
   EXPECT_TRUE(tri.ok()) << tri.error().message;
   const Reference ref(c, tri->threshold_px());
   Agreement g;
@@ -198,17 +202,17 @@ Agreement Compare(const StereoCalibration& c, int n, double max_noise_px, std::u
     const Reference::Out r = ref.Triangulate(p.l[0], p.l[1], p.r[0], p.r[1]);
     const StereoPoint s = tri->Triangulate(p.l[0], p.l[1], p.r[0], p.r[1]);
     // Undistortion, both images.
-    g.undistort_px = std::max({g.undistort_px, cv::norm(tri->left_lens().Undistort(p.l) - r.l_ud),
-                               cv::norm(tri->right_lens().Undistort(p.r) - r.r_ud)});
+    g.undistort_px = std::max({g.undistort_px, cv::norm(Cv(tri->left_lens().Undistort(E(p.l))) - r.l_ud),
+                               cv::norm(Cv(tri->right_lens().Undistort(E(p.r))) - r.r_ud)});
     g.epipolar_px = std::max(g.epipolar_px, std::abs(s.epipolar_px - r.epipolar_px));
     g.status_mismatch += s.status != r.status;
     g.epipolar += r.status == StereoStatus::kEpipolar;
     g.behind += r.status == StereoStatus::kBehindCamera;
     if (r.status == StereoStatus::kEpipolar) continue;
     // Correction of the same (OpenCV-undistorted) pair.
-    cv::Vec2d l = r.l_ud, rr = r.r_ud;
+    Eigen::Vector2d l = E(r.l_ud), rr = E(r.r_ud);
     CorrectToEpipolar(tri->fundamental(), l, rr);
-    g.corrected_px = std::max({g.corrected_px, cv::norm(l - r.l_c), cv::norm(rr - r.r_c)});
+    g.corrected_px = std::max({g.corrected_px, cv::norm(Cv(l) - r.l_c), cv::norm(Cv(rr) - r.r_c)});
     if (r.status != StereoStatus::kOk || !s.ok()) continue;
     ++g.ok;
     g.world_cm = std::max(g.world_cm, (s.world_cm - Eigen::Vector3d(r.world[0], r.world[1], r.world[2])).norm());
@@ -271,7 +275,7 @@ TEST(StereoOpenCv, ThinPrismAndTiltedSensorModelsAgreeWithOpenCv) {
 TEST(StereoOpenCv, UndistortionMatchesOpenCvOnAGridIncludingTheFarCorners) {
   const StereoCalibration c = WithD(PaperCalibration(), {-0.45, 0.25, 0.004, -0.003, -0.1, 0.0, 0.0, 0.0},
                                     {0.2, -0.4, 0.002, 0.001, 0.3, 0.1, -0.3, 0.2, 0.001, -0.002, 0.003, 0.0, 0.02, 0.01});
-  auto tri = StereoTriangulator::Create(c, TriangulationOptions{});
+  auto tri = MakeStereoTriangulator(c, TriangulationOptions{});
   ASSERT_TRUE(tri.ok()) << tri.error().message;
   double max_diff = 0;
   int n = 0, unconverged = 0;
@@ -281,7 +285,7 @@ TEST(StereoOpenCv, UndistortionMatchesOpenCvOnAGridIncludingTheFarCorners) {
         const LensModel& lens = cam == 0 ? tri->left_lens() : tri->right_lens();
         const cv::Mat& K = cam == 0 ? c.K1 : c.K2;
         const cv::Mat& D = cam == 0 ? c.D1 : c.D2;
-        const cv::Vec2d ideal = lens.Undistort({u, v});
+        const cv::Vec2d ideal = Cv(lens.Undistort({u, v}));
         max_diff = std::max(max_diff, cv::norm(ideal - OpenCvUndistort(K, D, {u, v})));
         // Where OpenCV's iteration did not reach its 1e-10 px (reprojected with cv::projectPoints).
         const cv::Vec3d ray = cv::Matx33d(K).inv() * cv::Vec3d(ideal[0], ideal[1], 1.0);
@@ -303,25 +307,25 @@ TEST(StereoOpenCv, UndistortionMatchesOpenCvOnAGridIncludingTheFarCorners) {
 TEST(StereoOpenCv, DistortionVectorsOfUnsupportedSizeAreRefusedAtCreate) {
   StereoCalibration c = PaperCalibration();
   c.D1 = cv::Mat();
-  auto none = StereoTriangulator::Create(c, TriangulationOptions{});
+  auto none = MakeStereoTriangulator(c, TriangulationOptions{});
   ASSERT_TRUE(none.ok()) << none.error().message;
   EXPECT_FALSE(none->left_lens().distorted);
-  const cv::Vec2d raw(100.5, 900.25);
-  EXPECT_LT(cv::norm(none->left_lens().Undistort(raw) - raw), 1e-12);
+  const Eigen::Vector2d raw(100.5, 900.25);
+  EXPECT_LT((none->left_lens().Undistort(raw) - raw).norm(), 1e-12);
   for (int size : {4, 5, 8, 12, 14}) {
-    auto t = StereoTriangulator::Create(WithD(c, std::vector<double>(size, 0.01), std::vector<double>(5, 0.0)),
+    auto t = MakeStereoTriangulator(WithD(c, std::vector<double>(size, 0.01), std::vector<double>(5, 0.0)),
                                         TriangulationOptions{});
     EXPECT_TRUE(t.ok()) << size;
   }
   for (int size : {1, 3, 6, 7, 9, 13, 15}) {
-    auto t = StereoTriangulator::Create(WithD(c, std::vector<double>(5, 0.0), std::vector<double>(size, 0.01)),
+    auto t = MakeStereoTriangulator(WithD(c, std::vector<double>(5, 0.0), std::vector<double>(size, 0.01)),
                                         TriangulationOptions{});
     ASSERT_FALSE(t.ok()) << size;
     EXPECT_NE(t.error().message.find("D2"), std::string::npos) << t.error().message;
     EXPECT_NE(t.error().message.find("4, 5, 8, 12 or 14"), std::string::npos) << t.error().message;
   }
   c.D1 = cv::Mat(cv::Vec<double, 5>(-0.1, std::nan(""), 0, 0, 0)).reshape(1, 1);
-  auto nan = StereoTriangulator::Create(c, TriangulationOptions{});
+  auto nan = MakeStereoTriangulator(c, TriangulationOptions{});
   ASSERT_FALSE(nan.ok());
   EXPECT_NE(nan.error().message.find("D1"), std::string::npos) << nan.error().message;
 }
@@ -329,7 +333,7 @@ TEST(StereoOpenCv, DistortionVectorsOfUnsupportedSizeAreRefusedAtCreate) {
 // Per frame: no heap allocation on any path (missing, epipolar rejection, triangulated).
 TEST(StereoOpenCv, TriangulateAllocatesNothing) {
   const StereoCalibration c = PaperCalibration();
-  auto tri = StereoTriangulator::Create(c, TriangulationOptions{});
+  auto tri = MakeStereoTriangulator(c, TriangulationOptions{});
   ASSERT_TRUE(tri.ok());
   const std::vector<Pair> pairs = RandomPairs(c, 500, 0.5, 31);
   std::vector<StereoPoint> out(pairs.size() + 2);

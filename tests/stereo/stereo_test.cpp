@@ -27,7 +27,7 @@ Eigen::Vector3d BallPoint(const StereoRig& rig, Rng& rng) {
 
 TEST(Stereo, NoiseFreeDetectionsTriangulateToTheTruePoint) {
   const StereoRig rig = PaperRig();
-  auto tri = StereoTriangulator::Create(rig.ToCalibration(), TriangulationOptions{});
+  auto tri = MakeStereoTriangulator(rig.ToCalibration(), TriangulationOptions{});
   ASSERT_TRUE(tri.ok()) << tri.error().message;
   Rng rng(3);
   for (int i = 0; i < 500; ++i) {
@@ -46,7 +46,7 @@ TEST(Stereo, EpipolarDistanceSpreadMatchesThePixelNoise) {
   const StereoRig rig = PaperRig();
   TriangulationOptions o;
   o.pixel_sd_px = 0.3;
-  auto tri = StereoTriangulator::Create(rig.ToCalibration(), o);
+  auto tri = MakeStereoTriangulator(rig.ToCalibration(), o);
   ASSERT_TRUE(tri.ok());
   Rng rng(5);
   double sum2 = 0;
@@ -72,7 +72,7 @@ TEST(Stereo, EpipolarDistanceSpreadMatchesThePixelNoise) {
 TEST(Stereo, OptimalTriangulationIsNoWorseThanOpenCvLinear) {
   const StereoRig rig = PaperRig();
   const StereoCalibration c = rig.ToCalibration();
-  auto tri = StereoTriangulator::Create(c, TriangulationOptions{});
+  auto tri = MakeStereoTriangulator(c, TriangulationOptions{});
   ASSERT_TRUE(tri.ok());
   cv::Matx34d P1 = cv::Matx34d::eye(), P2;
   for (int i = 0; i < 3; ++i) {
@@ -110,7 +110,7 @@ TEST(Stereo, OptimalTriangulationIsNoWorseThanOpenCvLinear) {
 
 TEST(Stereo, AFalseDetectionInOneImageIsRejectedByTheEpipolarTest) {
   const StereoRig rig = PaperRig();
-  auto tri = StereoTriangulator::Create(rig.ToCalibration(), TriangulationOptions{});
+  auto tri = MakeStereoTriangulator(rig.ToCalibration(), TriangulationOptions{});
   ASSERT_TRUE(tri.ok());
   Rng rng(4);
   int rejected = 0;
@@ -126,16 +126,16 @@ TEST(Stereo, AFalseDetectionInOneImageIsRejectedByTheEpipolarTest) {
 TEST(Stereo, MissingDetectionsAndDegenerateCalibrationsAreReported) {
   const StereoRig rig = PaperRig();
   StereoCalibration c = rig.ToCalibration();
-  auto tri = StereoTriangulator::Create(c, TriangulationOptions{});
+  auto tri = MakeStereoTriangulator(c, TriangulationOptions{});
   ASSERT_TRUE(tri.ok());
   EXPECT_EQ(tri->Triangulate(std::nan(""), 10, 20, 30).status, StereoStatus::kMissing);
   c.T = cv::Mat::zeros(3, 1, CV_64F);
-  auto bad = StereoTriangulator::Create(c, TriangulationOptions{});
+  auto bad = MakeStereoTriangulator(c, TriangulationOptions{});
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.error().message.find("T = 0"), std::string::npos);
   TriangulationOptions o;
   o.pixel_sd_px = -1;
-  auto bad_opt = StereoTriangulator::Create(rig.ToCalibration(), o);
+  auto bad_opt = MakeStereoTriangulator(rig.ToCalibration(), o);
   ASSERT_FALSE(bad_opt.ok());
   EXPECT_NE(bad_opt.error().message.find("pixel_sd_px"), std::string::npos);
 }

@@ -152,7 +152,7 @@ Result<std::unique_ptr<SampleSource>> OpenPositionsLog(const std::string& path) 
 Result<std::unique_ptr<SampleSource>> TriangulateDetections(std::string name, DetectionProvider provider,
                                                             const StereoCalibration& calib,
                                                             const TriangulationOptions& options) {
-  auto tri = StereoTriangulator::Create(calib, options);
+  auto tri = MakeStereoTriangulator(calib, options);
   if (!tri) return tri.error();
   return std::unique_ptr<SampleSource>(new StereoSource(std::move(name), std::move(provider), std::move(*tri)));
 }

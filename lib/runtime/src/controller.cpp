@@ -25,6 +25,8 @@ const char* ToString(FrameStatus status) noexcept {
     case FrameStatus::kNotFinite: return "not_finite";
     case FrameStatus::kTimeBackwards: return "time_backwards";
     case FrameStatus::kImpossibleJump: return "impossible_jump";
+    case FrameStatus::kStereoRejected: return "stereo_rejected";
+    case FrameStatus::kNoCalibration: return "no_calibration";
   }
   return "unknown";
 }
@@ -68,6 +70,14 @@ std::vector<std::string> RuntimeParams::Validate() const {
   if (std::string e = features.Validate(); !e.empty()) out.push_back("features: " + e);
   if (std::string e = spin.Validate(); !e.empty()) out.push_back("spin: " + e);
   if (std::string e = tracker.Validate(); !e.empty()) out.push_back("tracker: " + e);
+  if (stereo) {
+    auto t = StereoTriangulator::Create(*stereo, triangulation);
+    if (!t) out.push_back("stereo.yml: " + t.error().message);
+    else if (!(stereo->image_width > 0 && stereo->image_height > 0))
+      out.push_back("stereo.yml: image_width/image_height: expected > 0");
+  } else if (std::string e = triangulation.Validate(); !e.empty()) {
+    out.push_back("triangulation: " + e);
+  }
   // The files must belong together.
   if (!(std::abs(robot.hitting_plane_y_cm - r.y_hp_cm) <= 1e-6)) {
     std::ostringstream ss;
@@ -111,7 +121,15 @@ Controller::Controller(const RuntimeParams& params, const TiltController& tilt) 
                                params.features.window == params.features.point &&
                                params.features.model.k_drag_per_m == params.spin.model.k_drag_per_m &&
                                params.features.model.gravity_m_s2 == params.spin.model.gravity_m_s2),
-      segmenter_(params_.tracker, g_cm_s2_) {}
+      segmenter_(params_.tracker, g_cm_s2_) {
+  // Validated by Create: the geometry makes a triangulator.
+  if (params_.stereo) {
+    if (auto t = StereoTriangulator::Create(*params_.stereo, params_.triangulation)) {
+      triangulator_ = *t;
+      has_triangulator_ = true;
+    }
+  }
+}
 
 void Controller::StartTrack() noexcept {
   n_ = 0;
@@ -210,6 +228,25 @@ FrameStatus Controller::Update(const Frame& f) noexcept {
   if (!f.valid) return FrameStatus::kNoMeasurement;
   if (step.count > 0) return FrameStatus::kAccepted;  // joined, started or re-acquired a throw
   return step.rejected ? FrameStatus::kImpossibleJump : FrameStatus::kPending;
+}
+
+FrameStatus Controller::UpdateStereo(const StereoFrame& s) noexcept {
+  if (!has_triangulator_) {
+    events_ = 0;
+    return FrameStatus::kNoCalibration;
+  }
+  last_stereo_ = triangulator_.Triangulate(s.left_u_px, s.left_v_px, s.right_u_px, s.right_v_px);
+  Frame f;
+  f.t_ms = s.t_ms;
+  if (last_stereo_.ok()) {
+    f.valid = true;
+    f.x_cm = last_stereo_.world_cm.x();
+    f.y_cm = last_stereo_.world_cm.y();
+    f.z_cm = last_stereo_.world_cm.z();
+  }
+  const FrameStatus status = Update(f);
+  const bool rejected = last_stereo_.status == StereoStatus::kEpipolar || last_stereo_.status == StereoStatus::kBehindCamera;
+  return rejected && status == FrameStatus::kNoMeasurement ? FrameStatus::kStereoRejected : status;
 }
 
 StrikeCommand Controller::Plan(const TrackPoint* pts, int count) const noexcept {

@@ -30,8 +30,8 @@ Result<ParamSet> LoadParams(const std::string& dir, bool need_stereo) {
     if (auto s = LoadStereoCalibration(stereo_path)) {
       set.stereo = *s;
       set.has_stereo = true;
-      if (!(s->image_width > 0 && s->image_height > 0))
-        problems.push_back(stereo_path + ": image_width/image_height: expected > 0");
+      if (auto g = ToStereoGeometry(*s)) set.runtime.stereo = *g;
+      else problems.push_back(stereo_path + ": " + g.error().message);
     } else {
       problems.push_back(s.error().message);
     }
@@ -51,16 +51,14 @@ Result<ParamSet> LoadParams(const std::string& dir, bool need_stereo) {
   const SegmentationOptions& sg = extract.segmentation;
   set.runtime.tracker = sg;  // the segmentation rules (SegmentOptions) without the bounce height
   set.triangulation = extract.stereo;
+  set.runtime.triangulation = extract.stereo;
   if (exists(extract_path) && std::abs(extract.labels.y_hp_cm - set.runtime.regressors.y_hp_cm) > 1e-6)
     problems.push_back(extract_path + ": labels.y_hp_cm: differs from regressors.yml y_hp_cm (not one hitting plane)");
 
   // Cross-checks only when every file loaded (else they would repeat the load errors).
   if (problems.empty()) {
+    // Includes stereo.yml's geometry (a triangulator is made from it) and image size.
     for (const std::string& p : set.runtime.Validate()) problems.push_back(dir + "/" + p);
-    if (set.has_stereo) {
-      auto tri = StereoTriangulator::Create(set.stereo, set.triangulation);
-      if (!tri) problems.push_back(stereo_path + ": " + tri.error().message);
-    }
   }
   if (!problems.empty()) {
     std::string msg = dir + ": " + std::to_string(problems.size()) + " problem(s) in the parameter folder: ";

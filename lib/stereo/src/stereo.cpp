@@ -1,37 +1,9 @@
 #include "spinstrike/stereo.hpp"
 
 #include <cmath>
-#include <limits>
 
 namespace spinstrike {
-
-std::string TriangulationOptions::Validate() const {
-  if (!(pixel_sd_px > 0) || !std::isfinite(pixel_sd_px)) return "pixel_sd_px: expected > 0";
-  if (!(epipolar_sigmas > 0) || !std::isfinite(epipolar_sigmas)) return "epipolar_sigmas: expected > 0";
-  if (!(epipolar_threshold_px >= 0) || !std::isfinite(epipolar_threshold_px))
-    return "epipolar_threshold_px: expected >= 0 (0: from the noise)";
-  return {};
-}
-
-const char* ToString(StereoStatus status) {
-  switch (status) {
-    case StereoStatus::kOk: return "ok";
-    case StereoStatus::kMissing: return "missing";
-    case StereoStatus::kEpipolar: return "epipolar";
-    case StereoStatus::kBehindCamera: return "behind_camera";
-  }
-  return "?";
-}
-
 namespace {
-
-// cv::undistortPoints' termination: TermCriteria(COUNT + EPS, 50, 1e-10), the EPS test on
-// the distance (px) between the detection and the reprojection of the current estimate.
-constexpr int kUndistortMaxIterations = 50;
-constexpr double kUndistortEpsPx = 1e-10;
-// Lindstrom's iteration: stop when a step moves the pair by less than this (px).
-constexpr double kCorrectionTolPx = 1e-12;
-constexpr int kCorrectionMaxSteps = 10;
 
 bool AllFinite(const cv::Mat& m) { return cv::checkRange(m, true, nullptr, -1e300, 1e300); }
 
@@ -52,206 +24,65 @@ cv::Mat Doubles(const cv::Mat& m, int rows, int cols) {
   return d;
 }
 
-// OpenCV's sensor-tilt matrices (calib3d distortion_model.hpp, computeTiltProjectionMatrix).
-void TiltMatrices(double tau_x, double tau_y, cv::Matx33d& tilt, cv::Matx33d& inv_tilt) {
-  const double ctx = std::cos(tau_x), stx = std::sin(tau_x), cty = std::cos(tau_y), sty = std::sin(tau_y);
-  const cv::Matx33d rot_x(1, 0, 0, 0, ctx, stx, 0, -stx, ctx);
-  const cv::Matx33d rot_y(cty, 0, -sty, 0, 1, 0, sty, 0, cty);
-  const cv::Matx33d rot_xy = rot_y * rot_x;
-  const cv::Matx33d proj_z(rot_xy(2, 2), 0, -rot_xy(0, 2), 0, rot_xy(2, 2), -rot_xy(1, 2), 0, 0, 1);
-  tilt = proj_z * rot_xy;
-  const double inv = 1.0 / rot_xy(2, 2);
-  const cv::Matx33d inv_proj_z(inv, 0, inv * rot_xy(0, 2), 0, inv, inv * rot_xy(1, 2), 0, 0, 1);
-  inv_tilt = rot_xy.t() * inv_proj_z;
+Eigen::Matrix3d ToMatrix3(const cv::Mat& d) {
+  Eigen::Matrix3d m;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) m(i, j) = d.at<double>(i, j);
+  return m;
+}
+
+Eigen::Vector3d ToVector3(const cv::Mat& d) { return {d.at<double>(0), d.at<double>(1), d.at<double>(2)}; }
+
+// A distortion vector: empty, or a row/column of any length (LensModel checks the count).
+Result<std::vector<double>> Distortion(const cv::Mat& D, const std::string& name) {
+  if (D.empty()) return std::vector<double>{};
+  if (D.channels() != 1 || (D.rows != 1 && D.cols != 1))
+    return Error{"stereo calibration: " + name + ": expected a row of 4, 5, 8, 12 or 14 distortion coefficients, got " +
+                 std::to_string(D.rows) + "x" + std::to_string(D.cols) + "x" + std::to_string(D.channels())};
+  cv::Mat d;
+  D.convertTo(d, CV_64F);
+  std::vector<double> out(d.total());
+  for (size_t i = 0; i < out.size(); ++i) out[i] = d.at<double>(static_cast<int>(i));
+  return out;
 }
 
 }  // namespace
 
-Result<LensModel> LensModel::Create(const cv::Mat& K, const cv::Mat& D, const std::string& name_K,
-                                    const std::string& name_D) {
-  const cv::Mat k = Doubles(K, 3, 3);
-  if (k.empty()) return Error{"stereo calibration: " + name_K + ": expected a finite 3x3 camera matrix"};
-  LensModel lens;
-  lens.K = cv::Matx33d(k);
-  if (!(lens.K(0, 0) > 0) || !(lens.K(1, 1) > 0))
-    return Error{"stereo calibration: " + name_K + ": expected positive focal lengths"};
-  if (!D.empty()) {
-    const int n = static_cast<int>(D.total());
-    if (D.channels() != 1 || (D.rows != 1 && D.cols != 1) || (n != 4 && n != 5 && n != 8 && n != 12 && n != 14))
-      return Error{"stereo calibration: " + name_D + ": expected a row of 4, 5, 8, 12 or 14 distortion coefficients, got " +
-                   std::to_string(D.rows) + "x" + std::to_string(D.cols) + "x" + std::to_string(D.channels())};
-    const cv::Mat d = Doubles(D, -1, n);
-    if (d.empty()) return Error{"stereo calibration: " + name_D + ": expected finite distortion coefficients"};
-    for (int i = 0; i < n; ++i) {
-      lens.k[i] = d.at<double>(i);
-      lens.distorted = lens.distorted || lens.k[i] != 0.0;
-    }
-    if (lens.k[12] != 0.0 || lens.k[13] != 0.0) TiltMatrices(lens.k[12], lens.k[13], lens.tilt, lens.inv_tilt);
-  }
-  return lens;
-}
-
-// The iteration of OpenCV 4.6's cvUndistortPointsInternal (undistort.dispatch.cpp), for one
-// point with R = I and P = K, in the same order of operations: a fixed-point iteration on
-// the normalized coordinates, the EPS test on the reprojection of the new estimate, and
-// OpenCV's fallback to the distorted coordinates when the radial factor turns negative.
-cv::Vec2d LensModel::Undistort(const cv::Vec2d& raw_px) const noexcept {
-  const double fx = K(0, 0), fy = K(1, 1), cx = K(0, 2), cy = K(1, 2);
-  const double ifx = 1.0 / fx, ify = 1.0 / fy;
-  const double u = raw_px[0], v = raw_px[1];
-  double x = (u - cx) * ifx, y = (v - cy) * ify;
-  if (distorted) {
-    const cv::Vec3d untilt = inv_tilt * cv::Vec3d(x, y, 1);
-    const double inv_proj = untilt[2] ? 1.0 / untilt[2] : 1.0;
-    const double x0 = x = inv_proj * untilt[0];
-    const double y0 = y = inv_proj * untilt[1];
-    double error = std::numeric_limits<double>::max();
-    for (int j = 0;; ++j) {
-      if (j >= kUndistortMaxIterations) break;
-      if (error < kUndistortEpsPx) break;
-      double r2 = x * x + y * y;
-      const double icdist = (1 + ((k[7] * r2 + k[6]) * r2 + k[5]) * r2) / (1 + ((k[4] * r2 + k[1]) * r2 + k[0]) * r2);
-      if (icdist < 0) {
-        x = (u - cx) * ifx;
-        y = (v - cy) * ify;
-        break;
-      }
-      const double dx = 2 * k[2] * x * y + k[3] * (r2 + 2 * x * x) + k[8] * r2 + k[9] * r2 * r2;
-      const double dy = k[2] * (r2 + 2 * y * y) + 2 * k[3] * x * y + k[10] * r2 + k[11] * r2 * r2;
-      x = (x0 - dx) * icdist;
-      y = (y0 - dy) * icdist;
-      // Reprojection of the new estimate into raw pixels.
-      r2 = x * x + y * y;
-      const double r4 = r2 * r2, r6 = r4 * r2;
-      const double a1 = 2 * x * y, a2 = r2 + 2 * x * x, a3 = r2 + 2 * y * y;
-      const double cdist = 1 + k[0] * r2 + k[1] * r4 + k[4] * r6;
-      const double icdist2 = 1. / (1 + k[5] * r2 + k[6] * r4 + k[7] * r6);
-      const double xd0 = x * cdist * icdist2 + k[2] * a1 + k[3] * a2 + k[8] * r2 + k[9] * r4;
-      const double yd0 = y * cdist * icdist2 + k[2] * a3 + k[3] * a1 + k[10] * r2 + k[11] * r4;
-      const cv::Vec3d t = tilt * cv::Vec3d(xd0, yd0, 1);
-      const double ip = t[2] ? 1.0 / t[2] : 1.0;
-      const double ex = ip * t[0] * fx + cx - u, ey = ip * t[1] * fy + cy - v;
-      error = std::sqrt(ex * ex + ey * ey);
-    }
-  }
-  // Into ideal pixels of K (OpenCV: P = K, the full matrix including any skew).
-  const double xx = K(0, 0) * x + K(0, 1) * y + K(0, 2);
-  const double yy = K(1, 0) * x + K(1, 1) * y + K(1, 2);
-  const double ww = 1. / (K(2, 0) * x + K(2, 1) * y + K(2, 2));
-  return {xx * ww, yy * ww};
-}
-
-// Lindstrom (2010). With p^ = p - a, q^ = q - b (a, b the 2-D displacements of the left and
-// right point), the constraint q^T F p = 0 reads c - n1.a - n2.b + b^T Fs a = 0 (Fs the
-// upper-left 2x2 of F, n1 and n2 its gradients at the detections). The optimum displaces
-// each point along the constraint's gradient at the corrected pair: a = l m1, b = l m2 with
-// m1 = n1 - Fs^T b, m2 = n2 - Fs a. Each step takes the gradients at the current pair and
-// solves the constraint exactly for l (a quadratic; its smaller root).
-void CorrectToEpipolar(const cv::Matx33d& F, cv::Vec2d& x1, cv::Vec2d& x2) noexcept {
-  const cv::Vec3d p(x1[0], x1[1], 1.0), q(x2[0], x2[1], 1.0);
-  const cv::Vec3d Fp = F * p, Ftq = F.t() * q;
-  const double c = q.dot(Fp);
-  const cv::Vec2d n1(Ftq[0], Ftq[1]), n2(Fp[0], Fp[1]);
-  const cv::Matx22d Fs(F(0, 0), F(0, 1), F(1, 0), F(1, 1));
-  cv::Vec2d a(0, 0), b(0, 0);
-  for (int step = 0; step < kCorrectionMaxSteps; ++step) {
-    const cv::Vec2d m1 = n1 - Fs.t() * b, m2 = n2 - Fs * a;
-    const double alpha = m2.dot(Fs * m1);
-    const double beta = 0.5 * (n1.dot(m1) + n2.dot(m2));
-    const double disc = beta * beta - alpha * c;
-    const double den = beta + std::sqrt(disc > 0 ? disc : 0.0);
-    const double lambda = den != 0 ? c / den : 0.0;
-    const cv::Vec2d a_new = lambda * m1, b_new = lambda * m2;
-    const cv::Vec2d da = a_new - a, db = b_new - b;
-    a = a_new;
-    b = b_new;
-    if (da.dot(da) + db.dot(db) < kCorrectionTolPx * kCorrectionTolPx) break;
-  }
-  x1 -= a;
-  x2 -= b;
-}
-
-Result<StereoTriangulator> StereoTriangulator::Create(const StereoCalibration& c, const TriangulationOptions& o) {
-  if (std::string v = o.Validate(); !v.empty()) return Error{"triangulation options: " + v};
+Result<StereoGeometry> ToStereoGeometry(const StereoCalibration& c) {
   if (c.K1.empty() || c.K2.empty() || c.R.empty() || c.T.empty() || c.R_world.empty() || c.t_world_cm.empty())
     return Error{"stereo calibration: K1, K2, R, T, R_world and t_world_cm are required"};
+  const cv::Mat K1 = Doubles(c.K1, 3, 3), K2 = Doubles(c.K2, 3, 3);
+  if (K1.empty()) return Error{"stereo calibration: K1: expected a finite 3x3 camera matrix"};
+  if (K2.empty()) return Error{"stereo calibration: K2: expected a finite 3x3 camera matrix"};
   const cv::Mat R = Doubles(c.R, 3, 3), T = Doubles(c.T, -1, 3), Rw = Doubles(c.R_world, 3, 3),
                 tw = Doubles(c.t_world_cm, -1, 3);
   if (R.empty()) return Error{"stereo calibration: R: expected a finite 3x3 matrix"};
   if (T.empty()) return Error{"stereo calibration: T: expected 3 finite values"};
   if (Rw.empty()) return Error{"stereo calibration: R_world: expected a finite 3x3 matrix"};
   if (tw.empty()) return Error{"stereo calibration: t_world_cm: expected 3 finite values"};
-  auto left = LensModel::Create(c.K1, c.D1, "K1", "D1");
-  if (!left) return left.error();
-  auto right = LensModel::Create(c.K2, c.D2, "K2", "D2");
-  if (!right) return right.error();
-  StereoTriangulator t;
-  t.left_ = *left;
-  t.right_ = *right;
-  t.R_ = cv::Matx33d(R);
-  t.T_ = cv::Vec3d(T);
-  t.R_world_ = cv::Matx33d(Rw);
-  t.t_world_ = cv::Vec3d(tw);
-  // F for undistorted pixels, from K, R, T (not the file's F, so the two cannot disagree).
-  const cv::Matx33d tx(0, -t.T_[2], t.T_[1], t.T_[2], 0, -t.T_[0], -t.T_[1], t.T_[0], 0);
-  const cv::Matx33d& K1 = t.left_.K;
-  const cv::Matx33d& K2 = t.right_.K;
-  const cv::Matx33d F = K2.inv().t() * (tx * t.R_) * K1.inv();
-  const double norm = cv::norm(F);
-  if (!(norm > 0) || !std::isfinite(norm)) return Error{"stereo calibration: degenerate epipolar geometry (T = 0?)"};
-  t.F_ = F * (1.0 / norm);
-  t.K1_inv_ = K1.inv();
-  t.K2_inv_ = K2.inv();
-  t.Rt_ = t.R_.t();
-  t.C2_ = -(t.Rt_ * t.T_);
-  t.width_ = c.image_width;
-  t.height_ = c.image_height;
-  t.threshold_px_ = o.ThresholdPx();
-  return t;
+  auto d1 = Distortion(c.D1, "D1");
+  if (!d1) return d1.error();
+  auto d2 = Distortion(c.D2, "D2");
+  if (!d2) return d2.error();
+  StereoGeometry g;
+  g.K1 = ToMatrix3(K1);
+  g.K2 = ToMatrix3(K2);
+  g.D1 = *d1;
+  g.D2 = *d2;
+  g.R = ToMatrix3(R);
+  g.T = ToVector3(T);
+  g.R_world = ToMatrix3(Rw);
+  g.t_world_cm = ToVector3(tw);
+  g.image_width = c.image_width;
+  g.image_height = c.image_height;
+  return g;
 }
 
-StereoPoint StereoTriangulator::Triangulate(double lu, double lv, double ru, double rv) const noexcept {
-  StereoPoint out;
-  if (!std::isfinite(lu) || !std::isfinite(lv) || !std::isfinite(ru) || !std::isfinite(rv)) return out;
-  const cv::Vec2d l_ud = left_.Undistort({lu, lv}), r_ud = right_.Undistort({ru, rv});
-  // Sampson distance (first-order geometric error, in pixels).
-  const cv::Vec3d x1(l_ud[0], l_ud[1], 1.0), x2(r_ud[0], r_ud[1], 1.0);
-  const cv::Vec3d Fx1 = F_ * x1, Ftx2 = F_.t() * x2;
-  const double e = x2.dot(Fx1);
-  const double den = std::sqrt(Fx1[0] * Fx1[0] + Fx1[1] * Fx1[1] + Ftx2[0] * Ftx2[0] + Ftx2[1] * Ftx2[1]);
-  out.epipolar_px = den > 0 ? e / den : std::numeric_limits<double>::infinity();
-  if (!(std::abs(out.epipolar_px) <= threshold_px_)) {
-    out.status = StereoStatus::kEpipolar;
-    return out;
-  }
-  // Optimal correction onto the epipolar geometry, then the rays' intersection.
-  cv::Vec2d l_c = l_ud, r_c = r_ud;
-  CorrectToEpipolar(F_, l_c, r_c);
-  // Rays in the left camera's frame: s1 * d1 from the origin and C2 + s2 * d2. They meet
-  // (to rounding); the point is the midpoint of their closest points (2x2 normal equations).
-  const cv::Vec3d d1 = K1_inv_ * cv::Vec3d(l_c[0], l_c[1], 1.0);
-  const cv::Vec3d d2 = Rt_ * (K2_inv_ * cv::Vec3d(r_c[0], r_c[1], 1.0));
-  const double a11 = d1.dot(d1), a12 = d1.dot(d2), a22 = d2.dot(d2);
-  const double g1 = d1.dot(C2_), g2 = d2.dot(C2_);
-  const double det = a11 * a22 - a12 * a12;
-  const double s1 = (a22 * g1 - a12 * g2) / det, s2 = (a12 * g1 - a11 * g2) / det;
-  const cv::Vec3d pc = 0.5 * (s1 * d1 + (C2_ + s2 * d2));
-  // Parallel rays: a point at infinity (as a homogeneous |w| <= 1e-12 from a DLT).
-  if (!(det > 0) || !(cv::norm(pc) < 1e12)) {
-    out.status = StereoStatus::kBehindCamera;
-    return out;
-  }
-  const cv::Vec3d pr = R_ * pc + T_;
-  if (!(pc[2] > 0) || !(pr[2] > 0)) {
-    out.status = StereoStatus::kBehindCamera;
-    return out;
-  }
-  const cv::Vec3d pw = R_world_ * pc + t_world_;
-  const double dl = cv::norm(l_c - l_ud), dr = cv::norm(r_c - r_ud);
-  out.reprojection_px = std::sqrt(0.5 * (dl * dl + dr * dr));
-  out.world_cm = {pw[0], pw[1], pw[2]};
-  out.status = out.world_cm.allFinite() ? StereoStatus::kOk : StereoStatus::kBehindCamera;
-  return out;
+Result<StereoTriangulator> MakeStereoTriangulator(const StereoCalibration& calib, const TriangulationOptions& options) {
+  if (std::string v = options.Validate(); !v.empty()) return Error{"triangulation options: " + v};
+  auto g = ToStereoGeometry(calib);
+  if (!g) return g.error();
+  return StereoTriangulator::Create(*g, options);
 }
 
 }  // namespace spinstrike

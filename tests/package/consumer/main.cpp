@@ -2,7 +2,9 @@
 // parameters built in code (the paper's Eq. 9-12, uniform fuzzy sets, the default robot),
 // one simulated topspin serve through the controller at 60 fps; exits 0 when a strike
 // command was planned and committed with joint targets, and the installed detector
-// (spinstrike::vision) finds an orange disc drawn into a 1280x1024 frame where it is.
+// (spinstrike::vision) finds an orange disc drawn into a 1280x1024 frame where it is, and the
+// runtime's triangulation (spinstrike::triangulation, with spinstrike::runtime) recovers a
+// point from its two pixels.
 #include <spinstrike/runtime.hpp>
 #include <spinstrike/vision.hpp>
 
@@ -91,5 +93,20 @@ int main() {
               ToString(c.spin), c.refined.x_hp_cm, c.refined.z_hp_cm, c.t_contact_ms, c.tilt_deg, c.plan.rail_x_cm,
               c.plan.swing_start_ms, ToString(controller.state()));
   const bool detected = DetectorFindsADisc(640.3, 512.7, 8.0);
-  return planned && c.ok && controller.state() == ThrowState::kCommitted && detected ? 0 : 1;
+  // The installed triangulation: a world point seen by two ideal cameras 1 m apart.
+  StereoGeometry g;
+  g.K1 << 1000, 0, 640, 0, 1000, 512, 0, 0, 1;
+  g.K2 = g.K1;
+  g.T = {-100, 0, 0};
+  g.image_width = 1280, g.image_height = 1024;
+  auto tri = StereoTriangulator::Create(g, TriangulationOptions{});
+  const Eigen::Vector3d w(10, -20, 300);  // left camera = world frame here
+  const Eigen::Vector3d wr = w + g.T;
+  const StereoPoint sp = tri ? tri->Triangulate(640 + 1000 * w.x() / w.z(), 512 + 1000 * w.y() / w.z(),
+                                                640 + 1000 * wr.x() / wr.z(), 512 + 1000 * wr.y() / wr.z())
+                             : StereoPoint{};
+  std::printf("triangulated (%.4f, %.4f, %.4f) cm, %s\n", sp.world_cm.x(), sp.world_cm.y(), sp.world_cm.z(),
+              ToString(sp.status));
+  const bool triangulated = sp.ok() && (sp.world_cm - w).norm() < 1e-6;
+  return planned && c.ok && controller.state() == ThrowState::kCommitted && detected && triangulated ? 0 : 1;
 }

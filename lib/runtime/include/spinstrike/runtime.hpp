@@ -5,6 +5,10 @@
 // the commit deadline. Umbrella header of the runtime: it includes the features,
 // predictors, fuzzy controller and kinematics the controller is built from.
 //
+// Frames come as 3-D positions (Update(const Frame&)) or as a stereo pair of detections in
+// raw pixels (UpdateStereo(const StereoFrame&)), triangulated with stereo.yml's calibration by
+// spinstrike/triangulation.hpp, the same code extract-dataset uses.
+//
 // One code path: segmentation is extract-dataset's Segmenter (docs/dataset.md), the
 // features and spin class come from spinstrike/features.hpp (ComputeFeatures,
 // ClassifySpin), the predictions from spinstrike/predict.hpp (PredictPaper,
@@ -19,7 +23,9 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,6 +34,7 @@
 #include "spinstrike/fuzzy.hpp"
 #include "spinstrike/kinematics.hpp"
 #include "spinstrike/predict.hpp"
+#include "spinstrike/triangulation.hpp"
 
 namespace spinstrike {
 
@@ -43,6 +50,9 @@ struct RuntimeParams {
   FeatureOptions features;  // point-11 features (extract-dataset's options)
   SpinOptions spin;         // spin classifier over the first feature_point points
   TrackerOptions tracker;
+  // stereo.yml (LoadParams: when present): needed only for UpdateStereo(const StereoFrame&).
+  std::optional<StereoGeometry> stereo;
+  TriangulationOptions triangulation;  // extract-dataset's stereo options
   bool refine = true;       // refine after the feature point (one physics fit per frame)
   bool all_predictors = false;  // also compute the predictors the primary does not need (replay)
   // Every violated constraint, each naming its file and key; empty when the set is usable:
@@ -57,6 +67,14 @@ struct Frame {
   double x_cm = 0, y_cm = 0, z_cm = 0;  // world frame
 };
 
+// One stereo frame: the ball's centre in raw (distorted) pixels of the left and right
+// image, NaN where a camera did not see it; both at t_ms.
+struct StereoFrame {
+  double t_ms = 0;
+  double left_u_px = std::numeric_limits<double>::quiet_NaN(), left_v_px = std::numeric_limits<double>::quiet_NaN();
+  double right_u_px = std::numeric_limits<double>::quiet_NaN(), right_v_px = std::numeric_limits<double>::quiet_NaN();
+};
+
 // What the controller made of a frame.
 enum class FrameStatus {
   kAccepted,       // the point joined the current throw
@@ -65,6 +83,8 @@ enum class FrameStatus {
   kNotFinite,      // a NaN/inf time or coordinate: ignored
   kTimeBackwards,  // t_ms not after the previous frame's: ignored (5 in a row: clock reset)
   kImpossibleJump, // no ball of the current throw can be there (gating): kept as a candidate
+  kStereoRejected, // a stereo pair breaking the epipolar constraint or behind a camera: no measurement
+  kNoCalibration,  // a stereo frame, but the parameters have no stereo.yml: ignored
 };
 const char* ToString(FrameStatus status) noexcept;
 
@@ -111,6 +131,12 @@ class Controller {
   // One frame. noexcept, allocation-free; bounded work: tracking costs a few hundred ns,
   // the feature-point frame one planning step, each refined frame one physics fit.
   FrameStatus Update(const Frame& frame) noexcept;
+  // One stereo frame: triangulated (spinstrike/triangulation.hpp; ~0.3 us, no allocation),
+  // then Update(const Frame&) with the point, or with no measurement when a camera missed
+  // the ball (no_measurement) or the pair was rejected (stereo_rejected). last_stereo()
+  // tells why.
+  FrameStatus UpdateStereo(const StereoFrame& frame) noexcept;
+  const StereoPoint& last_stereo() const noexcept { return last_stereo_; }
   // The end of the log: closes the current throw (events() says what ended).
   void Finish() noexcept;
 
@@ -149,6 +175,9 @@ class Controller {
   // The features' drag-model fit over points 1..k is the spin classifier's fit (same
   // points, model and reference time): Plan fits once.
   bool feature_fit_serves_spin_ = false;
+  bool has_triangulator_ = false;
+  StereoTriangulator triangulator_;  // from params_.stereo (has_triangulator_)
+  StereoPoint last_stereo_;
 
   Segmenter segmenter_;                        // the extract-dataset segmentation
   std::array<TrackPoint, kMaxTrack> track_{};  // the first kMaxTrack points of the throw

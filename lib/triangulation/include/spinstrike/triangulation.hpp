@@ -1,0 +1,141 @@
+// spinstrike/triangulation.hpp — ball positions from a pair of detections in raw pixels:
+// undistortion with the calibrated lens model, rejection of pairs that break the epipolar
+// constraint, optimal triangulation and the map into the world (table) frame with
+// stereo.yml's R_world, t_world_cm. Eigen only: the runtime controller triangulates pixel
+// detections with it (Controller::UpdateStereo(const StereoFrame&)), and offline code builds it
+// from stereo.yml through spinstrike/stereo.hpp (MakeStereoTriangulator). Triangulate is
+// noexcept and allocates nothing (fixed-size arithmetic); one call per frame, no state.
+//
+// Method. Both detections are undistorted into ideal pixels of K1/K2 by OpenCV's own
+// fixed-point iteration (the one in cv::undistortPoints, OpenCV 4.6, stopped after 50
+// iterations or when the estimate reprojects within 1e-10 px of the detection). The pair's
+// Sampson distance to the epipolar constraint x2^T F x1 = 0 (F from K, R, T) is the
+// first-order estimate of the smallest total pixel displacement that makes the two rays
+// meet; under isotropic detector noise sigma per axis it is distributed N(0, sigma^2), so
+// pairs beyond epipolar_sigmas * sigma are rejected (a false detection in one image, a
+// mismatch). Kept pairs are moved onto the epipolar geometry by Lindstrom's iteration
+// ("Triangulation made easy", CVPR 2010) run to convergence: the pair nearest to the
+// detections (least total squared pixel displacement, the maximum-likelihood pair under
+// Gaussian pixel noise; the same optimum as Hartley & Sturm's cv::correctMatches). The
+// corrected rays intersect exactly, so their closest point is the optimal (ML) point. Its
+// reprojection error (reported) equals the correction. Against the OpenCV functions it
+// replaced (tests/stereo/stereo_opencv_test.cpp, docs/dataset.md; random pairs over the
+// whole image, strong distortion of every size): undistorted pixels within 1.1e-10 px of
+// cv::undistortPoints (bit-identical but for the tilted sensor and where OpenCV's own
+// iteration does not converge), corrected pixels within 5e-13 px of cv::correctMatches,
+// world points within 1.1e-10 cm of cv::triangulatePoints' on them.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "spinstrike/base.hpp"
+
+namespace spinstrike {
+
+struct TriangulationOptions {
+  double pixel_sd_px = 0.3;        // detector centre noise per image axis
+  double epipolar_sigmas = 5.0;    // reject when |Sampson distance| > epipolar_sigmas * pixel_sd_px
+  double epipolar_threshold_px = 0;  // > 0: use this threshold instead
+  double ThresholdPx() const {
+    return epipolar_threshold_px > 0 ? epipolar_threshold_px : epipolar_sigmas * pixel_sd_px;
+  }
+  // Empty when valid; otherwise the violated constraint ("pixel_sd_px: expected > 0").
+  std::string Validate() const;
+};
+
+enum class StereoStatus {
+  kOk,
+  kMissing,       // a detection is absent (NaN)
+  kEpipolar,      // the pair breaks the epipolar constraint
+  kBehindCamera,  // the triangulated point is not in front of both cameras
+};
+const char* ToString(StereoStatus status);
+
+struct StereoPoint {
+  StereoStatus status = StereoStatus::kMissing;
+  Eigen::Vector3d world_cm = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  double epipolar_px = std::numeric_limits<double>::quiet_NaN();      // signed Sampson distance
+  double reprojection_px = std::numeric_limits<double>::quiet_NaN();  // rms over both images
+  bool ok() const { return status == StereoStatus::kOk; }
+};
+
+// One camera's lens: K and OpenCV's distortion model (k1 k2 p1 p2 [k3 [k4 k5 k6 [s1 s2 s3 s4
+// [tau_x tau_y]]]]: 4, 5, 8, 12 or 14 coefficients, or none) in fixed-size storage.
+// Invariant: k holds all 14 coefficients (the absent ones 0) and tilt / inv_tilt are the
+// sensor-tilt matrices of k[12], k[13] (identity when both are 0).
+struct LensModel {
+  Eigen::Matrix3d K = Eigen::Matrix3d::Identity();
+  std::array<double, 14> k{};
+  Eigen::Matrix3d tilt = Eigen::Matrix3d::Identity(), inv_tilt = Eigen::Matrix3d::Identity();
+  bool distorted = false;  // some coefficient is non-zero
+
+  // K: finite with fx, fy > 0; D: empty or 4, 5, 8, 12 or 14 finite values. Errors name the
+  // field (`name_K`, `name_D`).
+  static Result<LensModel> Create(const Eigen::Matrix3d& K, const std::vector<double>& D, const std::string& name_K,
+                                  const std::string& name_D);
+  // The ideal pixel (of K) of a raw, distorted pixel: the same iteration and result as
+  // cv::undistortPoints(raw, K, D, noArray(), K, TermCriteria(COUNT + EPS, 50, 1e-10)).
+  // Real-time safe (noexcept, no allocation).
+  Eigen::Vector2d Undistort(const Eigen::Vector2d& raw_px) const noexcept;
+};
+
+// Moves a pair of ideal pixels (x1 left, x2 right) onto the epipolar geometry x2^T F x1 = 0
+// with the least total squared displacement: Lindstrom's iteration (each step lands exactly
+// on the constraint), repeated until a step moves the points by < 1e-12 px (at most 10
+// steps; 2 is Lindstrom's niter2). The same optimum as cv::correctMatches (Hartley-Sturm)
+// when the correction is small against the distance to the epipoles. Real-time safe.
+void CorrectToEpipolar(const Eigen::Matrix3d& F, Eigen::Vector2d& x1, Eigen::Vector2d& x2) noexcept;
+
+// A stereo calibration (stereo.yml, INTERFACES.md) in plain Eigen types: the left camera
+// frame is the reference; R, T map left-camera points into the right camera (OpenCV
+// stereoCalibrate); R_world, t_world_cm map left-camera points (cm) into the world frame.
+struct StereoGeometry {
+  Eigen::Matrix3d K1 = Eigen::Matrix3d::Identity(), K2 = Eigen::Matrix3d::Identity();
+  std::vector<double> D1, D2;  // OpenCV distortion coefficients (empty: none)
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d T = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d R_world = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d t_world_cm = Eigen::Vector3d::Zero();
+  int image_width = 0, image_height = 0;
+};
+
+// A calibrated stereo pair ready to triangulate. Invariant: the lens models, F and the
+// rays' geometry were derived from one validated StereoGeometry. Default-constructed: a
+// placeholder that reports every pair as missing (use Create).
+class StereoTriangulator {
+ public:
+  StereoTriangulator() = default;
+  // Errors: invalid options, a non-finite K/R/T/R_world/t_world_cm, a distortion vector of
+  // an unsupported size (naming D1/D2), T = 0. Messages start "stereo calibration: FIELD".
+  static Result<StereoTriangulator> Create(const StereoGeometry& geometry, const TriangulationOptions& options);
+  // Detections in raw (distorted) pixels of the left and right image; NaN = not detected.
+  // Real-time safe: noexcept, allocates nothing.
+  StereoPoint Triangulate(double lu, double lv, double ru, double rv) const noexcept;
+  int image_width() const { return width_; }
+  int image_height() const { return height_; }
+  double threshold_px() const { return threshold_px_; }
+  const LensModel& left_lens() const { return left_; }
+  const LensModel& right_lens() const { return right_; }
+  // For ideal pixels: x2^T F x1 = 0, unit Frobenius norm.
+  const Eigen::Matrix3d& fundamental() const { return F_; }
+
+ private:
+  bool valid_ = false;
+  LensModel left_, right_;
+  Eigen::Matrix3d F_ = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d K1_inv_, K2_inv_;  // ideal pixel -> ray in its camera
+  Eigen::Matrix3d R_world_;
+  Eigen::Vector3d t_world_;
+  Eigen::Matrix3d R_;   // left camera -> right camera
+  Eigen::Vector3d T_;
+  Eigen::Matrix3d Rt_;  // R^T: right-camera directions in the left camera's frame
+  Eigen::Vector3d C2_;  // the right camera's centre in the left camera's frame, -R^T T
+  int width_ = 0, height_ = 0;
+  double threshold_px_ = 1.5;
+};
+
+}  // namespace spinstrike
