@@ -2,6 +2,7 @@
 // reversed corner orders, an exchanged rig), the joint refinement, outlier views,
 // uncertainty (covariance, cross-validation) and the stereo.yml values.
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <numeric>
@@ -452,11 +453,22 @@ Result<CalibrationSummary> CalibrateStereo(const std::vector<StereoView>& input_
     }
     std::vector<double> fxl, fyl, fxr, fyr, base, rot;
     const cv::Matx33d R_full = Rot(params.right_from_left.data());
-    for (const auto& s : subsets) {
-      RigParams p = Subset(params, s);
-      std::vector<size_t> views_idx;
-      for (size_t j : s) views_idx.push_back(used[j]);
-      fit(views_idx, p, false, nullptr);
+    // The refits in parallel (each solve single-threaded: deterministic), in subset order.
+    std::vector<RigParams> refits(subsets.size());
+    std::atomic<size_t> next{0};
+    auto work = [&] {
+      for (size_t i; (i = next++) < subsets.size();) {
+        RigParams p = Subset(params, subsets[i]);
+        std::vector<size_t> views_idx;
+        for (size_t j : subsets[i]) views_idx.push_back(used[j]);
+        fit(views_idx, p, false, nullptr);
+        refits[i] = std::move(p);
+      }
+    };
+    std::vector<std::thread> workers;
+    for (int t = 0; t < std::clamp(threads, 1, static_cast<int>(subsets.size())); ++t) workers.emplace_back(work);
+    for (std::thread& w : workers) w.join();
+    for (const RigParams& p : refits) {
       fxl.push_back(p.intr[0][0]), fyl.push_back(p.intr[0][1]);
       fxr.push_back(p.intr[1][0]), fyr.push_back(p.intr[1][1]);
       base.push_back(std::sqrt(p.right_from_left[3] * p.right_from_left[3] + p.right_from_left[4] * p.right_from_left[4] +

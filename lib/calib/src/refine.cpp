@@ -93,7 +93,10 @@ RefineResult RefineRig(const std::vector<StereoView>& views, const std::vector<c
   options.function_tolerance = 1e-14;
   options.gradient_tolerance = 1e-14;
   options.parameter_tolerance = 1e-12;
-  options.num_threads = std::max(1, settings.threads);
+  // One thread: Ceres' multi-threaded Schur elimination adds into the reduced system in
+  // thread order, so the same input gave results differing in the last bits from run to run
+  // (and so, downstream, a different pipeline). Parallelism is across refits instead.
+  options.num_threads = 1;
   options.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);

@@ -383,7 +383,7 @@ Result<PhysicsFitSummary> FitPhysics(const std::vector<LoggedFlight>& flights, c
   so.linear_solver_type = ceres::DENSE_SCHUR;
   so.max_num_iterations = o.max_iterations;
   so.logging_type = ceres::SILENT;
-  so.num_threads = 2;
+  so.num_threads = 1;  // deterministic: multi-threaded Schur elimination sums in thread order
   ceres::Solver::Summary cs;
   ceres::Solve(so, &problem, &cs);
   if (!cs.IsSolutionUsable()) return Error{"fit-physics: the solver failed: " + cs.message};

@@ -136,7 +136,7 @@ struct CalibrationOptions {
   bool cross_validate = true;
   bool covariance = true;
   int max_iterations = 200;
-  int threads = 0;  // Ceres threads; 0: hardware concurrency
+  int threads = 0;  // refits run in parallel (each solve single-threaded, deterministic); 0: all cores
   Status Validate() const;
 };
 
