@@ -67,7 +67,7 @@ TEST(Replay, EqualsEvaluateDatasetOnTheSameSimulatedThrows) {
   for (const ReplayRow& r : rows) by_id[r.throw_id] = &r;
   ASSERT_TRUE(WriteReplayCsv((dir / "replay.csv").string(), rows).ok());
 
-  int matched = 0, same_spin = 0, refined_compared = 0;
+  int matched = 0, same_spin = 0, same_spin_at_commit = 0, refined_compared = 0;
   double worst = 0;
   auto expect_same = [&](const Prediction& offline, const Prediction& runtime, int id, const char* what) {
     ASSERT_EQ(offline.ok, runtime.ok) << "throw " << id << " " << what;
@@ -91,6 +91,9 @@ TEST(Replay, EqualsEvaluateDatasetOnTheSameSimulatedThrows) {
     expect_same(e.by_predictor.at("physics"), first.physics, e.throw_id, "physics");
     // The paper models are chosen by the class; the runtime classifies from the first 11
     // points, the dataset from all pre-bounce points. Where they agree, equal numbers.
+    // Until the commit the controller re-classifies from the pre-bounce points it has, so the
+    // committed command carries the dataset's class (all pre-bounce points).
+    same_spin_at_commit += last.spin == e.spin;
     if (first.spin == e.spin) {
       ++same_spin;
       expect_same(e.by_predictor.at("paper"), first.paper, e.throw_id, "paper");
@@ -103,9 +106,10 @@ TEST(Replay, EqualsEvaluateDatasetOnTheSameSimulatedThrows) {
       }
     }
   }
-  std::printf("replay vs evaluate-dataset: %d throws matched, %d same spin class, %d refined compared, "
-              "largest difference %.3g\n",
-              matched, same_spin, refined_compared, worst);
+  std::printf("replay vs evaluate-dataset: %d throws matched, %d same spin class at point 11, %d at the commit, "
+              "%d refined compared, largest difference %.3g\n",
+              matched, same_spin, same_spin_at_commit, refined_compared, worst);
+  EXPECT_GE(same_spin_at_commit, matched - 1);
   EXPECT_EQ(matched, static_cast<int>(evals->size()));
   EXPECT_GE(same_spin, matched * 3 / 4);
   EXPECT_GE(refined_compared, same_spin / 2);

@@ -123,11 +123,8 @@ Result<ExtractionResult> ExtractDataset(SampleSource& source, const ExtractionOp
     const int k = std::min(n - 1, 4);
     if (!(pts[k].y_cm < pts[0].y_cm)) return drop("wrong_direction");
     // Table bounce: the first z minimum below bounce_max_z_cm (vz turns from - to +).
-    int bounce = -1;
-    for (int i = 1; i + 1 < n && bounce < 0; ++i)
-      if (pts[i].z_cm <= pts[i - 1].z_cm && pts[i].z_cm < pts[i + 1].z_cm &&
-          pts[i].z_cm < o.segmentation.bounce_max_z_cm)
-        bounce = i;
+    const int first_min = PreBounceCount(pts.data(), n, o.segmentation.bounce_max_z_cm);
+    const int bounce = first_min < n ? first_min : -1;
     // Is the lowest point before or after the contact? Whichever side's fit explains it.
     int first_post = bounce < 0 ? n : bounce + 1;
     if (bounce >= 0) {

@@ -452,7 +452,14 @@ std::string SegmentOptions::Validate() const {
   if (min_points < 3) return "min_points: expected >= 3";
   if (max_points < min_points) return "max_points: expected >= min_points";
   if (!positive(ball_radius_cm)) return "ball_radius_cm: expected > 0";
+  if (!positive(bounce_max_z_cm)) return "bounce_max_z_cm: expected > 0";
   return {};
+}
+
+int PreBounceCount(const TrackPoint* pts, int n, double bounce_max_z_cm) noexcept {
+  for (int i = 1; i + 1 < n; ++i)
+    if (pts[i].z_cm <= pts[i - 1].z_cm && pts[i].z_cm < pts[i + 1].z_cm && pts[i].z_cm < bounce_max_z_cm) return i;
+  return n;
 }
 
 Segmenter::Segmenter(const SegmentOptions& options, double gravity_cm_s2) noexcept

@@ -133,6 +133,8 @@ Controller::Controller(const RuntimeParams& params, const TiltController& tilt) 
 
 void Controller::StartTrack() noexcept {
   n_ = 0;
+  spin_final_ = false;
+  pre_bounce_classified_ = 0;
   refiner_.Reset();
   command_ = StrikeCommand{};
   state_ = ThrowState::kTracking;
@@ -169,6 +171,24 @@ void Controller::Append(const TrackPoint& p) noexcept {
       events_ |= kEventCommitted;
     }
     return;
+  }
+  // Until the commit, the spin class follows the pre-bounce flight as it grows: the point-11
+  // class (all the robot has then) becomes the class of every pre-bounce point, as
+  // extract-dataset and the closed loop classify (a weak spin may need more than 11 points:
+  // ~10 % of the paper scenario's backspin serves read "none" at point 11). Frozen once the
+  // bounce is seen.
+  if (state_ == ThrowState::kPlanned && !spin_final_ && n_ <= kMaxTrack) {
+    const int n_pre = PreBounceCount(track_.data(), n_, params_.tracker.bounce_max_z_cm);
+    spin_final_ = n_pre < n_;
+    if (n_pre > pre_bounce_classified_) {
+      const SpinResult spin = ClassifySpin(track_.data(), n_pre, params_.spin);
+      pre_bounce_classified_ = n_pre;
+      if (spin.status == FitStatus::kOk) {
+        command_.spin = spin.spin;
+        command_.spin_score = spin.score;
+        command_.spin_points = n_pre;
+      }
+    }
   }
   if (state_ == ThrowState::kPlanned && refining && u.ok) {
     command_.refined = u.prediction;
@@ -266,6 +286,7 @@ StrikeCommand Controller::Plan(const TrackPoint* pts, int count) const noexcept 
   const SpinResult spin = feature_fit_serves_spin_ ? ClassifySpin(fit, params_.spin) : ClassifySpin(pts, k, params_.spin);
   c.spin = spin.spin;
   c.spin_score = spin.score;
+  c.spin_points = k;
   c.spin_az_vy_per_s = f.az_vy11;
   // Predictors: the evaluate-dataset calls.
   const PlaneFeatures pf{f.x2, f.y2, f.z2, f.x11, f.y11, f.z11, f.vx11, f.vy11, f.vz11, f.az11, f.az_vy11};

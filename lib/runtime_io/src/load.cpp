@@ -49,7 +49,7 @@ Result<ParamSet> LoadParams(const std::string& dir, bool need_stereo) {
   set.runtime.features = extract.features;
   set.runtime.spin = extract.spin;
   const SegmentationOptions& sg = extract.segmentation;
-  set.runtime.tracker = sg;  // the segmentation rules (SegmentOptions) without the bounce height
+  set.runtime.tracker = sg;  // the segmentation rules, bounce height included
   set.triangulation = extract.stereo;
   set.runtime.triangulation = extract.stereo;
   if (exists(extract_path) && std::abs(extract.labels.y_hp_cm - set.runtime.regressors.y_hp_cm) > 1e-6)

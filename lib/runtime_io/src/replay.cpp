@@ -85,7 +85,8 @@ Status WriteReplayCsv(const std::string& path, const std::vector<ReplayRow>& row
     const Prediction& p = c.primary;
     auto v = [](const Prediction& q, double Prediction::*m) { return q.ok ? q.*m : kNaN; };
     const bool planned = c.plan.status == KinematicsStatus::kOk && c.ok;
-    std::vector<CsvWriter::Field> row = {r.throw_id, ToString(c.spin), ToString(c.spin), v(p, &Prediction::x_hp_cm),
+    // spin: the class at the end (every pre-bounce point, extract-dataset's view); spin_pred: at point 11.
+    std::vector<CsvWriter::Field> row = {r.throw_id, ToString(r.last.spin), ToString(c.spin), v(p, &Prediction::x_hp_cm),
                                          v(p, &Prediction::z_hp_cm), v(p, &Prediction::t_h_ms),
                                          c.tilt_status == TiltStatus::kOk && p.ok ? c.tilt_deg : kNaN};
     for (const Prediction* q : {&c.paper, &c.physics, &c.hybrid, &r.last.refined}) {

@@ -50,13 +50,7 @@ ObservedFeatures ComputeObservedFeatures(const std::vector<ThrowPoint>& points, 
   // Table bounce as extract-dataset: the first z minimum below bounce_max_z_cm; the points
   // before it are the pre-bounce flight (the minimum itself is left out: it may be after
   // the contact).
-  int n_pre = n;
-  for (int i = 1; i + 1 < n; ++i)
-    if (pts[i].z_cm <= pts[i - 1].z_cm && pts[i].z_cm < pts[i + 1].z_cm &&
-        pts[i].z_cm < o.segmentation.bounce_max_z_cm) {
-      n_pre = i;
-      break;
-    }
+  const int n_pre = PreBounceCount(pts.data(), n, o.segmentation.bounce_max_z_cm);
   out.n_pre_bounce = n_pre;
   if (n_pre < feature_point) {
     out.why_invalid = "fewer than " + std::to_string(feature_point) + " points before the bounce";

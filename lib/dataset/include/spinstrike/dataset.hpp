@@ -31,9 +31,9 @@ namespace spinstrike {
 // The segmentation rules are the runtime's (SegmentOptions and Segmenter in
 // spinstrike/features.hpp: gap, gate, three-point start, new launch, re-acquire,
 // min_points, max_points); extraction adds the table-bounce height.
-struct SegmentationOptions : SegmentOptions {
-  double bounce_max_z_cm = 10;      // a z minimum (vz - to +) below this height is a table bounce
-};
+// The segmentation rules of spinstrike/features.hpp (bounce_max_z_cm included: the runtime
+// controller uses it too).
+struct SegmentationOptions : SegmentOptions {};
 
 struct LabelOptions {
   double y_hp_cm = table::kDefaultHittingPlaneYCm;

@@ -176,8 +176,15 @@ struct SegmentOptions {
   int min_points = 5;            // shorter tracks are fragments (false detections), not throws
   int max_points = 4096;         // a longer track is closed
   double ball_radius_cm = 2;
+  double bounce_max_z_cm = 10;   // a z minimum (vz - to +) below this height is a table bounce
   std::string Validate() const;  // empty when valid, else "key: what"
 };
+
+// The points of a track before its table bounce: the index of the first z minimum (z falls
+// then rises) below bounce_max_z_cm, the minimum itself left out (it may be after the
+// contact); `count` when no bounce is seen yet. The closed loop's and the runtime
+// controller's rule (extract-dataset also weighs whether the minimum is pre- or post-contact).
+int PreBounceCount(const TrackPoint* points, int count, double bounce_max_z_cm) noexcept;
 
 class Segmenter {
  public:
