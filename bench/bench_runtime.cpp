@@ -15,7 +15,23 @@ namespace {
 
 
 RuntimeParams Params(PredictorKind primary, bool refine) {
-  return test::ShippedRuntimeParams(primary, refine, /*all_predictors=*/false);
+  RuntimeParams p = test::ShippedRuntimeParams(primary == PredictorKind::kHybrid ? PredictorKind::kPaper : primary,
+                                               refine, /*all_predictors=*/false);
+  if (primary == PredictorKind::kHybrid) {
+    // The shipped regressors have no hybrid models (fit-regressors writes them): models of
+    // the hybrid's shape (its features, fitted-looking coefficients) cost what fitted ones do.
+    for (ClassModels& m : p.regressors.models) {
+      m.hybrid_z_hp = {{Feature::kZPhys, Feature::kTPhys, Feature::kKwx, Feature::kZ11, Feature::kVz11, Feature::kVy11,
+                        Feature::kAzVy11},
+                       {0.5, 0.9, 0.01, -6.0, 0.3, -0.05, -0.03, 6.0}, {}};
+      m.hybrid_t_h = {{Feature::kZPhys, Feature::kTPhys, Feature::kKwx, Feature::kZ11, Feature::kVz11, Feature::kVy11,
+                       Feature::kAzVy11},
+                      {10.0, -0.2, 0.9, 90.0, -5.0, 1.1, 0.6, -100.0}, {}};
+      m.hybrid_x_hp = {{Feature::kXPhys, Feature::kXEq6, Feature::kKwz, Feature::kKwy}, {0.0, 0.6, 0.4, 50.0, -2.0}, {}};
+    }
+    p.regressors.primary = PredictorKind::kHybrid;
+  }
+  return p;
 }
 
 // A topspin serve sampled every dt_ms from t0_ms until it passes the hitting plane.
@@ -115,6 +131,7 @@ void BM_Plan(benchmark::State& state, PredictorKind kind) {
 }
 BENCHMARK_CAPTURE(BM_Plan, paper_regressors, PredictorKind::kPaper)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Plan, physics, PredictorKind::kPhysics)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Plan, hybrid, PredictorKind::kHybrid)->Unit(benchmark::kMicrosecond);
 
 // What Plan saves by fitting once (baseline in the same process): the point-11 features and
 // the spin class as two fits (ComputeFeatures, then ClassifySpin on the same 11 points, the
