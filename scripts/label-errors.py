@@ -12,23 +12,23 @@ frame's offset shows there), the spin classes against the truth, and the truth t
 dataset row was found for. Writes Markdown to OUT_MD (default: stdout).
 """
 import csv
+import os
 import statistics
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from sim_truth import load_truth, truth_throw  # noqa: E402
 
 
 def main():
     if len(sys.argv) not in (3, 4):
         sys.exit(__doc__)
     sim, ds_path = sys.argv[1:3]
-    truth = list(csv.DictReader(open(f"{sim}/truth.csv")))
+    truth = load_truth(sim)
     rows = list(csv.DictReader(open(ds_path)))
     found, errors, confusion = set(), {}, {}
     for r in rows:
-        f1 = int(r["frame1"])
-        m = [t for t in truth if int(t["first_frame"]) <= f1 <= int(t["last_frame"])]
-        if len(m) != 1:
-            sys.exit(f"{ds_path}: throw {r['throw']}: {len(m)} truth throws contain frame {f1}")
-        t = m[0]
+        t = truth_throw(truth, r, ds_path)
         found.add(t["throw"])
         key = (t["spin"], r["spin"])
         confusion[key] = confusion.get(key, 0) + 1

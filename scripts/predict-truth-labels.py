@@ -12,15 +12,19 @@ A throw is matched to the truth throw whose frames contain its first frame; unma
 are an error.
 """
 import csv
+import os
 import shutil
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from sim_truth import load_truth, truth_throw  # noqa: E402
 
 
 def main():
     if len(sys.argv) != 4:
         sys.exit(__doc__)
     sim, src, dst = sys.argv[1:]
-    truth = list(csv.DictReader(open(f"{sim}/truth.csv")))
+    truth = load_truth(sim)
     rows = list(csv.DictReader(open(src)))
     fields = list(rows[0].keys()) if rows else []
     for extra in ("spin_true", "spin_rev_s"):
@@ -28,11 +32,7 @@ def main():
             fields.append(extra)
     sign = {"top": 1, "back": -1, "none": 0}
     for r in rows:
-        f1 = int(r["frame1"])
-        m = [t for t in truth if int(t["first_frame"]) <= f1 <= int(t["last_frame"])]
-        if len(m) != 1:
-            sys.exit(f"{src}: throw {r['throw']}: {len(m)} truth throws contain frame {f1}")
-        t = m[0]
+        t = truth_throw(truth, r, src)
         r["x_hit"] = t["x_hit"]
         r["z_hit"] = t["z_hit"]
         r["t_hit_ms"] = repr(float(t["t_hit_abs_ms"]) - float(r["t11_ms"]))
