@@ -94,6 +94,10 @@ TEST(Replay, EqualsEvaluateDatasetOnTheSameSimulatedThrows) {
     // Until the commit the controller re-classifies from the pre-bounce points it has, so the
     // committed command carries the dataset's class (all pre-bounce points).
     same_spin_at_commit += last.spin == e.spin;
+    if (first.spin != e.spin)
+      std::printf("  throw %d: point 11 %s (score %.2f, %d points), commit %s (%d points), dataset %s\n", e.throw_id,
+                  ToString(first.spin), first.spin_score, first.spin_points, ToString(last.spin), last.spin_points,
+                  ToString(e.spin));
     if (first.spin == e.spin) {
       ++same_spin;
       expect_same(e.by_predictor.at("paper"), first.paper, e.throw_id, "paper");

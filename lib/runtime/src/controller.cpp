@@ -123,18 +123,13 @@ Controller::Controller(const RuntimeParams& params, const TiltController& tilt) 
                                params.features.model.gravity_m_s2 == params.spin.model.gravity_m_s2),
       segmenter_(params_.tracker, g_cm_s2_) {
   // Validated by Create: the geometry makes a triangulator.
-  if (params_.stereo) {
-    if (auto t = StereoTriangulator::Create(*params_.stereo, params_.triangulation)) {
-      triangulator_ = *t;
-      has_triangulator_ = true;
-    }
-  }
+  if (params_.stereo)
+    if (auto t = StereoTriangulator::Create(*params_.stereo, params_.triangulation)) triangulator_ = *t;
 }
 
 void Controller::StartTrack() noexcept {
   n_ = 0;
   spin_final_ = false;
-  pre_bounce_classified_ = 0;
   refiner_.Reset();
   command_ = StrikeCommand{};
   state_ = ThrowState::kTracking;
@@ -172,17 +167,15 @@ void Controller::Append(const TrackPoint& p) noexcept {
     }
     return;
   }
-  // Until the commit, the spin class follows the pre-bounce flight as it grows: the point-11
-  // class (all the robot has then) becomes the class of every pre-bounce point, as
-  // extract-dataset and the closed loop classify (a weak spin may need more than 11 points:
-  // ~10 % of the paper scenario's backspin serves read "none" at point 11). Frozen once the
-  // bounce is seen.
+  // The spin class of the whole pre-bounce flight, as extract-dataset and the closed loop
+  // classify (a weak spin may need more than the 11 points of the plan: ~10 % of the paper
+  // scenario's backspin serves read "none" at point 11): one fit, on the frame that shows
+  // the bounce, or on the commit frame if that comes first; the tilt planned below uses it.
   if (state_ == ThrowState::kPlanned && !spin_final_ && n_ <= kMaxTrack) {
     const int n_pre = PreBounceCount(track_.data(), n_, params_.tracker.bounce_max_z_cm);
-    spin_final_ = n_pre < n_;
-    if (n_pre > pre_bounce_classified_) {
-      const SpinResult spin = ClassifySpin(track_.data(), n_pre, params_.spin);
-      pre_bounce_classified_ = n_pre;
+    if (n_pre < n_ || (refining && u.ok && u.committed)) {
+      spin_final_ = true;
+      const SpinResult spin = n_pre != k ? ClassifySpin(track_.data(), n_pre, params_.spin) : SpinResult{};
       if (spin.status == FitStatus::kOk) {
         command_.spin = spin.spin;
         command_.spin_score = spin.score;
@@ -251,11 +244,11 @@ FrameStatus Controller::Update(const Frame& f) noexcept {
 }
 
 FrameStatus Controller::UpdateStereo(const StereoFrame& s) noexcept {
-  if (!has_triangulator_) {
+  if (!triangulator_) {
     events_ = 0;
     return FrameStatus::kNoCalibration;
   }
-  last_stereo_ = triangulator_.Triangulate(s.left_u_px, s.left_v_px, s.right_u_px, s.right_v_px);
+  last_stereo_ = triangulator_->Triangulate(s.left_u_px, s.left_v_px, s.right_u_px, s.right_v_px);
   Frame f;
   f.t_ms = s.t_ms;
   if (last_stereo_.ok()) {

@@ -109,7 +109,7 @@ struct StrikeCommand {
   double spin_az_vy_per_s = 0;  // spin strength a_z/v_y at the feature point (az_vy11)
   double spin_score = 0;      // the classifier's a_z / sd
   int spin_points = 0;        // points it classified from: feature_point at the plan, then
-                              // every pre-bounce point so far (refinement, until the commit)
+                              // every pre-bounce point (once the bounce shows, or at the commit)
   Prediction primary;         // what the plan aims at (t_h from t11_ms)
   Prediction paper, physics, hybrid;  // every predictor computed (ok = false if not)
   Prediction refined;         // the refinement's latest (= primary at the feature point)
@@ -177,10 +177,8 @@ class Controller {
   // The features' drag-model fit over points 1..k is the spin classifier's fit (same
   // points, model and reference time): Plan fits once.
   bool feature_fit_serves_spin_ = false;
-  bool spin_final_ = false;        // the bounce was seen: the pre-bounce points are all in
-  int pre_bounce_classified_ = 0;  // points of the latest spin classification
-  bool has_triangulator_ = false;
-  StereoTriangulator triangulator_;  // from params_.stereo (has_triangulator_)
+  bool spin_final_ = false;  // classified from the whole pre-bounce flight (bounce seen or committed)
+  std::optional<StereoTriangulator> triangulator_;  // from params_.stereo, when given
   StereoPoint last_stereo_;
 
   Segmenter segmenter_;                        // the extract-dataset segmentation
