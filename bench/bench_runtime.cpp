@@ -1,8 +1,10 @@
 // Benchmarks of the runtime controller (spinstrike/runtime.hpp). Every benchmark reports
 // `allocs`: heap allocations per iteration inside the timed loop, counted by the global
-// operator new below (must be 0: the per-frame path allocates nothing).
+// operator new of tests/common/allocation_counter.cpp (must be 0: the per-frame path
+// allocates nothing).
 #include <benchmark/benchmark.h>
 
+#include <type_traits>
 
 #include "spinstrike/fit.hpp"
 #include "spinstrike/runtime.hpp"
@@ -56,61 +58,55 @@ void Report(benchmark::State& state, long long allocations) {
                                                 benchmark::Counter::kAvgIterations);
 }
 
-// A tracking frame (gating and the buffers, no planning): 240 fps frames of one flight cut
+// Tracking frames (gating and the buffers, no planning): 240 fps frames of one flight cut
 // before the feature point, the log restarting after a gap (a new throw: the candidate
-// pool and the three-point start) when it ends.
-void BM_UpdateTracking(benchmark::State& state) {
-  const RuntimeParams p = Params(PredictorKind::kPaper, false);
-  auto c = Controller::Create(p);
-  Controller& ctl = **c;
-  std::vector<Frame> flight = Flight(p, 0.0, 1000.0 / 240.0);
-  flight.resize(static_cast<size_t>(p.regressors.feature_point - 1));
+// pool and the three-point start) when it ends. `frames` are Frame (3-D points, Update) or
+// StereoFrame (pixels, UpdateStereo).
+template <typename F>
+void TrackingLoop(benchmark::State& state, Controller& ctl, const std::vector<F>& frames, const char* label) {
   size_t i = 0;
   double offset = 0;
   const long long before = test::Allocations();
   for (auto _ : state) {
-    Frame f = flight[i];
+    F f = frames[i];
     f.t_ms += offset;
-    benchmark::DoNotOptimize(ctl.Update(f));
-    if (++i == flight.size()) {
-      i = 0;
-      offset += 1000.0;
-    }
-  }
-  Report(state, test::Allocations() - before);
-  state.SetLabel("frame");
-}
-BENCHMARK(BM_UpdateTracking);
-
-// The same tracking frames as stereo pixel detections (tests/common/simple_stereo.hpp):
-// triangulation in the controller, then the tracking frame.
-void BM_UpdateStereoTracking(benchmark::State& state) {
-  RuntimeParams p = Params(PredictorKind::kPaper, false);
-  p.stereo = test::SimpleStereoGeometry();
-  auto c = Controller::Create(p);
-  Controller& ctl = **c;
-  std::vector<Frame> flight = Flight(p, 0.0, 1000.0 / 240.0);
-  flight.resize(static_cast<size_t>(p.regressors.feature_point - 1));
-  std::vector<StereoFrame> frames;
-  for (const Frame& f : flight) {
-    const Eigen::Vector3d w(f.x_cm, f.y_cm, f.z_cm);
-    const Eigen::Vector2d l = test::ProjectSimple(*p.stereo, w, false), r = test::ProjectSimple(*p.stereo, w, true);
-    frames.push_back({f.t_ms, l.x(), l.y(), r.x(), r.y()});
-  }
-  size_t i = 0;
-  double offset = 0;
-  const long long before = test::Allocations();
-  for (auto _ : state) {
-    StereoFrame f = frames[i];
-    f.t_ms += offset;
-    benchmark::DoNotOptimize(ctl.UpdateStereo(f));
+    if constexpr (std::is_same_v<F, StereoFrame>) benchmark::DoNotOptimize(ctl.UpdateStereo(f));
+    else benchmark::DoNotOptimize(ctl.Update(f));
     if (++i == frames.size()) {
       i = 0;
       offset += 1000.0;
     }
   }
   Report(state, test::Allocations() - before);
-  state.SetLabel("stereo frame");
+  state.SetLabel(label);
+}
+
+std::vector<Frame> TrackingFlight(const RuntimeParams& p) {
+  std::vector<Frame> flight = Flight(p, 0.0, 1000.0 / 240.0);
+  flight.resize(static_cast<size_t>(p.regressors.feature_point - 1));
+  return flight;
+}
+
+void BM_UpdateTracking(benchmark::State& state) {
+  const RuntimeParams p = Params(PredictorKind::kPaper, false);
+  auto c = Controller::Create(p);
+  TrackingLoop(state, **c, TrackingFlight(p), "frame");
+}
+BENCHMARK(BM_UpdateTracking);
+
+// The same frames as stereo pixel detections (tests/common/simple_stereo.hpp): the
+// triangulation in the controller, then the tracking frame.
+void BM_UpdateStereoTracking(benchmark::State& state) {
+  RuntimeParams p = Params(PredictorKind::kPaper, false);
+  p.stereo = test::SimpleStereoGeometry();
+  auto c = Controller::Create(p);
+  std::vector<StereoFrame> frames;
+  for (const Frame& f : TrackingFlight(p)) {
+    const Eigen::Vector3d w(f.x_cm, f.y_cm, f.z_cm);
+    const Eigen::Vector2d l = test::ProjectSimple(*p.stereo, w, false), r = test::ProjectSimple(*p.stereo, w, true);
+    frames.push_back({f.t_ms, l.x(), l.y(), r.x(), r.y()});
+  }
+  TrackingLoop(state, **c, frames, "stereo frame");
 }
 BENCHMARK(BM_UpdateStereoTracking);
 

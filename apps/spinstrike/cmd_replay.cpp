@@ -40,7 +40,7 @@ void RegisterReplay(CLI::App& app, Runner& runner) {
       params->runtime.all_predictors = true;
       auto controller = Controller::Create(params->runtime);
       if (!controller) return Fail(cmd, controller.error());
-      auto source = stereo ? OpenDetectionsLog(args->detections, params->stereo, params->triangulation)
+      auto source = stereo ? OpenDetectionsLog(args->detections, params->stereo, params->runtime.triangulation)
                            : OpenPositionsLog(args->positions);
       if (!source) return Fail(cmd, source.error());
       Progress progress("replaying", args->common.quiet);

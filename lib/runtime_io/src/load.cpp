@@ -50,7 +50,6 @@ Result<ParamSet> LoadParams(const std::string& dir, bool need_stereo) {
   set.runtime.spin = extract.spin;
   const SegmentationOptions& sg = extract.segmentation;
   set.runtime.tracker = sg;  // the segmentation rules, bounce height included
-  set.triangulation = extract.stereo;
   set.runtime.triangulation = extract.stereo;
   if (exists(extract_path) && std::abs(extract.labels.y_hp_cm - set.runtime.regressors.y_hp_cm) > 1e-6)
     problems.push_back(extract_path + ": labels.y_hp_cm: differs from regressors.yml y_hp_cm (not one hitting plane)");

@@ -79,7 +79,6 @@ Result<StereoGeometry> ToStereoGeometry(const StereoCalibration& c) {
 }
 
 Result<StereoTriangulator> MakeStereoTriangulator(const StereoCalibration& calib, const TriangulationOptions& options) {
-  if (std::string v = options.Validate(); !v.empty()) return Error{"triangulation options: " + v};
   auto g = ToStereoGeometry(calib);
   if (!g) return g.error();
   return StereoTriangulator::Create(*g, options);

@@ -187,13 +187,11 @@ Result<StereoTriangulator> StereoTriangulator::Create(const StereoGeometry& g, c
   t.width_ = g.image_width;
   t.height_ = g.image_height;
   t.threshold_px_ = o.ThresholdPx();
-  t.valid_ = true;
   return t;
 }
 
 StereoPoint StereoTriangulator::Triangulate(double lu, double lv, double ru, double rv) const noexcept {
   StereoPoint out;
-  if (!valid_) return out;
   if (!std::isfinite(lu) || !std::isfinite(lv) || !std::isfinite(ru) || !std::isfinite(rv)) return out;
   const Vector2d l_ud = left_.Undistort({lu, lv}), r_ud = right_.Undistort({ru, rv});
   // Sampson distance (first-order geometric error, in pixels).

@@ -19,8 +19,8 @@ namespace spinstrike {
 struct ParamSet {
   RuntimeParams runtime;
   bool has_stereo = false;
-  StereoCalibration stereo;            // stereo.yml (has_stereo)
-  TriangulationOptions triangulation;  // extract.yml's stereo section, or defaults
+  StereoCalibration stereo;            // stereo.yml as read (has_stereo); runtime.stereo is its
+                                       // geometry, runtime.triangulation extract.yml's stereo options
   std::vector<std::string> files;      // the files read
 };
 

@@ -104,11 +104,9 @@ struct StereoGeometry {
 };
 
 // A calibrated stereo pair ready to triangulate. Invariant: the lens models, F and the
-// rays' geometry were derived from one validated StereoGeometry. Default-constructed: a
-// placeholder that reports every pair as missing (use Create).
+// rays' geometry were derived from one validated StereoGeometry.
 class StereoTriangulator {
  public:
-  StereoTriangulator() = default;
   // Errors: invalid options, a non-finite K/R/T/R_world/t_world_cm, a distortion vector of
   // an unsupported size (naming D1/D2), T = 0. Messages start "stereo calibration: FIELD".
   static Result<StereoTriangulator> Create(const StereoGeometry& geometry, const TriangulationOptions& options);
@@ -124,7 +122,7 @@ class StereoTriangulator {
   const Eigen::Matrix3d& fundamental() const { return F_; }
 
  private:
-  bool valid_ = false;
+  StereoTriangulator() = default;
   LensModel left_, right_;
   Eigen::Matrix3d F_ = Eigen::Matrix3d::Zero();
   Eigen::Matrix3d K1_inv_, K2_inv_;  // ideal pixel -> ray in its camera
