@@ -77,6 +77,26 @@ TEST_F(StereoCalibrateCli, OpenCvListWritesALoadableStereoYmlAndReport) {
   EXPECT_TRUE(fs::exists(rep + "/rms_per_view.png"));
 }
 
+// Two runs on the same images write the same stereo.yml but for its provenance (command,
+// time). Ceres' 2-thread Schur elimination used to sum in thread order, so two runs differed
+// in the last bits (docs/decisions.md). (Inside one process two calibrations can still differ
+// at ~1e-8 once earlier work has changed the heap: the linear algebra's rounding depends on
+// buffer alignment. A fresh process, as every command is, starts from the same state.)
+TEST_F(StereoCalibrateCli, TwoRunsWriteTheSameCalibration) {
+  const fs::path dir = TempDir();
+  std::string text[2];
+  for (int i = 0; i < 2; ++i) {
+    const std::string out = (dir / ("same" + std::to_string(i) + ".yml")).string();
+    const auto r = Spinstrike("stereo-calibrate --list " + kData + "/stereo_calib.xml" + kBoard + " --threads 2 --out " + out);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto t = spinstrike::ReadFile(out);
+    ASSERT_TRUE(t.ok());
+    text[i] = t->substr(0, t->find("provenance"));
+  }
+  EXPECT_GT(text[0].size(), 1000u);
+  EXPECT_EQ(text[0], text[1]);
+}
+
 TEST_F(StereoCalibrateCli, GlobsPairBySortedOrder) {
   const std::string out = (TempDir() / "glob.yml").string();
   const auto r = Spinstrike("stereo-calibrate --left '" + kData + "/left0*.jpg' --right '" + kData + "/right0*.jpg'" +
