@@ -14,7 +14,10 @@ Nakashima bounce; constants of configs/paper-scenario.yml) to the plane:
                 the rest of w_y (w sin(azimuth) for a spin axis across the heading) follows
                 from the heading, which the flight shows: the floor of a point-11 predictor
   no side     : w_z set to 0 as well -> the part of the lateral Magnus curve (observable)
-and compares with each predictor's x error in PREDICTIONS_CSV (x_hp_<p> - x_hit). The
+How invisible the heading spin is before point 11: from the true state at point 1, the
+first 11 frames with and without the spin along the heading; the largest position
+difference per throw is printed (against ~1 mm of lateral measurement noise per point).
+It compares with each predictor's x error in PREDICTIONS_CSV (x_hp_<p> - x_hit). The
 rest (predictor error not explained by w_y) is measurement noise plus model/fit error.
 Prints a Markdown table.
 """
@@ -53,6 +56,19 @@ def bounce(v, w):
     vn = [(1 - a) * v[0] + a * R * w[1], (1 - a) * v[1] - a * R * w[0], -E * v[2]]
     wn = [-(3 * a / (2 * R)) * v[1] + (1 - 1.5 * a) * w[0], (3 * a / (2 * R)) * v[0] + (1 - 1.5 * a) * w[1], w[2]]
     return vn, wn
+
+
+def frames_apart(p, v, w, w2, n, dt_frame):
+    """Largest distance (m) between two flights from the same state with spins w and w2 over
+    n frames (no bounce: the first 11 points are before it)."""
+    pa, va, pb, vb, worst = p, v, p, v, 0.0
+    steps = int(round(dt_frame / DT))
+    for _ in range(n - 1):
+        for _ in range(steps):
+            pa, va = rk4(pa, va, w, DT)
+            pb, vb = rk4(pb, vb, w2, DT)
+        worst = max(worst, math.dist(pa, pb))
+    return worst
 
 
 def to_plane(p, v, w, y_hp):
@@ -114,8 +130,15 @@ def main():
         wh = w[0] * h[0] + w[1] * h[1]
         xh = 100 * to_plane(p, v, [w[i] - wh * h[i] for i in range(3)], y_hp) - x_hit
         xs = 100 * to_plane(p, v, [w[0], 0.0, 0.0], y_hp) - x_hit
+        f1r = frames.get((t["throw"], round(float(d["t1_ms"]), 3)))
+        seen = float("nan")
+        if f1r is not None:
+            p1 = [float(f1r[k]) / 100 for k in ("x_cm", "y_cm", "z_cm")]
+            v1 = [float(f1r[k]) / 100 for k in ("vx_cm_s", "vy_cm_s", "vz_cm_s")]
+            dt_frame = (float(d["t11_ms"]) - float(d["t1_ms"])) / 10 / 1000
+            seen = 1000 * frames_apart(p1, v1, w, [w[i] - wh * h[i] for i in range(3)], 11, dt_frame)
         errs = {q: float(pred[tid]["x_hp_" + q]) - x_hit for q in predictors if pred[tid].get("x_hp_" + q)}
-        out.setdefault(d["spin"], []).append((xe, xg, xs, errs, w, xh))
+        out.setdefault(d["spin"], []).append((xe, xg, xs, errs, w, xh, seen))
     mae = lambda a: statistics.mean(abs(x) for x in a)
     print("| spin | n | exact (check) | no gyro: w_y unknown | no gyro (heading): spin along the heading unknown | no side: w_y, w_z unknown | " +
           " | ".join(f"{q} | {q} - (no gyro)" for q in predictors) + " |")
@@ -135,6 +158,11 @@ def main():
         print(f"- {spin}: sd of w_y {statistics.pstdev(wy):.1f} rad/s; corr(hybrid error, w_y-part) "
               f"{statistics.correlation([r[3].get('hybrid', 0) for r in rows], [r[1] for r in rows]):.2f}"
               if 'hybrid' in predictors else "")
+    for spin, rows in sorted(out.items()):
+        seen = [r[6] for r in rows if not math.isnan(r[6])]
+        if seen:
+            print(f"- {spin}: the spin along the heading moves the first 11 points by at most "
+                  f"{statistics.mean(seen):.3f} mm on average (largest {max(seen):.3f} mm over {len(seen)} throws)")
 
 
 if __name__ == "__main__":

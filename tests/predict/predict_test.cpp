@@ -98,6 +98,41 @@ TEST(PropagateToPlane, FailsForABallMovingAwayFromTheRobot) {
   EXPECT_FALSE(PropagateToPlane(Physics(), s, 0.0, -42.0).ok);
 }
 
+// A topspin serve whose first contact with the table's plane is just past the robot's end
+// line (y in [-12, -3] cm): found by speeding up Serve() until the bounce moves past y = 0.
+BallState ServeLandingPastTheEndLine() {
+  const PhysicsParams p = Physics();
+  for (double vy = -6.9; vy > -12.0; vy -= 0.01) {
+    BallState s = Serve(250.0);
+    s.v_mps.y() = vy;
+    const PlaneCrossing c = PropagateToPlane(p, s, 0.0, -42.0, 1.0, 2000.0, BounceMode::kInfinitePlane);
+    if (c.ok && c.bounces == 1 && c.after_bounce.p_m.y() < -0.03 && c.after_bounce.p_m.y() > -0.12) return s;
+  }
+  ADD_FAILURE() << "no serve lands past the end line";
+  return Serve(250.0);
+}
+
+TEST(PropagateToPlane, FirstBounceOutsideTheTableOnlyWhenAsked) {
+  const PhysicsParams p = Physics();
+  const BallState s = ServeLandingPastTheEndLine();
+  const PlaneCrossing table = PropagateToPlane(p, s, 0.0, -42.0, 1.0);
+  const PlaneCrossing plane = PropagateToPlane(p, s, 0.0, -42.0, 1.0, 2000.0, BounceMode::kInfinitePlane);
+  // Inside the outline only: the ball passes the end line and falls (crossing below the table).
+  EXPECT_EQ(table.bounces, 0);
+  EXPECT_TRUE(!table.ok || table.z_cm < 0.0);
+  // On the plane: it bounces past the end line and rises to the hitting plane.
+  ASSERT_TRUE(plane.ok);
+  EXPECT_EQ(plane.bounces, 1);
+  EXPECT_LT(plane.after_bounce.p_m.y(), 0.0);
+  EXPECT_GT(plane.z_cm, 5.0);
+  // A serve that bounces on the table is the same either way.
+  const PlaneCrossing a = PropagateToPlane(p, Serve(250.0), 0.0, -42.0, 1.0);
+  const PlaneCrossing b = PropagateToPlane(p, Serve(250.0), 0.0, -42.0, 1.0, 2000.0, BounceMode::kInfinitePlane);
+  ASSERT_TRUE(a.ok && b.ok);
+  EXPECT_EQ(a.z_cm, b.z_cm);
+  EXPECT_EQ(a.t_ms, b.t_ms);
+}
+
 std::vector<MeasuredPoint> Sample(const FlightPath& path, int n, double noise_cm, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> normal(0.0, 1.0);
@@ -201,6 +236,24 @@ TEST(PredictPhysics, ExactPointsReproduceTheExactCrossing) {
   EXPECT_NEAR(ph.prediction.z_hp_cm, MToCm(plane->before.p_m.z()), 0.2);
   EXPECT_NEAR(ph.prediction.x_hp_cm, MToCm(plane->before.p_m.x()), 0.2);
   EXPECT_NEAR(ph.prediction.t_h_ms, SToMs(plane->t_s) - pts[10].t_ms, 0.5);
+}
+
+TEST(PredictPhysics, AssumesTheServeBouncesEvenPastTheEndLine) {
+  // Near the end line the 11-point estimate's bounce point is uncertain by centimetres; the
+  // predictors assume the ball bounces (the robot strikes balls that do) instead of
+  // predicting a fall past the table tens of centimetres off.
+  Regressors regs;
+  regs.physics = Physics();
+  regs.estimator.kw_prior_sd_per_s = 5.0;
+  regs.estimator.step_ms = 1.0;
+  const BallState s = ServeLandingPastTheEndLine();
+  auto pts = Sample(Truth(regs.physics, s), 11, 0.0, 1);
+  const PhysicsPrediction ph = PredictPhysics(regs, pts.data(), 11);
+  ASSERT_TRUE(ph.prediction.ok);
+  EXPECT_EQ(ph.crossing.bounces, 1);
+  const PlaneCrossing c = PropagateToPlane(regs.physics, s, 0.0, -42.0, 1.0, 2000.0, kPredictionBounce);
+  EXPECT_NEAR(ph.prediction.z_hp_cm, c.z_cm, 0.2);
+  EXPECT_NEAR(ph.prediction.t_h_ms, c.t_ms - pts[10].t_ms, 0.5);
 }
 
 }  // namespace

@@ -18,7 +18,8 @@ PhysicsPrediction PredictPhysics(const Regressors& regs, const MeasuredPoint* po
   if (k < 3 || n < k) return out;
   out.flight = EstimateFlight(regs.physics, points, k, regs.estimator);
   if (!out.flight.ok) return out;
-  out.crossing = PropagateToPlane(regs.physics, out.flight.state, out.flight.t_ms, regs.y_hp_cm);
+  out.crossing =
+      PropagateToPlane(regs.physics, out.flight.state, out.flight.t_ms, regs.y_hp_cm, 1.0, 2000.0, kPredictionBounce);
   if (!out.crossing.ok) return out;
   out.prediction.ok = true;
   out.prediction.x_hp_cm = out.crossing.x_cm;
@@ -81,7 +82,8 @@ RefiningPredictor::Update RefiningPredictor::Predict() noexcept {
     if (e.ok) pre_ = e;
   }
   if (!pre_.ok) return u;
-  const PlaneCrossing pre_cross = PropagateToPlane(r.physics, pre_.state, pre_.t_ms, r.y_hp_cm);
+  const PlaneCrossing pre_cross =
+      PropagateToPlane(r.physics, pre_.state, pre_.t_ms, r.y_hp_cm, 1.0, 2000.0, kPredictionBounce);
   if (!pre_cross.ok) return u;
   if (pre_cross.bounces > 0) t_bounce_ms_ = pre_cross.t_bounce_ms;
   PlaneCrossing best = pre_cross;
@@ -96,7 +98,7 @@ RefiningPredictor::Update RefiningPredictor::Predict() noexcept {
       o.kw_prior_per_s = r.physics.ball.k_magnus_per_rad * pre_cross.after_bounce.w_radps;
       const FlightEstimate post = EstimateFlight(r.physics, points_.data() + first_post, n_post, o);
       if (post.ok) {
-        const PlaneCrossing c = PropagateToPlane(r.physics, post.state, post.t_ms, r.y_hp_cm);
+        const PlaneCrossing c = PropagateToPlane(r.physics, post.state, post.t_ms, r.y_hp_cm);  // bounced already
         if (c.ok) {
           best = c;
           u.post_bounce = true;

@@ -74,8 +74,9 @@ bool PositionsAt(const PhysicsParams& ph, const BallState& start, double t0_ms, 
 }
 
 PlaneCrossing PropagateToPlane(const PhysicsParams& ph, const BallState& start, double t_ms, double y_hp_cm,
-                               double step_ms, double max_duration_ms) noexcept {
+                               double step_ms, double max_duration_ms, BounceMode first_bounce) noexcept {
   PlaneCrossing out;
+  const BounceMode first = first_bounce == BounceMode::kNone ? BounceMode::kTable : first_bounce;
   const double y_hp = CmToM(y_hp_cm);
   const double step = MsToS(step_ms > 0 ? step_ms : 1.0);
   const double t_end = MsToS(max_duration_ms);
@@ -86,7 +87,7 @@ PlaneCrossing PropagateToPlane(const PhysicsParams& ph, const BallState& start, 
     const BallState end = Rk4Step(ph.ball, s, step);
     if (!Finite(end)) return out;
     double tb = 0.0;
-    const bool bounce = FindBounce(ph, s, end, step, BounceMode::kTable, &tb);
+    const bool bounce = FindBounce(ph, s, end, step, out.bounces == 0 ? first : BounceMode::kTable, &tb);
     const double h_event = bounce ? tb : step;
     const BallState at_event = bounce ? Rk4Step(ph.ball, s, tb) : end;
     if (at_event.p_m.y() < y_hp) {  // the plane comes first

@@ -101,16 +101,20 @@ struct PlaneCrossing {
   BallState at_plane;    // SI
 };
 
+// Which table contacts a propagation applies: none (a flight segment), inside the table
+// outline, or anywhere on the plane z = 0 (real logs whose table outline is uncertain, and
+// predictions, which assume the serve bounces: see PredictPhysics).
+enum class BounceMode { kNone, kTable, kInfinitePlane };
+
 // Propagates a ball state (SI, at time t_ms) through drag + Magnus flight and Nakashima
-// table bounces (inside the table outline) until it crosses y = y_hp_cm. Uses RK4 steps of
-// at most step_ms with bounce and plane crossing located by bisection to 1e-7 s.
+// table bounces until it crosses y = y_hp_cm. The first bounce is applied as `first_bounce`
+// says (inside the table outline by default; kInfinitePlane: wherever the ball meets the
+// table's plane), later ones inside the outline only; kNone is treated as kTable. Uses RK4
+// steps of at most step_ms with bounce and plane crossing located by bisection to 1e-7 s.
 // Real-time safe: no allocation; ~0.6 s of flight costs about 1000 flight evaluations.
 PlaneCrossing PropagateToPlane(const PhysicsParams& physics, const BallState& start, double t_ms, double y_hp_cm,
-                               double step_ms = 1.0, double max_duration_ms = 2000.0) noexcept;
-
-// Which table contacts a propagation applies: none (a flight segment), inside the table
-// outline, or anywhere on the plane z = 0 (real logs whose table outline is uncertain).
-enum class BounceMode { kNone, kTable, kInfinitePlane };
+                               double step_ms = 1.0, double max_duration_ms = 2000.0,
+                               BounceMode first_bounce = BounceMode::kTable) noexcept;
 
 // Positions (cm) of the flight from `start` (SI, at t0_ms) at non-decreasing times
 // t_ms[0..n) >= t0_ms, with bounces as `mode` says. Writes n positions. Real-time safe.
@@ -218,7 +222,12 @@ struct PhysicsPrediction {
   PlaneCrossing crossing;
 };
 // points: the throw's measured points in order (at least feature_point of them); t_h
-// counts from points[feature_point-1]. Real-time safe.
+// counts from points[feature_point-1]. The propagation's first bounce is on the table's
+// plane, not only inside its outline (kPredictionBounce): the robot strikes balls that
+// bounce on its half, and for a serve landing near the end line the bounce point's
+// uncertainty at point 11 (several cm) would otherwise turn some of them into a fall past
+// the table, tens of cm off (docs/decisions.md). Real-time safe.
+inline constexpr BounceMode kPredictionBounce = BounceMode::kInfinitePlane;
 PhysicsPrediction PredictPhysics(const Regressors& regs, const MeasuredPoint* points, int n) noexcept;
 
 // The features of a throw: dataset values plus, when `physics` is given and ok, the physics
