@@ -16,10 +16,15 @@ REP=reports/predict-real
 mkdir -p "$OUT" "$REP"
 step() { echo "== $*" >&2; }
 
-if [ ! -f "$OUT/physics-real.yml" ]; then
-  step "fit-physics on the real flights"
-  "$BIN" fit-physics --positions "$REAL/positions.csv" --throws "$REAL/throws.csv" --out "$OUT/physics-real.yml" --quiet
+if [ ! -f "$OUT/physics-real.yml" ] || [ ! -f "$OUT/physics-report/fit-physics.md" ]; then
+  step "fit-physics on the real flights (with the spin-axis bootstrap, 50 draws)"
+  "$BIN" fit-physics --positions "$REAL/positions.csv" --throws "$REAL/throws.csv" --out "$OUT/physics-real.yml" \
+    --report "$OUT/physics-report" --axis-noise 50 --quiet
 fi
+# The constants and the spin axes per flight class (the simulator's jitter, docs/simulator.md).
+sed -e 's/(written as spins.csv)//' -e 's/Per flight: spins.csv/Per flight: spins-real.csv/' \
+  "$OUT/physics-report/fit-physics.md" > reports/predict/fit-physics-real.md
+cp "$OUT/physics-report/spins.csv" reports/predict/spins-real.csv
 # The training-free predictors (physics, refined; the paper's Eq. 9-12 verbatim as a reference):
 # configs/paper-regressors.yml with this plane and the real physics constants. The trained
 # ones (paper refit, hybrid) need >= 8 throws of BOTH spin classes reaching the plane; the

@@ -12,6 +12,7 @@ void RegisterFitPhysics(CLI::App& app, Runner& runner) {
     std::string positions, throws, out, report;
     double gap_ms = 150.0, huber_cm = 1.0, max_flight_ms = 1200.0;
     int every = 1;
+    int axis_noise = 0;
     CommonOptions common;
   };
   auto args = std::make_shared<Args>();
@@ -33,6 +34,11 @@ void RegisterFitPhysics(CLI::App& app, Runner& runner) {
   sub->add_option("--max-flight-ms", args->max_flight_ms, "Use points up to this long after a flight's start")
       ->check(CLI::Range(101.0, 1e5));
   sub->add_option("--every", args->every, "Use every N-th point (speed; 1 = all)")->check(CLI::Range(1, 100));
+  sub->add_option("--axis-noise", args->axis_noise,
+                  "Also estimate how much of the spin-axis tilts' spread is measurement noise: N noise\n"
+                  "draws of every top/back flight rebuilt on the nominal axis, refitted (0 = off; ~0.1 s\n"
+                  "per draw for 30 flights); in the report's \"Spin axes\" section")
+      ->check(CLI::Range(0, 1000));
   AddCommonOptions(*sub, args->common);
   sub->callback([args, &runner] {
     runner = [args]() -> int {
@@ -56,6 +62,14 @@ void RegisterFitPhysics(CLI::App& app, Runner& runner) {
       auto summary = FitPhysics(*flights, o);
       progress.Done();
       if (!summary) return Fail(cmd, summary.error());
+      if (args->axis_noise > 0) {
+        Progress noise_progress("spin-axis bootstrap, " + std::to_string(args->axis_noise) + " draws",
+                                args->common.quiet);
+        auto noise = EstimateSpinAxisNoise(*flights, *summary, o, args->axis_noise, 1);
+        noise_progress.Done();
+        if (!noise) return Fail(cmd, noise.error());
+        summary->axis_noise = std::move(*noise);
+      }
       summary->result.provenance =
           MakeProvenance(CommandLine(), args->throws.empty() ? std::vector<std::string>{args->positions}
                                                              : std::vector<std::string>{args->positions, args->throws});

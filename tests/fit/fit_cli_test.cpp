@@ -137,4 +137,36 @@ TEST(FitPhysicsCli, FitsTheSimulatorsConstantsFromItsPositionsLog) {
   EXPECT_NE(missing.err.find("/nonexistent.csv"), std::string::npos);
 }
 
+TEST(FitPhysicsCli, SpinAxisNoiseOnRealFlightsAndItsErrors) {
+  // Seven of the real launcher's flights with the bounce in the log (4 top, 3 back).
+  const std::string real = std::string(SPINSTRIKE_SOURCE_DIR) + "/data/real/mpi-launcher/";
+  const std::string all = *ReadFile(real + "throws.csv");
+  std::string some = all.substr(0, all.find('\n') + 1);
+  for (const char* id : {"\n1,", "\n4,", "\n5,", "\n6,", "\n20,", "\n21,", "\n22,"}) {
+    const size_t at = all.find(id);
+    ASSERT_NE(at, std::string::npos) << id;
+    some += all.substr(at + 1, all.find('\n', at + 1) - at);
+  }
+  const std::string throws = Temp("throws7.csv"), out = Temp("physics7.yml"), rep = Temp("physics7");
+  ASSERT_TRUE(spinstrike::WriteFileAtomically(throws, some).ok());
+  RunResult r = Spinstrike("fit-physics --positions " + real + "positions.csv --throws " + throws + " --out " + out +
+                           " --report " + rep + " --axis-noise 3 --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string md = *ReadFile(rep + "/fit-physics.md");
+  EXPECT_NE(md.find("| spin | flights | with bounce | draws | side noise rms deg"), std::string::npos) << md;
+  EXPECT_NE(md.find("| top | 4 | 4 | 3 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| back | 3 | 3 | 3 |"), std::string::npos) << md;
+  EXPECT_NE(ReadFile(rep + "/spins.csv")->find(",res_sd_x_cm,res_sd_y_cm,res_sd_z_cm"), std::string::npos);
+  // Without spin labels there is nothing to bootstrap: one line naming the option, no file.
+  const std::string never = Temp("never_physics.yml");
+  const std::string head = Temp("positions_head7.csv");
+  const std::string log = *ReadFile(real + "positions.csv");
+  ASSERT_TRUE(spinstrike::WriteFileAtomically(head, log.substr(0, log.find("\n2000,") + 1)).ok());
+  r = Spinstrike("fit-physics --positions " + head + " --out " + never + " --axis-noise 2 --quiet");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.err, "spinstrike fit-physics: error: --axis-noise: no topspin or backspin flight with a spin axis to "
+                   "bootstrap (label the flights with --throws)\n");
+  EXPECT_FALSE(fs::exists(never));
+}
+
 }  // namespace

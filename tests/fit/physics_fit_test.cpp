@@ -115,6 +115,88 @@ TEST(FitPhysics, ReportsEachFlightsSpinAxisTilts) {
   EXPECT_NEAR(stats[0].gyro_sd, std::sqrt(72.0), 0.7);  // sd of {-5, 7}
 }
 
+// Topspin serves logged like the real launcher's: 180 Hz, 0.1 cm noise, the log ending 7
+// points after the bounce; gyro tilts gyro_deg(k) (sidespin 0).
+std::vector<LoggedFlight> ShortTopspinLogs(const PhysicsParams& p, int n, double gyro_amplitude_deg) {
+  std::vector<LoggedFlight> flights;
+  for (int k = 0; k < n; ++k) {
+    BallState s = Serve(0);
+    s.v_mps.y() -= 0.03 * k;
+    const Eigen::Vector3d heading(0, -1, 0);
+    Eigen::Vector3d axis = Eigen::Vector3d::UnitZ().cross(heading);
+    const double gyro = (k % 2 == 0 ? 1.0 : -1.0) * gyro_amplitude_deg;
+    axis = Eigen::AngleAxisd(DegToRad(gyro), Eigen::Vector3d::UnitZ()) * axis;
+    s.v_mps.x() = 0.0;
+    s.w_radps = s.w_radps.norm() * axis;
+    std::vector<MeasuredPoint> pts = Flight(p, s, 180.0, 0.1, 300 + static_cast<std::uint64_t>(k));
+    size_t low = 0;
+    for (size_t i = 0; i < pts.size(); ++i)
+      if (pts[i].y_cm > 0 && pts[i].z_cm < pts[low].z_cm) low = i;
+    pts.resize(std::min(pts.size(), low + 8));
+    flights.push_back({k + 1, "top", pts});
+  }
+  return flights;
+}
+
+// Those logs fitted as fit-physics fits them (constants starting at the truth).
+struct ShortLogFit {
+  std::vector<LoggedFlight> flights;
+  PhysicsFitOptions options;
+  PhysicsFitSummary fit;
+};
+ShortLogFit FitShortTopspinLogs(int n, double gyro_amplitude_deg) {
+  ShortLogFit out;
+  out.options.initial = Truth();
+  out.flights = ShortTopspinLogs(out.options.initial, n, gyro_amplitude_deg);
+  auto fit = FitPhysics(out.flights, out.options);
+  EXPECT_TRUE(fit.ok()) << fit.error().message;
+  if (fit.ok()) out.fit = *fit;
+  return out;
+}
+
+TEST(SpinAxisNoise, TheBootstrapMatchesTheSpreadNoiseAloneMakes) {
+  // No true tilt: the fitted tilts' sd is estimation error only, and the bootstrap, which
+  // knows nothing of the truth, must find about as much (and leave little for the launcher).
+  const ShortLogFit f = FitShortTopspinLogs(12, 0.0);
+  const auto stats = SpinAxisStatistics(f.fit.spins);
+  ASSERT_EQ(stats.size(), 1u);
+  ASSERT_EQ(stats[0].bounce_flights, 12);
+  for (const auto& s : f.fit.spins) EXPECT_NEAR(s.residual_sd_cm.x(), 0.1, 0.03) << s.id;
+  auto noise = EstimateSpinAxisNoise(f.flights, f.fit, f.options, 10, 7);
+  ASSERT_TRUE(noise.ok()) << noise.error().message;
+  ASSERT_EQ(noise->size(), 1u);
+  const SpinAxisNoise& n = (*noise)[0];
+  EXPECT_EQ(n.spin, "top");
+  EXPECT_EQ(n.bounce_flights, 12);
+  EXPECT_GT(stats[0].gyro_sd, 0.05);  // the noise shows
+  EXPECT_GT(n.gyro_rms_deg, 0.6 * stats[0].gyro_sd);
+  EXPECT_LT(n.gyro_rms_deg, 1.6 * stats[0].gyro_sd);
+  EXPECT_LT(n.gyro_spread_deg, 0.8 * stats[0].gyro_sd);
+}
+
+TEST(SpinAxisNoise, RemovingTheNoiseRecoversTheTrueSpread) {
+  const ShortLogFit f = FitShortTopspinLogs(12, 4.0);  // sd of +-4 over 12 flights: 4.18
+  auto noise = EstimateSpinAxisNoise(f.flights, f.fit, f.options, 10, 7);
+  ASSERT_TRUE(noise.ok()) << noise.error().message;
+  EXPECT_NEAR((*noise)[0].gyro_spread_deg, 4.0 * std::sqrt(12.0 / 11.0), 0.6);
+  EXPECT_LE((*noise)[0].gyro_spread_deg, SpinAxisStatistics(f.fit.spins)[0].gyro_sd);
+}
+
+TEST(SpinAxisNoise, NeedsADrawAndASpinningFlight) {
+  const ShortLogFit f = FitShortTopspinLogs(2, 0.0);
+  auto none = EstimateSpinAxisNoise(f.flights, f.fit, f.options, 0, 1);
+  ASSERT_FALSE(none.ok());
+  EXPECT_NE(none.error().message.find("at least one replicate"), std::string::npos);
+  PhysicsFitSummary unlabelled = f.fit;
+  for (auto& s : unlabelled.spins) s.spin = "none";
+  auto no_class = EstimateSpinAxisNoise(f.flights, unlabelled, f.options, 2, 1);
+  ASSERT_FALSE(no_class.ok());
+  EXPECT_NE(no_class.error().message.find("no topspin or backspin flight"), std::string::npos);
+  auto other_log = EstimateSpinAxisNoise({}, f.fit, f.options, 2, 1);
+  ASSERT_FALSE(other_log.ok());
+  EXPECT_NE(other_log.error().message.find("is not in the log"), std::string::npos);
+}
+
 TEST(FitPhysics, NoUsableFlightIsAnError) {
   std::vector<LoggedFlight> flights = {{1, "", {{0, 0, 300, 40}, {10, 0, 290, 41}}}};
   auto fit = FitPhysics(flights, PhysicsFitOptions{});

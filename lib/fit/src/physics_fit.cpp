@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <random>
 #include <sstream>
 
 #include "spinstrike/fit.hpp"
@@ -106,6 +107,68 @@ std::string Num(double v, int decimals) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
   return buf;
+}
+
+// The part of a logged flight FitPhysics fits: points up to max_flight_ms after its start;
+// the bounce is the lowest point over the table (a ball past the end line falls lower) and
+// needs 6 points before it; with fewer than 6 after it only the pre-bounce part is kept.
+// `pts` is empty when the flight is not usable; `note` says why, or that it was cut.
+struct PreparedFlight {
+  std::vector<MeasuredPoint> pts;
+  size_t bounce_index = 0;
+  bool with_bounce = false;
+  std::string note;
+};
+
+PreparedFlight Prepare(const LoggedFlight& fl, const PhysicsFitOptions& o) {
+  PreparedFlight out;
+  std::vector<MeasuredPoint> pts;
+  for (const auto& p : fl.points)
+    if (p.t_ms - fl.points.front().t_ms <= o.max_flight_ms) pts.push_back(p);
+  const double length_cm = MToCm(o.initial.geometry.length_m);
+  size_t kmin = 0;
+  for (size_t i = 1; i < pts.size(); ++i)
+    if (pts[i].y_cm > 0 && pts[i].y_cm < length_cm && (pts[kmin].y_cm <= 0 || pts[i].z_cm < pts[kmin].z_cm)) kmin = i;
+  const std::string name = "flight " + std::to_string(fl.id);
+  if (kmin < 6 || pts[kmin].z_cm > 10.0) {
+    out.note = name + ": no bounce with 6 points before it";
+    return out;
+  }
+  out.with_bounce = kmin + 6 <= pts.size();
+  if (!out.with_bounce) {
+    // The log ends at the bounce: the pre-bounce part still informs k_D and k_M.
+    pts.resize(kmin - 2);
+    out.note = name + ": fewer than 6 points after the bounce, pre-bounce part used";
+  }
+  out.bounce_index = kmin;
+  out.pts = std::move(pts);
+  return out;
+}
+
+// A spin's tilts from the nominal axis a0 = e_z x h (h: the horizontal heading of v0; top:
+// +a0, back: -a0), as FlightSpin documents; NaN below 20 rad/s. `nominal` (optional): the
+// same spin rate on the nominal axis.
+void AxisTilts(const Eigen::Vector3d& w, const Eigen::Vector3d& v0, double* side_deg, double* gyro_deg,
+               Eigen::Vector3d* nominal = nullptr) {
+  const Eigen::Vector3d h = Eigen::Vector3d(v0.x(), v0.y(), 0.0).normalized();
+  const Eigen::Vector3d a0 = Eigen::Vector3d::UnitZ().cross(h);
+  const double sgn = w.dot(a0) >= 0 ? 1.0 : -1.0;
+  const Eigen::Vector3d u_axis = sgn * w;
+  if (nominal != nullptr) *nominal = sgn * w.norm() * a0;
+  if (w.norm() >= 20.0) {
+    *side_deg = RadToDeg(std::atan2(u_axis.z(), u_axis.dot(a0)));
+    *gyro_deg = RadToDeg(std::atan2(-u_axis.dot(h), u_axis.dot(a0)));  // + turns a0 toward e_z x a0 = -h
+  } else {
+    *side_deg = *gyro_deg = std::numeric_limits<double>::quiet_NaN();
+  }
+}
+
+// 1.4826 x the median absolute value: the sd of Gaussian residuals, blind to outliers.
+double RobustSd(std::vector<double> r) {
+  if (r.empty()) return 0.0;
+  for (double& x : r) x = std::abs(x);
+  std::nth_element(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2), r.end());
+  return 1.4826 * r[r.size() / 2];
 }
 
 }  // namespace
@@ -315,32 +378,22 @@ Result<PhysicsFitSummary> FitPhysics(const std::vector<LoggedFlight>& flights, c
   std::vector<FlightParams> params(flights.size());
   ceres::Problem problem;
   std::vector<const LoggedFlight*> used;
+  std::vector<std::vector<MeasuredPoint>> used_points;
   std::vector<size_t> used_index;
   std::vector<bool> used_bounce;
   int total_points = 0;
   for (size_t f = 0; f < flights.size(); ++f) {
     const LoggedFlight& fl = flights[f];
-    std::vector<MeasuredPoint> pts;
-    for (const auto& p : fl.points)
-      if (p.t_ms - fl.points.front().t_ms <= o.max_flight_ms) pts.push_back(p);
-    // The bounce: the lowest point over the table (a ball past the end line falls lower),
-    // with enough points on both sides.
-    const double length_cm = MToCm(o.initial.geometry.length_m);
-    size_t kmin = 0;
-    for (size_t i = 1; i < pts.size(); ++i)
-      if (pts[i].y_cm > 0 && pts[i].y_cm < length_cm && (pts[kmin].y_cm <= 0 || pts[i].z_cm < pts[kmin].z_cm)) kmin = i;
-    const std::string name = "flight " + std::to_string(fl.id);
-    if (kmin < 6 || pts[kmin].z_cm > 10.0) {
-      summary.notes.push_back(name + ": no bounce with 6 points before it");
+    PreparedFlight prep = Prepare(fl, o);
+    if (!prep.note.empty()) summary.notes.push_back(prep.note);
+    if (prep.pts.empty()) {
       ++summary.flights_dropped;
       continue;
     }
-    const bool with_bounce = kmin + 6 <= pts.size();
-    if (!with_bounce) {
-      // The log ends at the bounce: the pre-bounce part still informs k_D and k_M.
-      pts.resize(kmin - 2);
-      summary.notes.push_back(name + ": fewer than 6 points after the bounce, pre-bounce part used");
-    }
+    const std::string name = "flight " + std::to_string(fl.id);
+    std::vector<MeasuredPoint>& pts = prep.pts;
+    const size_t kmin = prep.bounce_index;
+    const bool with_bounce = prep.with_bounce;
     // Initial state from the pre-bounce points (the lowest few excluded).
     const int n_pre = static_cast<int>(kmin) - 2;
     EstimatorOptions eo;
@@ -369,6 +422,7 @@ Result<PhysicsFitSummary> FitPhysics(const std::vector<LoggedFlight>& flights, c
     problem.AddResidualBlock(cost, nullptr, fp.state, fp.w, globals);
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<SpinPrior, 3, 3>(new SpinPrior{1000.0}), nullptr, fp.w);
     used.push_back(&fl);
+    used_points.push_back(pts);
     used_index.push_back(f);
     used_bounce.push_back(with_bounce);
     total_points += static_cast<int>(pts.size());
@@ -424,22 +478,152 @@ Result<PhysicsFitSummary> FitPhysics(const std::vector<LoggedFlight>& flights, c
     fs.v0_mps = {fp.state[3], fp.state[4], fp.state[5]};
     fs.bounce_used = used_bounce[u];
     fs.points = static_cast<int>(used[u]->points.size());
-    const Eigen::Vector3d h = Eigen::Vector3d(fs.v0_mps.x(), fs.v0_mps.y(), 0.0).normalized();
-    const Eigen::Vector3d a0 = Eigen::Vector3d::UnitZ().cross(h);
-    // The axis the spin is closest to (top: +a0, back: -a0); tilts relative to it.
-    const double along = fs.w_radps.dot(a0);
-    const double sgn = along >= 0 ? 1.0 : -1.0;
-    const Eigen::Vector3d u_axis = sgn * fs.w_radps;
-    if (fs.w_radps.norm() >= 20.0) {
-      fs.side_deg = RadToDeg(std::atan2(u_axis.z(), u_axis.dot(a0)));
-      fs.gyro_deg = RadToDeg(std::atan2(-u_axis.dot(h), u_axis.dot(a0)));  // + turns a0 toward e_z x a0 = -h
-    } else {
-      fs.side_deg = fs.gyro_deg = std::numeric_limits<double>::quiet_NaN();
+    AxisTilts(fs.w_radps, fs.v0_mps, &fs.side_deg, &fs.gyro_deg);
+    fs.p0_m = {fp.state[0], fp.state[1], fp.state[2]};
+    // The fit's residuals per axis (unweighted), for EstimateSpinAxisNoise.
+    const std::vector<MeasuredPoint>& pts = used_points[u];
+    std::vector<double> t(pts.size());
+    std::vector<Eigen::Vector3d> model(pts.size());
+    for (size_t i = 0; i < pts.size(); ++i) t[i] = pts[i].t_ms;
+    BallState s0;
+    s0.p_m = fs.p0_m;
+    s0.v_mps = fs.v0_mps;
+    s0.w_radps = fs.w_radps;
+    if (PositionsAt(r.physics, s0, t[0], t.data(), static_cast<int>(t.size()), model.data(), BounceMode::kTable,
+                    o.step_ms)) {
+      std::vector<double> res[3];
+      for (size_t i = 0; i < pts.size(); ++i) {
+        res[0].push_back(model[i].x() - pts[i].x_cm);
+        res[1].push_back(model[i].y() - pts[i].y_cm);
+        res[2].push_back(model[i].z() - pts[i].z_cm);
+      }
+      for (int k = 0; k < 3; ++k) fs.residual_sd_cm[k] = RobustSd(res[k]);
     }
     summary.spins.push_back(fs);
   }
   summary.notes.push_back("ceres: " + cs.BriefReport());
   return summary;
+}
+
+
+Result<std::vector<SpinAxisNoise>> EstimateSpinAxisNoise(const std::vector<LoggedFlight>& flights,
+                                                         const PhysicsFitSummary& fit, const PhysicsFitOptions& o,
+                                                         int replicates, std::uint64_t seed) {
+  if (std::string why = o.Validate(); !why.empty()) return Error{"fit-physics: " + why};
+  if (replicates < 1) return Error{"--axis-noise: the spin-axis bootstrap needs at least one replicate"};
+  const PhysicsParams& ph = fit.result.physics;
+  struct Rebuilt {
+    const FlightSpin* spin;
+    std::vector<MeasuredPoint> model;  // noise-free points at the flight's own times
+    BallState start;                   // at model.front().t_ms, spin on the nominal axis
+  };
+  std::vector<Rebuilt> rebuilt;
+  for (const FlightSpin& fs : fit.spins) {
+    if ((fs.spin != "top" && fs.spin != "back") || !std::isfinite(fs.side_deg)) continue;
+    const auto it = std::find_if(flights.begin(), flights.end(), [&](const LoggedFlight& f) { return f.id == fs.id; });
+    if (it == flights.end())
+      return Error{"--axis-noise: flight " + std::to_string(fs.id) + " of the fit is not in the log"};
+    const PreparedFlight prep = Prepare(*it, o);
+    if (prep.pts.empty() || prep.with_bounce != fs.bounce_used)
+      return Error{"--axis-noise: flight " + std::to_string(fs.id) + " does not prepare as in the fit"};
+    Rebuilt rb;
+    rb.spin = &fs;
+    rb.start.p_m = fs.p0_m;
+    rb.start.v_mps = fs.v0_mps;
+    double side, gyro;
+    AxisTilts(fs.w_radps, fs.v0_mps, &side, &gyro, &rb.start.w_radps);
+    std::vector<double> t(prep.pts.size());
+    std::vector<Eigen::Vector3d> p(prep.pts.size());
+    for (size_t i = 0; i < t.size(); ++i) t[i] = prep.pts[i].t_ms;
+    if (!PositionsAt(ph, rb.start, t[0], t.data(), static_cast<int>(t.size()), p.data(), BounceMode::kTable, o.step_ms))
+      return Error{"--axis-noise: flight " + std::to_string(fs.id) + ": its fitted flight cannot be propagated"};
+    for (size_t i = 0; i < t.size(); ++i) rb.model.push_back({t[i], p[i].x(), p[i].y(), p[i].z()});
+    rebuilt.push_back(std::move(rb));
+  }
+  if (rebuilt.empty())
+    return Error{"--axis-noise: no topspin or backspin flight with a spin axis to bootstrap (label the flights with "
+                 "--throws)"};
+
+  // Replicate r draws its noise from seed + r and flight k's from its own stream, so the
+  // result does not depend on the order the work is done in.
+  struct Error2 {
+    double side = 0, gyro = 0;
+  };
+  std::vector<std::vector<Error2>> err(static_cast<size_t>(replicates), std::vector<Error2>(rebuilt.size()));
+  double globals[4] = {ph.ball.k_drag_per_m, ph.ball.k_magnus_per_rad, ph.table.restitution, ph.table.friction};
+  for (int r = 0; r < replicates; ++r) {
+    for (size_t k = 0; k < rebuilt.size(); ++k) {
+      const Rebuilt& rb = rebuilt[k];
+      std::mt19937_64 rng(seed + 1000003ULL * static_cast<std::uint64_t>(r) + k);
+      std::normal_distribution<double> normal(0.0, 1.0);
+      std::vector<MeasuredPoint> noisy = rb.model;
+      const Eigen::Vector3d sd = rb.spin->residual_sd_cm.cwiseMax(0.01);
+      for (auto& m : noisy) {
+        m.x_cm += sd.x() * normal(rng);
+        m.y_cm += sd.y() * normal(rng);
+        m.z_cm += sd.z() * normal(rng);
+      }
+      double state[6] = {rb.start.p_m.x(), rb.start.p_m.y(), rb.start.p_m.z(),
+                         rb.start.v_mps.x(), rb.start.v_mps.y(), rb.start.v_mps.z()};
+      double w[3] = {rb.start.w_radps.x(), rb.start.w_radps.y(), rb.start.w_radps.z()};
+      ceres::Problem problem;
+      auto* cost = new ceres::DynamicNumericDiffCostFunction<LoggedFlightResidual, ceres::CENTRAL>(
+          new LoggedFlightResidual{ph, noisy, o.huber_cm, o.step_ms});
+      cost->AddParameterBlock(6);
+      cost->AddParameterBlock(3);
+      cost->AddParameterBlock(4);
+      cost->SetNumResiduals(3 * static_cast<int>(noisy.size()));
+      problem.AddResidualBlock(cost, nullptr, state, w, globals);
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<SpinPrior, 3, 3>(new SpinPrior{1000.0}), nullptr, w);
+      problem.SetParameterBlockConstant(globals);
+      ceres::Solver::Options so;
+      so.linear_solver_type = ceres::DENSE_QR;
+      so.max_num_iterations = o.max_iterations;
+      so.logging_type = ceres::SILENT;
+      so.num_threads = 1;
+      ceres::Solver::Summary cs;
+      ceres::Solve(so, &problem, &cs);
+      if (!cs.IsSolutionUsable())
+        return Error{"--axis-noise: flight " + std::to_string(rb.spin->id) + ": a bootstrap refit failed: " + cs.message};
+      double side, gyro;
+      AxisTilts(Eigen::Vector3d(w[0], w[1], w[2]), Eigen::Vector3d(state[3], state[4], state[5]), &side, &gyro);
+      err[static_cast<size_t>(r)][k] = {side, gyro};
+    }
+  }
+  std::vector<SpinAxisNoise> out;
+  for (const SpinAxisStats& st : SpinAxisStatistics(fit.spins)) {
+    if (st.spin != "top" && st.spin != "back") continue;
+    SpinAxisNoise n;
+    n.spin = st.spin;
+    n.replicates = replicates;
+    double ss_side = 0, ss_gyro = 0;
+    int n_side = 0, n_gyro = 0;
+    for (size_t k = 0; k < rebuilt.size(); ++k) {
+      if (rebuilt[k].spin->spin != st.spin) continue;
+      ++n.flights;
+      if (rebuilt[k].spin->bounce_used) ++n.bounce_flights;
+      for (int r = 0; r < replicates; ++r) {
+        const Error2& e = err[static_cast<size_t>(r)][k];
+        ss_side += e.side * e.side;
+        ++n_side;
+        if (rebuilt[k].spin->bounce_used) {
+          ss_gyro += e.gyro * e.gyro;
+          ++n_gyro;
+        }
+      }
+    }
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    n.side_rms_deg = n_side > 0 ? std::sqrt(ss_side / n_side) : nan;
+    n.gyro_rms_deg = n_gyro > 0 ? std::sqrt(ss_gyro / n_gyro) : nan;
+    auto spread = [](double sd, double rms) {
+      return std::isfinite(sd) && std::isfinite(rms) ? std::sqrt(std::max(0.0, sd * sd - rms * rms))
+                                                     : std::numeric_limits<double>::quiet_NaN();
+    };
+    n.side_spread_deg = spread(st.side_sd, n.side_rms_deg);
+    n.gyro_spread_deg = spread(st.gyro_sd, n.gyro_rms_deg);
+    out.push_back(n);
+  }
+  return out;
 }
 
 }  // namespace spinstrike

@@ -261,7 +261,7 @@ Status WritePhysicsReport(const std::string& dir, const PhysicsFitSummary& s) {
         "Each flight's fitted spin w (rad/s) relative to the nominal axis e_z x heading (topspin; opposite for "
         "backspin): side = tilt toward +Z (sidespin, from the lateral curve), gyro = turn about +Z "
         "(spin along the flight; only the bounce's sideways kick measures it, so over flights with the bounce "
-        "in the fit). The sd includes the per-flight estimation error: an upper bound of the launcher's spread. "
+        "in the fit). The sd includes the per-flight estimation error: an upper bound of the launcher's spread (--axis-noise measures it). "
         "Per flight: spins.csv.");
     std::vector<std::vector<std::string>> rows;
     for (const auto& st : SpinAxisStatistics(s.spins))
@@ -271,13 +271,30 @@ Status WritePhysicsReport(const std::string& dir, const PhysicsFitSummary& s) {
     md.Table({"spin", "flights", "with bounce", "|w| rad/s", "side mean deg", "side sd deg", "gyro mean deg",
               "gyro sd deg"},
              rows);
+    if (!s.axis_noise.empty()) {
+      md.Paragraph(
+          "Estimation noise (parametric bootstrap, `--axis-noise`): each top/back flight rebuilt with its fitted "
+          "state and its spin on the nominal axis, at its own sample times, with Gaussian noise of its own "
+          "residual sd per axis (1.4826 x MAD), refitted with the constants held; the tilts found are pure "
+          "estimation error. Spread = sqrt(max(0, sd^2 - rms^2)): the launcher's own, the measurement removed.");
+      std::vector<std::vector<std::string>> nrows;
+      for (const auto& n : s.axis_noise)
+        nrows.push_back({n.spin, std::to_string(n.flights), std::to_string(n.bounce_flights),
+                         std::to_string(n.replicates), Fixed(n.side_rms_deg, 2), Fixed(n.side_spread_deg, 2),
+                         Fixed(n.gyro_rms_deg, 2), Fixed(n.gyro_spread_deg, 2)});
+      md.Table({"spin", "flights", "with bounce", "draws", "side noise rms deg", "side spread deg",
+                "gyro noise rms deg", "gyro spread deg"},
+               nrows);
+    }
     std::ofstream csv(JoinPath(dir, "spins.csv"));
-    csv << "flight,spin,bounce_used,points,wx_rad_s,wy_rad_s,wz_rad_s,w_rad_s,vx0_mps,vy0_mps,vz0_mps,side_deg,gyro_deg\n";
+    csv << "flight,spin,bounce_used,points,wx_rad_s,wy_rad_s,wz_rad_s,w_rad_s,vx0_mps,vy0_mps,vz0_mps,side_deg,gyro_deg,"
+           "res_sd_x_cm,res_sd_y_cm,res_sd_z_cm\n";
     for (const auto& f : s.spins)
       csv << f.id << "," << f.spin << "," << (f.bounce_used ? 1 : 0) << "," << f.points << "," << Fixed(f.w_radps.x(), 2)
           << "," << Fixed(f.w_radps.y(), 2) << "," << Fixed(f.w_radps.z(), 2) << "," << Fixed(f.w_radps.norm(), 2) << ","
           << Fixed(f.v0_mps.x(), 4) << "," << Fixed(f.v0_mps.y(), 4) << "," << Fixed(f.v0_mps.z(), 4) << ","
-          << Fixed(f.side_deg, 3) << "," << Fixed(f.gyro_deg, 3) << "\n";
+          << Fixed(f.side_deg, 3) << "," << Fixed(f.gyro_deg, 3) << "," << Fixed(f.residual_sd_cm.x(), 3) << ","
+          << Fixed(f.residual_sd_cm.y(), 3) << "," << Fixed(f.residual_sd_cm.z(), 3) << "\n";
     if (!csv) return Error{JoinPath(dir, "spins.csv") + ": cannot write"};
   }
   md.Bullets(s.notes);

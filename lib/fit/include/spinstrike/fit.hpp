@@ -8,6 +8,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
@@ -154,6 +155,9 @@ struct FlightSpin {
   bool bounce_used = false;
   int points = 0;
   double side_deg = 0, gyro_deg = 0;  // NaN for a spin too small to have an axis (< 20 rad/s)
+  Eigen::Vector3d p0_m = Eigen::Vector3d::Zero();  // fitted position at the first used point
+  // Robust sd (1.4826 x median absolute deviation) of the fit's residuals per axis, cm.
+  Eigen::Vector3d residual_sd_cm = Eigen::Vector3d::Zero();
 };
 
 // Per spin class: mean and sd of |w| and of the two tilt angles (gyro over bounce flights only).
@@ -164,9 +168,18 @@ struct SpinAxisStats {
 };
 std::vector<SpinAxisStats> SpinAxisStatistics(const std::vector<FlightSpin>& spins);
 
+// Per spin class, what EstimateSpinAxisNoise (below) finds.
+struct SpinAxisNoise {
+  std::string spin;
+  int flights = 0, bounce_flights = 0, replicates = 0;
+  double side_rms_deg = 0, gyro_rms_deg = 0;        // estimation error
+  double side_spread_deg = 0, gyro_spread_deg = 0;  // measured sd with the error removed
+};
+
 struct PhysicsFitSummary {
   PhysicsFile result;
   std::vector<FlightSpin> spins;  // per used flight
+  std::vector<SpinAxisNoise> axis_noise;  // filled by the caller (EstimateSpinAxisNoise), may be empty
   int flights_used = 0, flights_dropped = 0;
   std::vector<std::string> notes;   // why flights were dropped
   double rms_cm = 0;
@@ -181,6 +194,18 @@ struct PhysicsFitSummary {
 // fewer than 6 after it only the pre-bounce part is used (drag and Magnus only).
 // Errors: no usable flight, invalid options.
 Result<PhysicsFitSummary> FitPhysics(const std::vector<LoggedFlight>& flights, const PhysicsFitOptions& options);
+
+// How much of the tilts' spread the measurement alone makes (parametric bootstrap). Every
+// used top/back flight of `fit` with an axis is rebuilt with its fitted state and its spin
+// turned onto the nominal axis (both tilts 0) at its own sample times, the fitted k_D, k_M,
+// e, mu, and Gaussian noise of its own residual sd per axis; each of `replicates` noise
+// draws is refitted as FitPhysics fits (constants held), and the tilts it finds are pure
+// estimation error. Per class: their rms (gyro over bounce flights only) and the spread
+// left for the launcher, sqrt(max(0, sd^2 - rms^2)) with sd from SpinAxisStatistics.
+Result<std::vector<SpinAxisNoise>> EstimateSpinAxisNoise(const std::vector<LoggedFlight>& flights,
+                                                         const PhysicsFitSummary& fit,
+                                                         const PhysicsFitOptions& options, int replicates,
+                                                         std::uint64_t seed);
 
 // ---------------------------------------------------------------------------------------
 // fit-regressors and evaluate-dataset
