@@ -505,7 +505,6 @@ Result<PhysicsFitSummary> FitPhysics(const std::vector<LoggedFlight>& flights, c
   return summary;
 }
 
-
 Result<std::vector<SpinAxisNoise>> EstimateSpinAxisNoise(const std::vector<LoggedFlight>& flights,
                                                          const PhysicsFitSummary& fit, const PhysicsFitOptions& o,
                                                          int replicates, std::uint64_t seed) {
@@ -530,8 +529,8 @@ Result<std::vector<SpinAxisNoise>> EstimateSpinAxisNoise(const std::vector<Logge
     rb.spin = &fs;
     rb.start.p_m = fs.p0_m;
     rb.start.v_mps = fs.v0_mps;
-    double side, gyro;
-    AxisTilts(fs.w_radps, fs.v0_mps, &side, &gyro, &rb.start.w_radps);
+    double side_unused, gyro_unused;
+    AxisTilts(fs.w_radps, fs.v0_mps, &side_unused, &gyro_unused, &rb.start.w_radps);
     std::vector<double> t(prep.pts.size());
     std::vector<Eigen::Vector3d> p(prep.pts.size());
     for (size_t i = 0; i < t.size(); ++i) t[i] = prep.pts[i].t_ms;
@@ -544,12 +543,11 @@ Result<std::vector<SpinAxisNoise>> EstimateSpinAxisNoise(const std::vector<Logge
     return Error{"--axis-noise: no topspin or backspin flight with a spin axis to bootstrap (label the flights with "
                  "--throws)"};
 
-  // Replicate r draws its noise from seed + r and flight k's from its own stream, so the
-  // result does not depend on the order the work is done in.
-  struct Error2 {
+  // Every (draw r, flight k) has its own noise stream, seeded from (seed, r, k).
+  struct TiltError {
     double side = 0, gyro = 0;
   };
-  std::vector<std::vector<Error2>> err(static_cast<size_t>(replicates), std::vector<Error2>(rebuilt.size()));
+  std::vector<std::vector<TiltError>> err(static_cast<size_t>(replicates), std::vector<TiltError>(rebuilt.size()));
   double globals[4] = {ph.ball.k_drag_per_m, ph.ball.k_magnus_per_rad, ph.table.restitution, ph.table.friction};
   for (int r = 0; r < replicates; ++r) {
     for (size_t k = 0; k < rebuilt.size(); ++k) {
@@ -603,7 +601,7 @@ Result<std::vector<SpinAxisNoise>> EstimateSpinAxisNoise(const std::vector<Logge
       ++n.flights;
       if (rebuilt[k].spin->bounce_used) ++n.bounce_flights;
       for (int r = 0; r < replicates; ++r) {
-        const Error2& e = err[static_cast<size_t>(r)][k];
+        const TiltError& e = err[static_cast<size_t>(r)][k];
         ss_side += e.side * e.side;
         ++n_side;
         if (rebuilt[k].spin->bounce_used) {
