@@ -61,13 +61,14 @@ void RegisterFitPhysics(CLI::App& app, Runner& runner) {
       Progress progress("fitting " + std::to_string(flights->size()) + " flights", args->common.quiet);
       auto summary = FitPhysics(*flights, o);
       progress.Done();
-      if (!summary) return Fail(cmd, summary.error());
+      // The fit's errors concern the flights of the log (or the options): name the log.
+      if (!summary) return Fail(cmd, Error{args->positions + ": " + summary.error().message});
       if (args->axis_noise > 0) {
         Progress noise_progress("spin-axis bootstrap, " + std::to_string(args->axis_noise) + " draws",
                                 args->common.quiet);
         auto noise = EstimateSpinAxisNoise(*flights, *summary, o, args->axis_noise, 1);
         noise_progress.Done();
-        if (!noise) return Fail(cmd, noise.error());
+        if (!noise) return Fail(cmd, Error{args->positions + ": " + noise.error().message});
         summary->axis_noise = std::move(*noise);
       }
       summary->result.provenance =

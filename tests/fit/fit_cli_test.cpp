@@ -135,6 +135,17 @@ TEST(FitPhysicsCli, FitsTheSimulatorsConstantsFromItsPositionsLog) {
   const RunResult missing = Spinstrike("fit-physics --positions /nonexistent.csv --out " + out);
   EXPECT_EQ(missing.code, 1);
   EXPECT_NE(missing.err.find("/nonexistent.csv"), std::string::npos);
+  // A log without a bounce: one line naming the log, nothing written.
+  const std::string flat = Temp("flat_positions.csv"), never = Temp("never_flat.yml");
+  std::string rows = "frame,t_ms,x_cm,y_cm,z_cm\n";
+  for (int i = 0; i < 30; ++i)
+    rows += std::to_string(i) + "," + std::to_string(10 * i) + ",0," + std::to_string(300 - 5 * i) + ",40\n";
+  ASSERT_TRUE(spinstrike::WriteFileAtomically(flat, rows).ok());
+  const RunResult no_bounce = Spinstrike("fit-physics --positions " + flat + " --out " + never + " --quiet");
+  EXPECT_EQ(no_bounce.code, 1);
+  EXPECT_EQ(no_bounce.err, "spinstrike fit-physics: error: " + flat +
+                               ": no usable flight (each needs 6 points before its bounce on the table)\n");
+  EXPECT_FALSE(fs::exists(never));
 }
 
 TEST(FitPhysicsCli, SpinAxisNoiseOnRealFlightsAndItsErrors) {
@@ -164,8 +175,9 @@ TEST(FitPhysicsCli, SpinAxisNoiseOnRealFlightsAndItsErrors) {
   ASSERT_TRUE(spinstrike::WriteFileAtomically(head, log.substr(0, log.find("\n2000,") + 1)).ok());
   r = Spinstrike("fit-physics --positions " + head + " --out " + never + " --axis-noise 2 --quiet");
   EXPECT_EQ(r.code, 1);
-  EXPECT_EQ(r.err, "spinstrike fit-physics: error: --axis-noise: no topspin or backspin flight with a spin axis to "
-                   "bootstrap (label the flights with --throws)\n");
+  EXPECT_EQ(r.err, "spinstrike fit-physics: error: " + head +
+                       ": --axis-noise: no topspin or backspin flight with a spin axis to bootstrap (label the "
+                       "flights with --throws)\n");
   EXPECT_FALSE(fs::exists(never));
 }
 

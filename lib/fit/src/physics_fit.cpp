@@ -366,7 +366,7 @@ std::string PhysicsFitSummary::FullReport() const {
 }
 
 Result<PhysicsFitSummary> FitPhysics(const std::vector<LoggedFlight>& flights, const PhysicsFitOptions& o) {
-  if (std::string why = o.Validate(); !why.empty()) return Error{"fit-physics: " + why};
+  if (std::string why = o.Validate(); !why.empty()) return Error{"options: " + why};
   PhysicsFitSummary summary;
   double globals[4] = {o.initial.ball.k_drag_per_m, o.initial.ball.k_magnus_per_rad, o.initial.table.restitution,
                        o.initial.table.friction};
@@ -427,7 +427,7 @@ Result<PhysicsFitSummary> FitPhysics(const std::vector<LoggedFlight>& flights, c
     used_bounce.push_back(with_bounce);
     total_points += static_cast<int>(pts.size());
   }
-  if (used.empty()) return Error{"fit-physics: no usable flight (each needs points before and after one bounce)"};
+  if (used.empty()) return Error{"no usable flight (each needs 6 points before its bounce on the table)"};
   const double lo[4] = {0.0, 0.0, 0.5, 0.0}, hi[4] = {0.5, 0.01, 1.0, 1.0};
   for (int k = 0; k < 4; ++k) {
     problem.SetParameterLowerBound(globals, k, lo[k]);
@@ -440,7 +440,7 @@ Result<PhysicsFitSummary> FitPhysics(const std::vector<LoggedFlight>& flights, c
   so.num_threads = 1;  // deterministic: multi-threaded Schur elimination sums in thread order
   ceres::Solver::Summary cs;
   ceres::Solve(so, &problem, &cs);
-  if (!cs.IsSolutionUsable()) return Error{"fit-physics: the solver failed: " + cs.message};
+  if (!cs.IsSolutionUsable()) return Error{"the solver failed: " + cs.message};
   const int n_res = 3 * total_points;
   const int n_par = 9 * static_cast<int>(used.size()) + 4;
   const double sigma2 = 2.0 * cs.final_cost / std::max(1, n_res - n_par);
@@ -508,7 +508,7 @@ Result<PhysicsFitSummary> FitPhysics(const std::vector<LoggedFlight>& flights, c
 Result<std::vector<SpinAxisNoise>> EstimateSpinAxisNoise(const std::vector<LoggedFlight>& flights,
                                                          const PhysicsFitSummary& fit, const PhysicsFitOptions& o,
                                                          int replicates, std::uint64_t seed) {
-  if (std::string why = o.Validate(); !why.empty()) return Error{"fit-physics: " + why};
+  if (std::string why = o.Validate(); !why.empty()) return Error{"options: " + why};
   if (replicates < 1) return Error{"--axis-noise: the spin-axis bootstrap needs at least one replicate"};
   const PhysicsParams& ph = fit.result.physics;
   struct Rebuilt {
