@@ -72,7 +72,7 @@ std::string RegressorFitOptions::Validate() const {
 }
 
 Result<RegressorsFile> FitRegressors(const Dataset& ds, const ThrowPoints* points, const RegressorFitOptions& o) {
-  if (std::string why = o.Validate(); !why.empty()) return Error{"fit-regressors: " + why};
+  if (std::string why = o.Validate(); !why.empty()) return Error{"options: " + why};
   if (o.hybrid && points == nullptr) return Error{ds.path + ": the hybrid fit needs the throw-points file"};
   RegressorsFile file;
   Regressors& regs = file.regs;

@@ -335,7 +335,7 @@ Result<TuneSummary> TuneFuzzy(const FuzzyParams& start, std::vector<TuningSample
     for (size_t i = 0; i < keyed.size(); ++i) keyed[i].second->held_out = i < held;
     const size_t train = keyed.size() - held;
     if (train < 5 || held < 1)
-      return Error{std::string("tune-fuzzy: only ") + std::to_string(train) + " training and " + std::to_string(held) +
+      return Error{std::string("only ") + std::to_string(train) + " training and " + std::to_string(held) +
                    " held-out " + ToString(c) + "spin throws with an ideal tilt; at least 5 and 1 are needed"};
   }
 
@@ -374,7 +374,7 @@ Result<TuneSummary> TuneFuzzy(const FuzzyParams& start, std::vector<TuningSample
     std::vector<double> h;
     for (const auto& s : samples)
       if (!s.held_out && std::isfinite(half(s))) h.push_back(half(s));
-    if (h.empty()) return Error{"tune-fuzzy: --loss margin needs the success windows of the training throws"};
+    if (h.empty()) return Error{"--loss margin needs the success windows of the training throws"};
     std::nth_element(h.begin(), h.begin() + static_cast<long>(h.size() / 2), h.end());
     median_half = h[h.size() / 2];
   }
@@ -415,11 +415,11 @@ Result<TuneSummary> TuneFuzzy(const FuzzyParams& start, std::vector<TuningSample
   ceres::Solve(so, &problem, &cs);
   return cs.termination_type != ceres::FAILURE;
   };
-  if (!solve(0.0)) return Error{"tune-fuzzy: Ceres failed: " + cs.message};
+  if (!solve(0.0)) return Error{"Ceres failed: " + cs.message};
   std::string stage1;
   if (opt.loss == TuneLoss::kWindow) {
     stage1 = cs.BriefReport();
-    if (!solve(opt.dead_fraction)) return Error{"tune-fuzzy: Ceres failed (window stage): " + cs.message};
+    if (!solve(opt.dead_fraction)) return Error{"Ceres failed (window stage): " + cs.message};
   }
 
   TuneSummary sum;
@@ -431,7 +431,7 @@ Result<TuneSummary> TuneFuzzy(const FuzzyParams& start, std::vector<TuningSample
   auto before = TiltController::Create(start);
   auto after = TiltController::Create(sum.tuned);
   if (!before) return before.error();
-  if (!after) return Error{"tune-fuzzy: tuned sets are invalid: " + after.error().message};
+  if (!after) return Error{"tuned sets are invalid: " + after.error().message};
   for (const auto& s : samples) {
     ClassFigures& f = s.spin == SpinClass::kTop ? sum.top : sum.back;
     const double eb = Tilt(*before, s) - s.ideal_tilt_deg, ea = Tilt(*after, s) - s.ideal_tilt_deg;
