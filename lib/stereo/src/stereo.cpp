@@ -5,10 +5,9 @@
 namespace spinstrike {
 namespace {
 
-bool AllFinite(const cv::Mat& m) { return cv::checkRange(m, true, nullptr, -1e300, 1e300); }
-
-// A finite single-channel matrix of rows x cols (or of `total` values in any vector shape
-// when rows < 0), as CV_64F; empty on mismatch.
+// A single-channel matrix of rows x cols (or of `total` values in any vector shape when
+// rows < 0), as CV_64F; empty on a shape mismatch. The values (finite, positive focal
+// lengths, ...) are StereoTriangulator::Create's to check.
 cv::Mat Doubles(const cv::Mat& m, int rows, int cols) {
   if (m.empty() || m.channels() != 1) return {};
   cv::Mat d;
@@ -20,7 +19,6 @@ cv::Mat Doubles(const cv::Mat& m, int rows, int cols) {
   } else if (d.rows != rows || d.cols != cols) {
     return {};
   }
-  if (!AllFinite(d)) return {};
   return d;
 }
 
@@ -52,14 +50,14 @@ Result<StereoGeometry> ToStereoGeometry(const StereoCalibration& c) {
   if (c.K1.empty() || c.K2.empty() || c.R.empty() || c.T.empty() || c.R_world.empty() || c.t_world_cm.empty())
     return Error{"stereo calibration: K1, K2, R, T, R_world and t_world_cm are required"};
   const cv::Mat K1 = Doubles(c.K1, 3, 3), K2 = Doubles(c.K2, 3, 3);
-  if (K1.empty()) return Error{"stereo calibration: K1: expected a finite 3x3 camera matrix"};
-  if (K2.empty()) return Error{"stereo calibration: K2: expected a finite 3x3 camera matrix"};
+  if (K1.empty()) return Error{"stereo calibration: K1: expected a 3x3 camera matrix"};
+  if (K2.empty()) return Error{"stereo calibration: K2: expected a 3x3 camera matrix"};
   const cv::Mat R = Doubles(c.R, 3, 3), T = Doubles(c.T, -1, 3), Rw = Doubles(c.R_world, 3, 3),
                 tw = Doubles(c.t_world_cm, -1, 3);
-  if (R.empty()) return Error{"stereo calibration: R: expected a finite 3x3 matrix"};
-  if (T.empty()) return Error{"stereo calibration: T: expected 3 finite values"};
-  if (Rw.empty()) return Error{"stereo calibration: R_world: expected a finite 3x3 matrix"};
-  if (tw.empty()) return Error{"stereo calibration: t_world_cm: expected 3 finite values"};
+  if (R.empty()) return Error{"stereo calibration: R: expected a 3x3 matrix"};
+  if (T.empty()) return Error{"stereo calibration: T: expected 3 values"};
+  if (Rw.empty()) return Error{"stereo calibration: R_world: expected a 3x3 matrix"};
+  if (tw.empty()) return Error{"stereo calibration: t_world_cm: expected 3 values"};
   auto d1 = Distortion(c.D1, "D1");
   if (!d1) return d1.error();
   auto d2 = Distortion(c.D2, "D2");

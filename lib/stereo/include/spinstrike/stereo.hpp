@@ -13,8 +13,9 @@
 
 namespace spinstrike {
 
-// stereo.yml's matrices as Eigen values, checked for shape and finiteness. Errors start
-// "stereo calibration: FIELD" (K1, D1, K2, D2, R, T, R_world, t_world_cm).
+// stereo.yml's matrices as Eigen values, checked for shape (the values are checked where
+// they are used, by StereoTriangulator::Create). Errors start "stereo calibration: FIELD"
+// (K1, D1, K2, D2, R, T, R_world, t_world_cm).
 Result<StereoGeometry> ToStereoGeometry(const StereoCalibration& calib);
 
 // ToStereoGeometry, then StereoTriangulator::Create.
