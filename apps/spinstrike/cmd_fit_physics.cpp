@@ -1,4 +1,5 @@
 // spinstrike fit-physics — k_D, k_M, e and mu from logged flights (positions log).
+#include <ctime>
 #include <iostream>
 
 #include "cli.hpp"
@@ -36,8 +37,8 @@ void RegisterFitPhysics(CLI::App& app, Runner& runner) {
   sub->add_option("--every", args->every, "Use every N-th point (speed; 1 = all)")->check(CLI::Range(1, 100));
   sub->add_option("--axis-noise", args->axis_noise,
                   "Also estimate how much of the spin-axis tilts' spread is measurement noise: N noise\n"
-                  "draws of every top/back flight rebuilt on the nominal axis, refitted (0 = off; ~0.1 s\n"
-                  "per draw for 30 flights); in the report's \"Spin axes\" section")
+                  "draws of every top/back flight rebuilt on the nominal axis, refitted (0 = off; the\n"
+                  "time taken is printed); in the report's \"Spin axes\" section")
       ->check(CLI::Range(0, 1000));
   AddCommonOptions(*sub, args->common);
   sub->callback([args, &runner] {
@@ -59,16 +60,21 @@ void RegisterFitPhysics(CLI::App& app, Runner& runner) {
       o.huber_cm = args->huber_cm;
       o.max_flight_ms = args->max_flight_ms;
       Progress progress("fitting " + std::to_string(flights->size()) + " flights", args->common.quiet);
+      const std::clock_t fit_start = std::clock();
       auto summary = FitPhysics(*flights, o);
+      const double fit_cpu_s = static_cast<double>(std::clock() - fit_start) / CLOCKS_PER_SEC;
+      double bootstrap_cpu_s = 0.0;
       progress.Done();
       // The fit's errors concern the flights of the log (or the options): name the log.
       if (!summary) return Fail(cmd, Error{args->positions + ": " + summary.error().message});
       if (args->axis_noise > 0) {
         Progress noise_progress("spin-axis bootstrap, " + std::to_string(args->axis_noise) + " draws",
                                 args->common.quiet);
+        const std::clock_t start = std::clock();
         auto noise = EstimateSpinAxisNoise(*flights, *summary, o, args->axis_noise, 1);
         noise_progress.Done();
         if (!noise) return Fail(cmd, Error{args->positions + ": " + noise.error().message});
+        bootstrap_cpu_s = static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC;
         summary->axis_noise = std::move(*noise);
       }
       summary->result.provenance =
@@ -77,7 +83,10 @@ void RegisterFitPhysics(CLI::App& app, Runner& runner) {
       if (Status s = SavePhysics(args->out, summary->result); !s) return Fail(cmd, s.error());
       if (!args->report.empty())
         if (Status s = WritePhysicsReport(args->report, *summary); !s) return Fail(cmd, s.error());
-      std::cout << summary->FullReport() << "wrote: " << args->out << std::endl;
+      std::cout << summary->FullReport() << "CPU: fit " << fit_cpu_s << " s";
+      if (args->axis_noise > 0)
+        std::cout << ", spin-axis bootstrap (" << args->axis_noise << " draws) " << bootstrap_cpu_s << " s";
+      std::cout << "\nwrote: " << args->out << std::endl;
       return kExitOk;
     };
   });

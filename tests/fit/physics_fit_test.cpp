@@ -161,7 +161,10 @@ TEST(SpinAxisNoise, TheBootstrapMatchesTheSpreadNoiseAloneMakes) {
   const auto stats = SpinAxisStatistics(f.fit.spins);
   ASSERT_EQ(stats.size(), 1u);
   ASSERT_EQ(stats[0].bounce_flights, 12);
-  for (const auto& s : f.fit.spins) EXPECT_NEAR(s.residual_sd_cm.x(), 0.1, 0.03) << s.id;
+  for (const auto& s : f.fit.spins) {
+    EXPECT_NEAR(s.residual_sd_cm.x(), 0.1, 0.03) << s.id;
+    EXPECT_EQ(s.points_after_bounce, 7) << s.id;  // the logs end 7 points after the lowest one
+  }
   auto noise = EstimateSpinAxisNoise(f.flights, f.fit, f.options, 10, 7);
   ASSERT_TRUE(noise.ok()) << noise.error().message;
   ASSERT_EQ(noise->size(), 1u);

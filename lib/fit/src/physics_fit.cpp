@@ -145,19 +145,23 @@ PreparedFlight Prepare(const LoggedFlight& fl, const PhysicsFitOptions& o) {
   return out;
 }
 
-// A spin's tilts from the nominal axis a0 = e_z x h (h: the horizontal heading of v0; top:
-// +a0, back: -a0), as FlightSpin documents; NaN below 20 rad/s. `nominal` (optional): the
-// same spin rate on the nominal axis.
-void AxisTilts(const Eigen::Vector3d& w, const Eigen::Vector3d& v0, double* side_deg, double* gyro_deg,
-               Eigen::Vector3d* nominal = nullptr) {
-  const Eigen::Vector3d h = Eigen::Vector3d(v0.x(), v0.y(), 0.0).normalized();
-  const Eigen::Vector3d a0 = Eigen::Vector3d::UnitZ().cross(h);
-  const double sgn = w.dot(a0) >= 0 ? 1.0 : -1.0;
-  const Eigen::Vector3d u_axis = sgn * w;
-  if (nominal != nullptr) *nominal = sgn * w.norm() * a0;
+// The nominal spin axis for a launch velocity v0: a0 = e_z x h (h: its horizontal heading),
+// +a0 for topspin, -a0 for backspin (whichever w is closer to: `sign`).
+struct NominalAxis {
+  Eigen::Vector3d h, a0;
+  double sign = 1.0;
+  NominalAxis(const Eigen::Vector3d& w, const Eigen::Vector3d& v0)
+      : h(Eigen::Vector3d(v0.x(), v0.y(), 0.0).normalized()), a0(Eigen::Vector3d::UnitZ().cross(h)),
+        sign(w.dot(a0) >= 0 ? 1.0 : -1.0) {}
+};
+
+// A spin's tilts from its nominal axis, as FlightSpin documents; NaN below 20 rad/s.
+void AxisTilts(const Eigen::Vector3d& w, const Eigen::Vector3d& v0, double* side_deg, double* gyro_deg) {
+  const NominalAxis n(w, v0);
+  const Eigen::Vector3d u_axis = n.sign * w;
   if (w.norm() >= 20.0) {
-    *side_deg = RadToDeg(std::atan2(u_axis.z(), u_axis.dot(a0)));
-    *gyro_deg = RadToDeg(std::atan2(-u_axis.dot(h), u_axis.dot(a0)));  // + turns a0 toward e_z x a0 = -h
+    *side_deg = RadToDeg(std::atan2(u_axis.z(), u_axis.dot(n.a0)));
+    *gyro_deg = RadToDeg(std::atan2(-u_axis.dot(n.h), u_axis.dot(n.a0)));  // + turns a0 toward e_z x a0 = -h
   } else {
     *side_deg = *gyro_deg = std::numeric_limits<double>::quiet_NaN();
   }
@@ -378,9 +382,10 @@ Result<PhysicsFitSummary> FitPhysics(const std::vector<LoggedFlight>& flights, c
   std::vector<FlightParams> params(flights.size());
   ceres::Problem problem;
   std::vector<const LoggedFlight*> used;
-  std::vector<std::vector<MeasuredPoint>> used_points;
+  std::vector<const LoggedFlightResidual*> used_residuals;  // owned by `problem`
   std::vector<size_t> used_index;
   std::vector<bool> used_bounce;
+  std::vector<int> used_after;  // points after the bounce
   int total_points = 0;
   for (size_t f = 0; f < flights.size(); ++f) {
     const LoggedFlight& fl = flights[f];
@@ -413,19 +418,22 @@ Result<PhysicsFitSummary> FitPhysics(const std::vector<LoggedFlight>& flights, c
       fp.state[3 + k] = s0.v_mps[k];
       fp.w[k] = est.kw_per_s[k] / k_m0;
     }
-    auto* functor = new LoggedFlightResidual{o.initial, pts, o.huber_cm, o.step_ms};
+    const int n_points = static_cast<int>(pts.size());
+    const int n_after = with_bounce ? n_points - static_cast<int>(kmin) - 1 : 0;
+    auto* functor = new LoggedFlightResidual{o.initial, std::move(pts), o.huber_cm, o.step_ms};
     auto* cost = new ceres::DynamicNumericDiffCostFunction<LoggedFlightResidual, ceres::CENTRAL>(functor);
     cost->AddParameterBlock(6);
     cost->AddParameterBlock(3);
     cost->AddParameterBlock(4);
-    cost->SetNumResiduals(3 * static_cast<int>(pts.size()));
+    cost->SetNumResiduals(3 * n_points);
     problem.AddResidualBlock(cost, nullptr, fp.state, fp.w, globals);
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<SpinPrior, 3, 3>(new SpinPrior{1000.0}), nullptr, fp.w);
     used.push_back(&fl);
-    used_points.push_back(pts);
+    used_residuals.push_back(functor);
     used_index.push_back(f);
     used_bounce.push_back(with_bounce);
-    total_points += static_cast<int>(pts.size());
+    used_after.push_back(n_after);
+    total_points += n_points;
   }
   if (used.empty()) return Error{"no usable flight (each needs 6 points before its bounce on the table)"};
   const double lo[4] = {0.0, 0.0, 0.5, 0.0}, hi[4] = {0.5, 0.01, 1.0, 1.0};
@@ -477,11 +485,12 @@ Result<PhysicsFitSummary> FitPhysics(const std::vector<LoggedFlight>& flights, c
     fs.w_radps = {fp.w[0], fp.w[1], fp.w[2]};
     fs.v0_mps = {fp.state[3], fp.state[4], fp.state[5]};
     fs.bounce_used = used_bounce[u];
+    fs.points_after_bounce = used_after[u];
     fs.points = static_cast<int>(used[u]->points.size());
     AxisTilts(fs.w_radps, fs.v0_mps, &fs.side_deg, &fs.gyro_deg);
     fs.p0_m = {fp.state[0], fp.state[1], fp.state[2]};
     // The fit's residuals per axis (unweighted), for EstimateSpinAxisNoise.
-    const std::vector<MeasuredPoint>& pts = used_points[u];
+    const std::vector<MeasuredPoint>& pts = used_residuals[u]->points;
     std::vector<double> t(pts.size());
     std::vector<Eigen::Vector3d> model(pts.size());
     for (size_t i = 0; i < pts.size(); ++i) t[i] = pts[i].t_ms;
@@ -529,8 +538,8 @@ Result<std::vector<SpinAxisNoise>> EstimateSpinAxisNoise(const std::vector<Logge
     rb.spin = &fs;
     rb.start.p_m = fs.p0_m;
     rb.start.v_mps = fs.v0_mps;
-    double side_unused, gyro_unused;
-    AxisTilts(fs.w_radps, fs.v0_mps, &side_unused, &gyro_unused, &rb.start.w_radps);
+    const NominalAxis nominal(fs.w_radps, fs.v0_mps);
+    rb.start.w_radps = nominal.sign * fs.w_radps.norm() * nominal.a0;  // both tilts 0
     std::vector<double> t(prep.pts.size());
     std::vector<Eigen::Vector3d> p(prep.pts.size());
     for (size_t i = 0; i < t.size(); ++i) t[i] = prep.pts[i].t_ms;

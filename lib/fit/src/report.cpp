@@ -288,13 +288,14 @@ Status WritePhysicsReport(const std::string& dir, const PhysicsFitSummary& s) {
     }
     std::ofstream csv(JoinPath(dir, "spins.csv"));
     csv << "flight,spin,bounce_used,points,wx_rad_s,wy_rad_s,wz_rad_s,w_rad_s,vx0_mps,vy0_mps,vz0_mps,side_deg,gyro_deg,"
-           "res_sd_x_cm,res_sd_y_cm,res_sd_z_cm\n";
+           "res_sd_x_cm,res_sd_y_cm,res_sd_z_cm,points_after_bounce\n";
     for (const auto& f : s.spins)
       csv << f.id << "," << f.spin << "," << (f.bounce_used ? 1 : 0) << "," << f.points << "," << Fixed(f.w_radps.x(), 2)
           << "," << Fixed(f.w_radps.y(), 2) << "," << Fixed(f.w_radps.z(), 2) << "," << Fixed(f.w_radps.norm(), 2) << ","
           << Fixed(f.v0_mps.x(), 4) << "," << Fixed(f.v0_mps.y(), 4) << "," << Fixed(f.v0_mps.z(), 4) << ","
           << Fixed(f.side_deg, 3) << "," << Fixed(f.gyro_deg, 3) << "," << Fixed(f.residual_sd_cm.x(), 3) << ","
-          << Fixed(f.residual_sd_cm.y(), 3) << "," << Fixed(f.residual_sd_cm.z(), 3) << "\n";
+          << Fixed(f.residual_sd_cm.y(), 3) << "," << Fixed(f.residual_sd_cm.z(), 3) << "," << f.points_after_bounce
+          << "\n";
     if (!csv) return Error{JoinPath(dir, "spins.csv") + ": cannot write"};
   }
   md.Bullets(s.notes);

@@ -154,6 +154,7 @@ struct FlightSpin {
   Eigen::Vector3d v0_mps = Eigen::Vector3d::Zero();
   bool bounce_used = false;
   int points = 0;
+  int points_after_bounce = 0;  // fitted points after the bounce (0 without it)
   double side_deg = 0, gyro_deg = 0;  // NaN for a spin too small to have an axis (< 20 rad/s)
   Eigen::Vector3d p0_m = Eigen::Vector3d::Zero();  // fitted position at the first used point
   // Robust sd (1.4826 x median absolute deviation) of the fit's residuals per axis, cm.
