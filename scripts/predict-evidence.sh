@@ -2,7 +2,8 @@
 # Evidence run of issue 5 (docs/predict.md "Results"): simulated paper scenario, 60 fps,
 # default noise, 1000 throws (~500 per spin class: ~385 train / ~115 test), a seed not used
 # in development; labels replaced by the simulator's exact crossing; physics constants
-# fitted on ANOTHER simulated run. Regenerates reports/predict/.
+# fitted on ANOTHER simulated run. Regenerates reports/predict/ (evaluate-dataset.md, plots,
+# fit-regressors.md, x-decomposition.md, outliers.md).
 #   scripts/predict-evidence.sh [OUT (default out/predict-evidence)] [SEED (default 20261216)]
 # Steps whose output exists are skipped (delete OUT to redo everything).
 # SCENARIO=FILE (default configs/paper-scenario.yml) and REPORT_DIR=DIR (default
@@ -48,3 +49,5 @@ step "evaluate-dataset"
 step "x_hp error decomposition on the simulator's truth (test throws)"
 python3 scripts/predict-x-decomposition.py "$OUT/sim" "$OUT/dataset.csv" "$OUT/predictions.csv" \
   "$OUT/regressors.yml" | tee "$REP/x-decomposition.md"
+step "gross misses of the point-11 predictors and serves landing near the end line"
+python3 scripts/predict-outliers.py "$OUT/sim" "$OUT/dataset.csv" "$OUT/predictions.csv" | tee "$REP/outliers.md"

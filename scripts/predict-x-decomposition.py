@@ -23,9 +23,13 @@ Prints a Markdown table.
 """
 import csv
 import math
+import os
 import re
 import statistics
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from sim_truth import load_truth, truth_throw  # noqa: E402
 
 KD, KM, E, MU, R, G = 0.14, 0.002, 0.9, 0.25, 0.020, 9.81
 DT = 0.25e-3
@@ -102,7 +106,7 @@ def main():
             m = re.search(key + r":\s*\[([^\]]*)\]", text)
             if m:
                 test |= {int(x) for x in m.group(1).split(",") if x.strip()}
-    truth = list(csv.DictReader(open(f"{sim}/truth.csv")))
+    truth = load_truth(sim)
     frames = {}
     for r in csv.DictReader(open(f"{sim}/truth_frames.csv")):
         frames[(r["throw"], round(float(r["t_ms"]), 3))] = r
@@ -114,8 +118,7 @@ def main():
     for tid, d in ds.items():
         if test is not None and int(tid) not in test:
             continue
-        f1 = int(d["frame1"])
-        t = next(t for t in truth if int(t["first_frame"]) <= f1 <= int(t["last_frame"]))
+        t = truth_throw(truth, d, ds_path)
         fr = frames.get((t["throw"], round(float(d["t11_ms"]), 3)))
         if fr is None:
             continue
