@@ -44,6 +44,9 @@ add_subdirectory(apps)
 # Installed package (cmake --install): headers, the exported targets and the config file.
 include(CMakePackageConfigHelpers)
 install(TARGETS spinstrike RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The shipped configs (defaults of the commands, the paper's regressors, scenarios), found by
+# an installed spinstrike beside its bin/ (apps/spinstrike/cli.hpp ShippedConfigDir).
+install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/spinstrike/configs FILES_MATCHING PATTERN "*.yml")
 # Static libraries list their PRIVATE links in the export (as link-only); the warning
 # flags target carries nothing a consumer links, so it is exported as it is.
 install(TARGETS spinstrike_warnings EXPORT spinstrikeTargets)

@@ -56,8 +56,8 @@ void BM_ExtractFromPositionsCsv(benchmark::State& state) {
 BENCHMARK(BM_ExtractFromPositionsCsv)->Unit(benchmark::kMillisecond);
 
 // The runtime's call at point 11 and the classifier over ~18 pre-bounce points (60 Hz).
-std::vector<TrackPoint> Flight(int n) {
-  std::vector<TrackPoint> pts;
+std::vector<WorldPoint> Flight(int n) {
+  std::vector<WorldPoint> pts;
   ModelState s;
   s.p_cm = {0, 300, 40};
   s.v_cm_s = {5, -700, 150};

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "spinstrike/fuzzy.hpp"
+#include "spinstrike/params.hpp"
 
 namespace {
 

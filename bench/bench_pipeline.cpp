@@ -16,7 +16,7 @@
 #include "spinstrike/render.hpp"
 #include "spinstrike/runtime.hpp"
 #include "spinstrike/sim.hpp"
-#include "spinstrike/stereo.hpp"
+#include "spinstrike/params.hpp"
 #include "spinstrike/vision.hpp"
 #include "../tests/common/allocation_counter.hpp"
 

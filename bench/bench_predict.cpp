@@ -11,7 +11,7 @@ namespace {
 
 struct Fixture {
   Regressors regs;
-  std::vector<MeasuredPoint> points;  // a whole noisy throw at 60 fps
+  std::vector<WorldPoint> points;  // a whole noisy throw at 60 fps
   PlaneFeatures features;
   Fixture() {
     regs.physics.ball.k_drag_per_m = 0.14;

@@ -116,7 +116,7 @@ void BM_Plan(benchmark::State& state, PredictorKind kind) {
   const RuntimeParams p = Params(kind, false);
   auto c = Controller::Create(p);
   const std::vector<Frame> flight = Flight(p, 0.0, 1000.0 / 60.0);
-  std::vector<TrackPoint> pts;
+  std::vector<WorldPoint> pts;
   for (const Frame& f : flight) pts.push_back({f.t_ms, f.x_cm, f.y_cm, f.z_cm});
   const long long before = test::Allocations();
   for (auto _ : state) {
@@ -135,7 +135,7 @@ BENCHMARK_CAPTURE(BM_Plan, hybrid, PredictorKind::kHybrid)->Unit(benchmark::kMic
 void BM_PointElevenFits(benchmark::State& state, bool shared) {
   const RuntimeParams p = Params(PredictorKind::kPaper, false);
   const std::vector<Frame> flight = Flight(p, 0.0, 1000.0 / 60.0);
-  std::vector<TrackPoint> pts;
+  std::vector<WorldPoint> pts;
   for (const Frame& f : flight) pts.push_back({f.t_ms, f.x_cm, f.y_cm, f.z_cm});
   const long long before = test::Allocations();
   for (auto _ : state) {

@@ -2,5 +2,5 @@
 # triangulation, the runtime controller), with heap allocations counted per frame.
 spinstrike_bench(bench_pipeline SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/bench_pipeline.cpp
     ${PROJECT_SOURCE_DIR}/tests/common/allocation_counter.cpp
-  LIBS spinstrike_runtime spinstrike_vision spinstrike_stereo spinstrike_render spinstrike_sim spinstrike_fit
-       spinstrike_fuzzy_io spinstrike_kinematics_io opencv_core)
+  LIBS spinstrike_runtime spinstrike_vision spinstrike_params spinstrike_render spinstrike_sim spinstrike_fit
+       spinstrike_fuzzy_io spinstrike_params opencv_core)

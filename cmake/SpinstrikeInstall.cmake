@@ -16,7 +16,7 @@ function(spinstrike_install target)
   endif()
 endfunction()
 
-# The camera side of the package is spinstrike::vision (ball detector and ROI tracker) and
-# spinstrike::io, the parameter-file reader vision loads its config with: a link-only
-# dependency of the static vision library, so it is exported too (lib/vision/CMakeLists.txt
-# installs both). The config file finds OpenCV for them (cmake/spinstrikeConfig.cmake.in).
+# Besides the runtime targets the package holds spinstrike::params (every parameter file and
+# the parameter folder; lib/params) and the camera side, spinstrike::vision (ball detector
+# and ROI tracker), both on spinstrike::io, the FileStorage layer (lib/vision/CMakeLists.txt
+# installs io and vision). The config file finds OpenCV for them (cmake/spinstrikeConfig.cmake.in).

@@ -2,12 +2,13 @@
 # lib/<concern>/include/spinstrike/. Each folder's CMakeLists.txt declares its PUBLIC and
 # PRIVATE links; together they are the architecture:
 #   Eigen only (the robot links these):  base, physics, features, predict, fuzzy,
-#                                        kinematics, runtime
+#                                        kinematics, triangulation, runtime
 #   Eigen + header-only Boost.Math:      strike (the strike judge is physics)
-#   OpenCV:                              io, vision, render, sim, dataset, report, strike_sim
+#   OpenCV core (parameter files):       io, params (installed with the runtime)
+#   OpenCV (offline):                    vision, render, sim, dataset, report, evaluate,
+#                                        strike_sim, fuzzy_io
 #   Ceres + OpenCV (offline fitting):    calib, fit, tune
-# A library that the spinstrike executable needs appends itself to the global property
-# SPINSTRIKE_APP_LIBS.
+# The executables list what they link in apps/*/CMakeLists.txt.
 file(GLOB SPINSTRIKE_LIB_DIRS CONFIGURE_DEPENDS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} *)
 list(SORT SPINSTRIKE_LIB_DIRS)
 foreach(dir IN LISTS SPINSTRIKE_LIB_DIRS)

@@ -16,7 +16,7 @@ JOBS="${SPINSTRIKE_JOBS:-2}"
 
 if [ "${SPINSTRIKE_SKIP_SANITIZERS:-0}" != 1 ]; then
   echo "== 1. ASan + UBSan (build-asan)"
-  SAN_TESTS=(io_test physics_test features_test predict_test fuzzy_test kinematics_test realtime_test
+  SAN_TESTS=(io_test params_test physics_test features_test predict_test fuzzy_test kinematics_test realtime_test
              strike_test stereo_test stereo_opencv_test sim_test vision_test controller_robustness_test
              fuzz_regressions_test)
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-O1 -DSPINSTRIKE_SANITIZE=ON \

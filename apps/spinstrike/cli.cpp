@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <vector>
+#include <cstdlib>
+#include <filesystem>
 #include <iostream>
+#include <vector>
 
 namespace spinstrike::cli {
 namespace {
@@ -65,5 +67,37 @@ void SetCommandLine(int argc, char** argv) {
 }
 
 std::string CommandLine() { return g_command_line; }
+
+namespace {
+
+// Where shipped configs may be, in the order searched.
+std::vector<std::string> ConfigDirCandidates() {
+  namespace fs = std::filesystem;
+  std::vector<std::string> dirs;
+  if (const char* env = std::getenv("SPINSTRIKE_CONFIG_DIR"); env != nullptr && *env != 0) dirs.emplace_back(env);
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) dirs.push_back((exe.parent_path().parent_path() / "share" / "spinstrike" / "configs").string());
+  dirs.emplace_back(SPINSTRIKE_SOURCE_CONFIG_DIR);
+  return dirs;
+}
+
+}  // namespace
+
+std::string ShippedConfigDir() {
+  for (const std::string& d : ConfigDirCandidates())
+    if (std::filesystem::is_directory(d)) return d;
+  return {};
+}
+
+Result<std::string> ShippedConfig(const std::string& name) {
+  const std::string dir = ShippedConfigDir();
+  if (!dir.empty() && std::filesystem::is_regular_file(std::filesystem::path(dir) / name))
+    return (std::filesystem::path(dir) / name).string();
+  std::string searched;
+  for (const std::string& d : ConfigDirCandidates()) searched += (searched.empty() ? "" : ", ") + d;
+  return Error{name + ": shipped config not found (searched " + searched +
+               "; set SPINSTRIKE_CONFIG_DIR or pass the file)"};
+}
 
 }  // namespace spinstrike::cli

@@ -40,6 +40,15 @@ class Progress {
   int last_percent_ = -1;
 };
 
+// The folder of the shipped configs (configs/ of the checkout, installed as
+// share/spinstrike/configs), found without the working directory: $SPINSTRIKE_CONFIG_DIR
+// when set, else share/spinstrike/configs beside the executable's bin/ (an installed
+// spinstrike), else the source tree's configs/ the executable was built from. Empty when
+// none of them exists.
+std::string ShippedConfigDir();
+// ShippedConfigDir()/name, or an Error naming the places searched.
+Result<std::string> ShippedConfig(const std::string& name);
+
 // The command line as one string, for provenance.
 std::string CommandLine();
 void SetCommandLine(int argc, char** argv);

@@ -4,7 +4,7 @@
 #include <optional>
 
 #include "cli.hpp"
-#include "spinstrike/fit.hpp"
+#include "spinstrike/evaluate.hpp"
 #include "spinstrike/fuzzy.hpp"
 
 namespace spinstrike::cli {

@@ -4,6 +4,7 @@
 #include "cli.hpp"
 #include "spinstrike/fuzzy.hpp"
 #include "spinstrike/io.hpp"
+#include "spinstrike/params.hpp"
 
 namespace spinstrike::cli {
 namespace {

@@ -48,7 +48,7 @@ void RegisterFitPhysics(CLI::App& app, Runner& runner) {
       if (!flights) return Fail(cmd, flights.error());
       if (args->every > 1)
         for (auto& f : *flights) {
-          std::vector<MeasuredPoint> kept;
+          std::vector<WorldPoint> kept;
           for (size_t i = 0; i < f.points.size(); i += static_cast<size_t>(args->every)) kept.push_back(f.points[i]);
           f.points = kept;
         }

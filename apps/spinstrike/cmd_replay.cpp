@@ -1,8 +1,9 @@
 // spinstrike replay — a log through the runtime controller: one strike command per throw.
 #include <iostream>
+#include <set>
 
 #include "cli.hpp"
-#include "spinstrike/runtime_io.hpp"
+#include "spinstrike/evaluate.hpp"
 
 namespace spinstrike::cli {
 namespace {
@@ -35,12 +36,14 @@ void RegisterReplay(CLI::App& app, Runner& runner) {
     runner = [args]() -> int {
       const std::string cmd = "replay";
       const bool stereo = !args->detections.empty();
-      auto params = LoadParams(args->params, stereo);
+      std::set<ParamFileKind> need = {ParamFileKind::kRegressors, ParamFileKind::kFuzzy, ParamFileKind::kRobot};
+      if (stereo) need.insert(ParamFileKind::kStereo);
+      auto params = LoadParamFolder(args->params, need);
       if (!params) return Fail(cmd, params.error());
       params->runtime.all_predictors = true;
       auto controller = Controller::Create(params->runtime);
       if (!controller) return Fail(cmd, controller.error());
-      auto source = stereo ? OpenDetectionsLog(args->detections, params->stereo, params->runtime.triangulation)
+      auto source = stereo ? OpenDetectionsLog(args->detections, *params->stereo, params->runtime.triangulation)
                            : OpenPositionsLog(args->positions);
       if (!source) return Fail(cmd, source.error());
       Progress progress("replaying", args->common.quiet);

@@ -6,6 +6,7 @@
 #include "spinstrike/fit.hpp"
 #include "spinstrike/render.hpp"
 #include "spinstrike/io.hpp"
+#include "spinstrike/params.hpp"
 #include "spinstrike/report.hpp"
 #include "spinstrike/sim.hpp"
 #include "spinstrike/strike.hpp"
@@ -18,34 +19,32 @@ namespace {
 // runtime predictor (PredictFromObserved) with the folder's regressors.yml, on the points
 // the rig triangulated for the throw (already in the world frame, so stereo.yml is not
 // needed here).
-Result<StrikePredictor> MakeStrikePredictor(const ParamsFolder& params, const Scenario& scenario, std::uint64_t seed,
+Result<StrikePredictor> MakeStrikePredictor(const ParamFolder& params, const Scenario& scenario, std::uint64_t seed,
                                             const std::string& predictor) {
   if (predictor == "truth-error") {
     auto rng = std::make_shared<Rng>(seed ^ 0x5DEECE66DULL);
     const PredictionErrors errors = params.strike.errors;
     const BallModel ball = scenario.ball;
-    return StrikePredictor([rng, errors, ball](const SimulatedThrow& th, const std::vector<ThrowPoint>& observed) {
+    return StrikePredictor([rng, errors, ball](const SimulatedThrow& th, const std::vector<WorldPoint>& observed) {
       return PredictTruthPlusError(th, observed, ball, errors, *rng);
     });
   }
   ObservedPredictor kind = ObservedPredictor::kRefined;
   if (!ObservedPredictorFromString(predictor, &kind)) return Error{"--predictor: unknown predictor '" + predictor + "'"};
   const std::string path = JoinPath(params.dir, "regressors.yml");
-  if (!ReadFile(path))
+  if (!params.regressors)
     return Error{path + ": file not found (--predictor " + predictor +
                  " needs the folder's regressors.yml from fit-regressors; --predictor truth-error does not)"};
-  auto file = LoadRegressors(path);
-  if (!file) return file.error();
-  if (kind == ObservedPredictor::kHybrid && !file->regs.HasHybrid())
+  if (kind == ObservedPredictor::kHybrid && !params.regressors->regs.HasHybrid())
     return Error{path + ": models: no hybrid models (fit-regressors without --hybrid?) for --predictor hybrid"};
-  auto regs = std::make_shared<const Regressors>(file->regs);
-  return StrikePredictor([regs, kind](const SimulatedThrow&, const std::vector<ThrowPoint>& observed) {
+  auto regs = std::make_shared<const Regressors>(params.regressors->regs);
+  return StrikePredictor([regs, kind](const SimulatedThrow&, const std::vector<WorldPoint>& observed) {
     return PredictFromObserved(*regs, kind, observed);
   });
 }
 
 // The judge's physics: the scenario's ball and table (the truth), the folder's racket.
-StrikeModel StrikeModelFor(const ParamsFolder& params, const Scenario& scenario) {
+StrikeModel StrikeModelFor(const ParamFolder& params, const Scenario& scenario) {
   StrikeModel m = params.strike.model;
   m.ball = scenario.ball;
   m.table = scenario.table;
@@ -125,7 +124,7 @@ void RegisterSimulate(CLI::App& app, Runner& runner) {
       if (!scenario) return Fail("simulate", scenario.error());
       std::unique_ptr<ClosedLoopStriker> striker;
       if (args->strike) {
-        auto folder = LoadParamsFolder(args->params);
+        auto folder = LoadParamFolder(args->params, {ParamFileKind::kFuzzy, ParamFileKind::kRobot});
         if (!folder) return Fail("simulate", folder.error());
         const std::uint64_t seed = args->seed >= 0 ? static_cast<std::uint64_t>(args->seed) : scenario->seed;
         auto predictor = MakeStrikePredictor(*folder, *scenario, seed, args->predictor);
@@ -174,7 +173,7 @@ void RegisterSimulate(CLI::App& app, Runner& runner) {
                         args->common.quiet);
       opt.progress = [&progress](int kept, int wanted) { progress.Update(kept, wanted); };
       if (striker) {
-        opt.on_throw = [&striker](const SimulatedThrow& th, const std::vector<ThrowPoint>& observed) {
+        opt.on_throw = [&striker](const SimulatedThrow& th, const std::vector<WorldPoint>& observed) {
           striker->Strike(th, observed);
           return Status::Ok();
         };

@@ -5,7 +5,7 @@
 #include <iostream>
 
 #include "cli.hpp"
-#include "spinstrike/fit.hpp"
+#include "spinstrike/evaluate.hpp"
 #include "spinstrike/io.hpp"
 #include "spinstrike/sim.hpp"
 #include "spinstrike/strike.hpp"
@@ -58,7 +58,7 @@ void RegisterTuneFuzzy(CLI::App& app, Runner& runner) {
     std::string dataset, regressors, out, report, truth, scenario, strike;
     std::string predictor = "refined";
     std::string loss = "window";
-    std::string robot = "configs/robot.yml", fuzzy = "configs/fuzzy-default.yml";
+    std::string robot, fuzzy;  // empty: the shipped robot.yml, fuzzy-default.yml (ShippedConfig)
     TuneOptions tune;
     long long seed = 1;
     CommonOptions common;
@@ -84,8 +84,8 @@ void RegisterTuneFuzzy(CLI::App& app, Runner& runner) {
       ->capture_default_str();
   sub->add_option("--out", args->out, "Tuned fuzzy.yml to write")->required();
   sub->add_option("--truth", args->truth, "truth.csv of spinstrike simulate (ball state at the plane per throw)");
-  sub->add_option("--robot", args->robot, "robot.yml")->capture_default_str();
-  sub->add_option("--fuzzy", args->fuzzy, "Start fuzzy.yml")->capture_default_str();
+  sub->add_option("--robot", args->robot, "robot.yml (default: the shipped configs/robot.yml)");
+  sub->add_option("--fuzzy", args->fuzzy, "Start fuzzy.yml (default: the shipped configs/fuzzy-default.yml)");
   sub->add_option("--strike", args->strike, "strike.yml (racket model and target; built-in defaults otherwise)");
   sub->add_option("--scenario", args->scenario, "Scenario file whose ball and table model to use (defaults otherwise)");
   sub->add_option("--report", args->report, "Report folder (Markdown + PNG plots)");
@@ -115,6 +115,12 @@ void RegisterTuneFuzzy(CLI::App& app, Runner& runner) {
       if (!dataset) return Fail(cmd, dataset.error());
       auto regs = LoadRegressors(args->regressors);
       if (!regs) return Fail(cmd, regs.error());
+      for (auto [path, name] : {std::pair{&args->robot, "robot.yml"}, {&args->fuzzy, "fuzzy-default.yml"}}) {
+        if (!path->empty()) continue;
+        auto shipped = ShippedConfig(name);
+        if (!shipped) return Fail(cmd, shipped.error());
+        *path = *shipped;
+      }
       auto robot = LoadRobotParams(args->robot);
       if (!robot) return Fail(cmd, robot.error());
       auto start = LoadFuzzyParams(args->fuzzy);

@@ -10,8 +10,11 @@ int main(int argc, char** argv) {
   SetCommandLine(argc, argv);
   CLI::App app{
       "spinstrike — offline toolchain for a table-tennis robot that returns spinning balls\n"
-      "(Sun et al. 2024). Units: cm, cm/s, ms, degrees, pixels. See README.md and docs/."};
-  app.set_version_flag("--version", std::string("spinstrike ") + SPINSTRIKE_VERSION);
+      "(Sun et al. 2024). Units: cm, cm/s, ms, degrees, pixels. See README.md and docs/.\n"
+      "Shipped configs (defaults): --version says where they are found."};
+  const std::string configs = ShippedConfigDir();
+  app.set_version_flag("--version", std::string("spinstrike ") + SPINSTRIKE_VERSION + "\nshipped configs: " +
+                                        (configs.empty() ? std::string("not found") : configs));
   app.require_subcommand(1);
   app.fallthrough(false);
   Runner runner;

@@ -6,10 +6,9 @@ target_include_directories(spinstrike_fuzzy PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(spinstrike_fuzzy PUBLIC spinstrike_base PRIVATE spinstrike_warnings)
 
-# spinstrike_fuzzy_io: offline half — fuzzy.yml load/save (OpenCV FileStorage through
-# spinstrike_io) and the FLL/FIS exporters. Never linked into the runtime.
-add_library(spinstrike_fuzzy_io src/fuzzy_file.cpp src/export.cpp)
+# spinstrike_fuzzy_io: offline half — the FLL/FIS exporters (fuzzy.yml itself is
+# spinstrike_params'). Never linked into the runtime.
+add_library(spinstrike_fuzzy_io src/export.cpp)
 add_library(spinstrike::fuzzy_io ALIAS spinstrike_fuzzy_io)
-set_property(GLOBAL APPEND PROPERTY SPINSTRIKE_APP_LIBS spinstrike_fuzzy_io)
-target_link_libraries(spinstrike_fuzzy_io PUBLIC spinstrike_fuzzy PRIVATE spinstrike_io spinstrike_warnings)
+target_link_libraries(spinstrike_fuzzy_io PUBLIC spinstrike_fuzzy PRIVATE spinstrike_warnings)
 spinstrike_install(spinstrike_fuzzy)

@@ -5,10 +5,4 @@ add_library(spinstrike::kinematics ALIAS spinstrike_kinematics)
 target_include_directories(spinstrike_kinematics PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(spinstrike_kinematics PUBLIC spinstrike_base Eigen3::Eigen PRIVATE spinstrike_warnings)
-
-# spinstrike_kinematics_io: robot.yml loading (offline; OpenCV FileStorage via spinstrike_io).
-add_library(spinstrike_kinematics_io src/robot_file.cpp)
-add_library(spinstrike::kinematics_io ALIAS spinstrike_kinematics_io)
-set_property(GLOBAL APPEND PROPERTY SPINSTRIKE_APP_LIBS spinstrike_kinematics_io)
-target_link_libraries(spinstrike_kinematics_io PUBLIC spinstrike_kinematics PRIVATE spinstrike_io spinstrike_warnings)
 spinstrike_install(spinstrike_kinematics)

@@ -1,6 +1,5 @@
 add_library(spinstrike_predict src/linear.cpp src/propagate.cpp src/estimate.cpp src/predictors.cpp)
 add_library(spinstrike::predict ALIAS spinstrike_predict)
-set_property(GLOBAL APPEND PROPERTY SPINSTRIKE_APP_LIBS spinstrike_predict)
 target_include_directories(spinstrike_predict PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 # Runtime (the robot links it): Eigen only.

@@ -6,15 +6,17 @@ add_library(spinstrike_strike src/strike.cpp)
 add_library(spinstrike::strike ALIAS spinstrike_strike)
 target_include_directories(spinstrike_strike PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+# Boost.Math is header-only: an include path, not a link (nothing for an installed consumer to find).
+target_include_directories(spinstrike_strike SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
 target_link_libraries(spinstrike_strike PUBLIC spinstrike_physics spinstrike_kinematics spinstrike_fuzzy
-  PRIVATE Boost::headers spinstrike_warnings)
+  PRIVATE spinstrike_warnings)
+spinstrike_install(spinstrike_strike)
 
-# spinstrike_strike_sim: strike.yml, the --params folder and the closed loop on simulated
-# throws (offline: OpenCV FileStorage through io, the simulator's throws).
-add_library(spinstrike_strike_sim src/strike_file.cpp src/closed_loop.cpp src/observed_features.cpp
+# spinstrike_strike_sim: the closed loop on simulated throws (offline: the simulator's
+# throws, the parameter folder of spinstrike_params).
+add_library(spinstrike_strike_sim src/closed_loop.cpp src/observed_features.cpp
   src/observed_predictor.cpp)
 add_library(spinstrike::strike_sim ALIAS spinstrike_strike_sim)
-set_property(GLOBAL APPEND PROPERTY SPINSTRIKE_APP_LIBS spinstrike_strike_sim)
 target_link_libraries(spinstrike_strike_sim PUBLIC spinstrike_strike spinstrike_sim
-  PRIVATE spinstrike_io spinstrike_fuzzy_io spinstrike_kinematics_io spinstrike_predict spinstrike_features
+  PRIVATE spinstrike_io spinstrike_params spinstrike_predict spinstrike_features
   spinstrike_dataset spinstrike_warnings)

@@ -3,8 +3,7 @@
 find_package(Ceres REQUIRED)
 add_library(spinstrike_tune src/tune.cpp src/tune_report.cpp)
 add_library(spinstrike::tune ALIAS spinstrike_tune)
-set_property(GLOBAL APPEND PROPERTY SPINSTRIKE_APP_LIBS spinstrike_tune)
 target_include_directories(spinstrike_tune PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(spinstrike_tune PUBLIC spinstrike_strike spinstrike_io
+target_link_libraries(spinstrike_tune PUBLIC spinstrike_strike spinstrike_params spinstrike_io
   PRIVATE Ceres::ceres spinstrike_report spinstrike_warnings)

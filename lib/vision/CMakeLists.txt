@@ -1,6 +1,5 @@
 add_library(spinstrike_vision src/config.cpp src/detector.cpp src/tracker.cpp)
 add_library(spinstrike::vision ALIAS spinstrike_vision)
-set_property(GLOBAL APPEND PROPERTY SPINSTRIKE_APP_LIBS spinstrike_vision)
 target_include_directories(spinstrike_vision PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 # OpenCV core + imgproc only (the runtime controller may link it); io for the config file.

@@ -2,4 +2,4 @@ spinstrike_test(calib_test SOURCES model_test.cpp synthetic_test.cpp pair_checks
   LIBS spinstrike_calib opencv_calib3d opencv_imgproc)
 spinstrike_test(calib_rendered_test SOURCES rendered_test.cpp LIBS spinstrike_calib spinstrike_render opencv_calib3d)
 spinstrike_test(calib_cli_test SOURCES stereo_calibrate_cli_test.cpp
-  LIBS spinstrike_io opencv_imgcodecs opencv_imgproc LABELS cli)
+  LIBS spinstrike_params opencv_imgcodecs opencv_imgproc LABELS cli)

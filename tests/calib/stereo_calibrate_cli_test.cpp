@@ -11,6 +11,7 @@
 
 #include "../common/run_spinstrike.hpp"
 #include "spinstrike/io.hpp"
+#include "spinstrike/params.hpp"
 
 namespace {
 

@@ -8,9 +8,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "spinstrike/fit.hpp"
-#include "spinstrike/fuzzy.hpp"
-#include "spinstrike/kinematics.hpp"
+#include "spinstrike/params.hpp"
 #include "spinstrike/runtime.hpp"
 
 namespace spinstrike::test {

@@ -14,7 +14,7 @@ namespace spinstrike {
 namespace {
 
 struct Flight {
-  std::vector<TrackPoint> points;      // measured (noisy)
+  std::vector<WorldPoint> points;      // measured (noisy)
   std::vector<BallState> truth;        // true state at each sample
 };
 
@@ -132,7 +132,7 @@ TEST(Features, BadPointsGiveAStatusNotACrash) {
   Flight f = Serve(60, 12, 700, kTopspin, 0.0, rng);
   PointFeatures out;
   EXPECT_EQ(ComputeFeatures(f.points.data(), 10, FeatureOptions{}, &out), FitStatus::kTooFewPoints);
-  std::vector<TrackPoint> bad = f.points;
+  std::vector<WorldPoint> bad = f.points;
   bad[5].z_cm = std::nan("");
   EXPECT_EQ(ComputeFeatures(bad.data(), 11, FeatureOptions{}, &out), FitStatus::kNotFinite);
   bad = f.points;

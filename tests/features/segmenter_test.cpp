@@ -14,7 +14,7 @@ constexpr double kG = 981.0;
 constexpr double kPeriodMs = 1000.0 / 60.0;
 
 // A serve from y = y0 toward -Y (no drag: the gate is wide enough), point i at t0 + i period.
-TrackPoint Ball(double t0_ms, double y0_cm, int i) {
+WorldPoint Ball(double t0_ms, double y0_cm, int i) {
   const double t = i * kPeriodMs / 1000.0;
   return {t0_ms + i * kPeriodMs, 5.0 - 10.0 * t, y0_cm - 600.0 * t, 40.0 + 150.0 * t - 0.5 * kG * t * t};
 }
@@ -45,7 +45,7 @@ TEST(Segmenter, OneFlightIsOneTrackAndAFalseDetectionIsAnOutlier) {
   long long id = 0;
   for (int i = 0; i < 30; ++i) {
     if (i == 12) {  // a false detection 50 cm off, between two frames
-      TrackPoint f = Ball(0, 280, i);
+      WorldPoint f = Ball(0, 280, i);
       f.t_ms -= 0.5 * kPeriodMs;
       f.z_cm += 50;
       const Segmenter::Step st = seg.Add(f, true, 1000);

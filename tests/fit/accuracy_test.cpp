@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "sim_dataset.hpp"
+#include "spinstrike/evaluate.hpp"
 #include "spinstrike/fit.hpp"
 
 namespace spinstrike {

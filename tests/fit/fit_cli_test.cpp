@@ -7,6 +7,7 @@
 
 #include "sim_dataset.hpp"
 #include "../common/run_spinstrike.hpp"
+#include "spinstrike/evaluate.hpp"
 #include "spinstrike/fit.hpp"
 
 namespace {

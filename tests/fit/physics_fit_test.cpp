@@ -17,7 +17,7 @@ PhysicsParams Truth() {
   return p;
 }
 
-std::vector<MeasuredPoint> Flight(const PhysicsParams& p, const BallState& s, double hz, double noise_cm,
+std::vector<WorldPoint> Flight(const PhysicsParams& p, const BallState& s, double hz, double noise_cm,
                                   std::uint64_t seed) {
   FlightOptions o;
   o.step_s = 0.25e-3;
@@ -25,7 +25,7 @@ std::vector<MeasuredPoint> Flight(const PhysicsParams& p, const BallState& s, do
   const FlightPath path = FlightPath::Integrate(p.ball, p.table, p.geometry, s, 0.0, o);
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> n(0.0, noise_cm);
-  std::vector<MeasuredPoint> pts;
+  std::vector<WorldPoint> pts;
   for (double t = 0; t < path.t_end_s(); t += 1.0 / hz) {
     const Eigen::Vector3d q = MToCm(1.0) * path.StateAt(t).p_m;
     pts.push_back({SToMs(t), q.x() + n(rng), q.y() + n(rng), q.z() + n(rng)});
@@ -128,7 +128,7 @@ std::vector<LoggedFlight> ShortTopspinLogs(const PhysicsParams& p, int n, double
     axis = Eigen::AngleAxisd(DegToRad(gyro), Eigen::Vector3d::UnitZ()) * axis;
     s.v_mps.x() = 0.0;
     s.w_radps = s.w_radps.norm() * axis;
-    std::vector<MeasuredPoint> pts = Flight(p, s, 180.0, 0.1, 300 + static_cast<std::uint64_t>(k));
+    std::vector<WorldPoint> pts = Flight(p, s, 180.0, 0.1, 300 + static_cast<std::uint64_t>(k));
     size_t low = 0;
     for (size_t i = 0; i < pts.size(); ++i)
       if (pts[i].y_cm > 0 && pts[i].z_cm < pts[low].z_cm) low = i;

@@ -6,7 +6,7 @@
 #include "fuzz_file.hpp"
 #include "spinstrike/io.hpp"
 #include "spinstrike/sim.hpp"
-#include "spinstrike/stereo.hpp"
+#include "spinstrike/params.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);

@@ -3,9 +3,9 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FUZZYLITE REQUIRED IMPORTED_TARGET fuzzylite)
 
-spinstrike_test(fuzzy_test SOURCES rules_test.cpp controller_test.cpp fuzzy_file_test.cpp
-  LIBS spinstrike_fuzzy spinstrike_fuzzy_io spinstrike_io)
+spinstrike_test(fuzzy_test SOURCES rules_test.cpp controller_test.cpp
+  LIBS spinstrike_fuzzy spinstrike_params)
 spinstrike_test(fuzzylite_test SOURCES fuzzylite_test.cpp
-  LIBS spinstrike_fuzzy spinstrike_fuzzy_io PkgConfig::FUZZYLITE)
+  LIBS spinstrike_fuzzy spinstrike_fuzzy_io spinstrike_params PkgConfig::FUZZYLITE)
 spinstrike_test(fuzzy_cli_test SOURCES fuzzy_cli_test.cpp
-  LIBS spinstrike_fuzzy spinstrike_fuzzy_io spinstrike_io PkgConfig::FUZZYLITE LABELS cli)
+  LIBS spinstrike_fuzzy spinstrike_fuzzy_io spinstrike_params PkgConfig::FUZZYLITE LABELS cli)

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "spinstrike/fuzzy.hpp"
+#include "spinstrike/params.hpp"
 
 namespace spinstrike::test {
 

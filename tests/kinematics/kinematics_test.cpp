@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "spinstrike/kinematics.hpp"
+#include "spinstrike/params.hpp"
 
 namespace spinstrike {
 namespace {

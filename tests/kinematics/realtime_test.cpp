@@ -8,6 +8,7 @@
 
 #include "spinstrike/fuzzy.hpp"
 #include "spinstrike/kinematics.hpp"
+#include "spinstrike/params.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};

@@ -133,10 +133,10 @@ TEST(PropagateToPlane, FirstBounceOutsideTheTableOnlyWhenAsked) {
   EXPECT_EQ(a.t_ms, b.t_ms);
 }
 
-std::vector<MeasuredPoint> Sample(const FlightPath& path, int n, double noise_cm, std::uint64_t seed) {
+std::vector<WorldPoint> Sample(const FlightPath& path, int n, double noise_cm, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> normal(0.0, 1.0);
-  std::vector<MeasuredPoint> pts;
+  std::vector<WorldPoint> pts;
   for (int i = 0; i < n; ++i) {
     const double t = i / 60.0;
     const Eigen::Vector3d p = MToCm(1.0) * path.StateAt(t).p_m;
@@ -215,7 +215,7 @@ TEST(EstimateFlight, AlongFlightAndVerticalPriorsShrinkOnlyTheirComponents) {
 
 TEST(EstimateFlight, RejectsTooFewOrUnorderedPoints) {
   const PhysicsParams p = Physics();
-  std::vector<MeasuredPoint> pts = {{0, 0, 300, 40}, {16, 0, 290, 41}};
+  std::vector<WorldPoint> pts = {{0, 0, 300, 40}, {16, 0, 290, 41}};
   EXPECT_FALSE(EstimateFlight(p, pts.data(), 2, EstimatorOptions{}).ok);
   pts.push_back({10, 0, 280, 42});
   EXPECT_FALSE(EstimateFlight(p, pts.data(), 3, EstimatorOptions{}).ok);

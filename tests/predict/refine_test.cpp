@@ -10,7 +10,7 @@ namespace spinstrike {
 namespace {
 
 struct Throw {
-  std::vector<MeasuredPoint> points;
+  std::vector<WorldPoint> points;
   double x_cm, z_cm, t_ms;
 };
 

@@ -7,7 +7,7 @@ target_compile_definitions(reliability_test PRIVATE SPINSTRIKE_RELIABILITY_DIR="
 # The runtime controller on random and adversarial frame streams; counts operator new in
 # its own binary (tests/common/allocation_counter.hpp). Also run under ASan/UBSan.
 spinstrike_test(controller_robustness_test SOURCES controller_robustness_test.cpp ../common/allocation_counter.cpp
-  LIBS spinstrike_runtime spinstrike_fit spinstrike_fuzzy_io spinstrike_kinematics_io)
+  LIBS spinstrike_runtime spinstrike_fit spinstrike_fuzzy_io spinstrike_params)
 # The fuzzers' crash inputs (tests/fuzz/regressions/) in the normal build; in the ASan list.
 spinstrike_test(fuzz_regressions_test SOURCES fuzz_regressions_test.cpp
-  LIBS spinstrike_calib spinstrike_fit spinstrike_fuzzy_io spinstrike_kinematics_io spinstrike_sim spinstrike_io)
+  LIBS spinstrike_calib spinstrike_fit spinstrike_fuzzy_io spinstrike_params spinstrike_sim spinstrike_io)

@@ -5,10 +5,10 @@
 #include <cmath>
 
 #include "../common/shipped_params.hpp"
-#include "spinstrike/fit.hpp"
+#include "spinstrike/params.hpp"
 #include "spinstrike/sim.hpp"
-#include "spinstrike/stereo.hpp"
-#include "spinstrike/runtime_io.hpp"
+#include "spinstrike/params.hpp"
+#include "spinstrike/evaluate.hpp"
 
 namespace spinstrike {
 namespace {
@@ -107,7 +107,7 @@ TEST(Controller, PlanSpinEqualsClassifySpinOnTheSamePoints) {
     ASSERT_TRUE(c.ok()) << c.error().message;
     for (double w_x : {150.0, -150.0, 20.0}) {
       const Flight flight = MakeFlight(params, 0.0, w_x);
-      std::vector<TrackPoint> pts;
+      std::vector<WorldPoint> pts;
       uint64_t state = 12345;
       for (const Frame& f : flight.frames) {
         // Deterministic +-0.3 cm noise so the fit has residuals (and a finite sd).

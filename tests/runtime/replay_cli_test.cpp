@@ -8,7 +8,7 @@
 
 #include "../common/run_spinstrike.hpp"
 #include "spinstrike/io.hpp"
-#include "spinstrike/runtime_io.hpp"
+#include "spinstrike/evaluate.hpp"
 #include "spinstrike/sim.hpp"
 
 namespace spinstrike {

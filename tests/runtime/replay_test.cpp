@@ -6,8 +6,7 @@
 #include <filesystem>
 #include <map>
 
-#include "spinstrike/fit.hpp"
-#include "spinstrike/runtime_io.hpp"
+#include "spinstrike/evaluate.hpp"
 #include "spinstrike/sim.hpp"
 
 namespace spinstrike {
@@ -53,7 +52,7 @@ TEST(Replay, EqualsEvaluateDatasetOnTheSameSimulatedThrows) {
   fs::copy_file(kConfigs + "fuzzy-default.yml", params / "fuzzy.yml");
   fs::copy_file(kConfigs + "robot.yml", params / "robot.yml");
   fs::copy_file(dir / "sim" / "stereo.yml", params / "stereo.yml");
-  auto set = LoadParams(params.string());
+  auto set = LoadParamFolder(params.string(), {ParamFileKind::kRegressors, ParamFileKind::kFuzzy, ParamFileKind::kRobot, ParamFileKind::kStereo});
   ASSERT_TRUE(set.ok()) << set.error().message;
   set->runtime.all_predictors = true;
   auto controller = Controller::Create(set->runtime);

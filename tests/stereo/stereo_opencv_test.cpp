@@ -16,7 +16,7 @@
 
 #include "../common/allocation_counter.hpp"
 #include "spinstrike/sim.hpp"
-#include "spinstrike/stereo.hpp"
+#include "spinstrike/params.hpp"
 
 namespace spinstrike {
 namespace {

@@ -6,7 +6,7 @@
 #include <opencv2/calib3d.hpp>
 
 #include "spinstrike/sim.hpp"
-#include "spinstrike/stereo.hpp"
+#include "spinstrike/params.hpp"
 
 namespace spinstrike {
 namespace {

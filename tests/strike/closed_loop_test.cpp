@@ -13,7 +13,7 @@ namespace {
 
 struct Observed {
   SimulatedThrow ball;
-  std::vector<ThrowPoint> points;
+  std::vector<WorldPoint> points;
 };
 
 // Simulated throws with what the rig observed of each.
@@ -23,7 +23,7 @@ std::vector<Observed> Simulate(int throws, long long seed) {
   opt.out_dir = test::TempPath("sim-" + std::to_string(seed));
   opt.throws = throws;
   opt.seed = seed;
-  opt.on_throw = [&out](const SimulatedThrow& th, const std::vector<ThrowPoint>& pts) {
+  opt.on_throw = [&out](const SimulatedThrow& th, const std::vector<WorldPoint>& pts) {
     out.push_back({th, pts});
     return Status::Ok();
   };
@@ -32,12 +32,12 @@ std::vector<Observed> Simulate(int throws, long long seed) {
   return out;
 }
 
-ParamsFolder DefaultFolder() {
-  ParamsFolder p;
+ParamFolder DefaultFolder() {
+  ParamFolder p;
   auto fuzzy = LoadFuzzyParams(test::kSource + "/configs/fuzzy-default.yml");
   if (!fuzzy) throw std::runtime_error(fuzzy.error().message);
-  p.fuzzy = *fuzzy;
-  p.robot = test::Robot();
+  p.runtime.fuzzy = *fuzzy;
+  p.runtime.robot = test::Robot();
   return p;
 }
 
@@ -81,7 +81,7 @@ TEST(TruthPlusErrorPredictor, ItsSpinStrengthIsTheMagnusAccelerationOverVy) {
     const double s_expected = ball.k_magnus_per_rad * RevPerSToRadPerS(o.ball.spin_rev_s);
     EXPECT_NEAR(p.spin_per_s, s_expected, 0.15 * s_expected);
   }
-  const std::vector<ThrowPoint> few(throws[0].points.begin(), throws[0].points.begin() + 10);
+  const std::vector<WorldPoint> few(throws[0].points.begin(), throws[0].points.begin() + 10);
   const ContactPrediction p = PredictTruthPlusError(throws[0].ball, few, ball, exact, rng);
   EXPECT_FALSE(p.valid);
   EXPECT_EQ(p.why_invalid, "fewer than 11 observed points");
@@ -93,7 +93,7 @@ TEST(ClosedLoopStriker, PerfectPredictionsRecordZeroErrorsAndTheTableCountsEvery
   PredictionErrors exact{0, 0, 0, 0, 0, 0, 0.0, 0.0};
   auto rng = std::make_shared<Rng>(2);
   auto striker = ClosedLoopStriker::Create(DefaultFolder(), test::ModelFor(sc),
-                                           [&](const SimulatedThrow& th, const std::vector<ThrowPoint>& pts) {
+                                           [&](const SimulatedThrow& th, const std::vector<WorldPoint>& pts) {
                                              return PredictTruthPlusError(th, pts, sc.ball, exact, *rng);
                                            });
   ASSERT_TRUE(striker.ok()) << striker.error().message;

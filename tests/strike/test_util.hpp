@@ -10,6 +10,7 @@
 #include <string>
 
 #include "spinstrike/kinematics.hpp"
+#include "spinstrike/params.hpp"
 #include "spinstrike/sim.hpp"
 #include "spinstrike/strike.hpp"
 

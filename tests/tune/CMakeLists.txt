@@ -1,8 +1,8 @@
 spinstrike_test(tune_test SOURCES tune_test.cpp
-  LIBS spinstrike_tune spinstrike_strike_sim spinstrike_sim spinstrike_io spinstrike_fuzzy_io spinstrike_kinematics_io)
+  LIBS spinstrike_tune spinstrike_strike_sim spinstrike_sim spinstrike_io spinstrike_fuzzy_io spinstrike_params)
 spinstrike_test(tune_cli_test SOURCES tune_cli_test.cpp
   LIBS spinstrike_tune spinstrike_strike_sim spinstrike_sim spinstrike_io spinstrike_fuzzy_io LABELS cli)
 # The Table 5 analogue of docs/strike.md: 300 + 300 simulated throws, default and tuned sets.
 spinstrike_test(tune_table5_test SOURCES table5_test.cpp
-  LIBS spinstrike_tune spinstrike_strike_sim spinstrike_sim spinstrike_io spinstrike_fuzzy_io spinstrike_kinematics_io
+  LIBS spinstrike_tune spinstrike_strike_sim spinstrike_sim spinstrike_io spinstrike_fuzzy_io spinstrike_params
   LABELS slow)

@@ -39,6 +39,23 @@ TEST(TuneFuzzyCommand, WritesALoadableFuzzyFileWithProvenanceAndAReport) {
   EXPECT_TRUE(std::filesystem::exists(report + "/tilt_error_backspin.png"));
 }
 
+TEST(TuneFuzzyCommand, FindsItsShippedDefaultsFromAnyWorkingDirectory) {
+  // No --robot, no --fuzzy, run from a folder outside the checkout: the defaults are the
+  // shipped configs, found beside the executable or in its source tree, not in the cwd.
+  const std::string out = test::TempPath("tuned-elsewhere.yml");
+  const std::string elsewhere = std::filesystem::temp_directory_path().string();
+  const RunResult r = test::RunSpinstrike(
+      "tune-fuzzy --regressors " + test::kSource + "/configs/paper-regressors.yml --predictor paper --dataset " +
+          Data().dataset_csv + " --truth " + Data().truth_csv + " --out " + out + " --iterations 2 --quiet",
+      std::filesystem::path(test::TempPath("stdout")).parent_path().string(), elsewhere);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string text = *ReadFile(out);
+  EXPECT_NE(text.find(test::kSource + "/configs/robot.yml"), std::string::npos) << "provenance names the default";
+  const RunResult v = test::RunSpinstrike("--version", std::filesystem::path(out).parent_path().string(), elsewhere);
+  EXPECT_EQ(v.code, 0);
+  EXPECT_NE(v.out.find("shipped configs: " + test::kSource + "/configs"), std::string::npos) << v.out;
+}
+
 TEST(TuneFuzzyCommand, WithoutTruthOrPlaneColumnsExitsOneSayingWhatIsNeeded) {
   const std::string out = test::TempPath("never.yml");
   const RunResult r = Spinstrike("tune-fuzzy --regressors configs/paper-regressors.yml --predictor paper --dataset " + Data().dataset_csv + " --out " + out);

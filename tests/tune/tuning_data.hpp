@@ -23,7 +23,7 @@ namespace spinstrike::test {
 struct SimulatedData {
   std::string dir, dataset_csv, truth_csv;
   std::vector<SimulatedThrow> throws;
-  std::vector<std::vector<ThrowPoint>> observed;
+  std::vector<std::vector<WorldPoint>> observed;
 };
 
 // Runs `throws` serves and writes dir/dataset.csv next to the simulator's dir/truth.csv.
@@ -35,7 +35,7 @@ inline SimulatedData SimulateDataset(const std::string& name, int throws, long l
   opt.out_dir = d.dir;
   opt.throws = throws;
   opt.seed = seed;
-  opt.on_throw = [&d](const SimulatedThrow& th, const std::vector<ThrowPoint>& pts) {
+  opt.on_throw = [&d](const SimulatedThrow& th, const std::vector<WorldPoint>& pts) {
     d.throws.push_back(th);
     d.observed.push_back(pts);
     return Status::Ok();

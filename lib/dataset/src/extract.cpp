@@ -23,7 +23,7 @@ struct Quad {
   double c0 = 0, c1 = 0, c2 = 0, rms = 0;
   double At(double tau) const { return c0 + tau * (c1 + tau * c2); }
 };
-bool FitQuad(const std::vector<TrackPoint>& pts, int lo, int hi, double t_ref, int axis, Quad* q) {
+bool FitQuad(const std::vector<WorldPoint>& pts, int lo, int hi, double t_ref, int axis, Quad* q) {
   const int n = hi - lo + 1;
   if (n < 3) return false;
   Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
@@ -109,7 +109,7 @@ Result<ExtractionResult> ExtractDataset(SampleSource& source, const ExtractionOp
   Dataset& ds = result.dataset;
   ds.extra_columns = ExtraDatasetColumns();
   const double g_cm = MToCm(o.features.model.gravity_m_s2);
-  std::vector<TrackPoint> pts;
+  std::vector<WorldPoint> pts;
   std::map<std::string, int> plotted;
 
   auto drop = [&](const std::string& reason) { ++sum.dropped[reason]; };
@@ -226,9 +226,7 @@ Result<ExtractionResult> ExtractDataset(SampleSource& source, const ExtractionOp
                  label_rms,
                  static_cast<double>(hi - lo + 1)};
     ds.rows.push_back(std::move(row));
-    auto& kept_points = result.points[id];
-    kept_points.reserve(pts.size());
-    for (const TrackPoint& p : pts) kept_points.push_back({p.t_ms, p.x_cm, p.y_cm, p.z_cm});
+    result.points[id] = pts;
     ++sum.kept;
     ++sum.spin_counts[ToString(spin.spin)];
     if (plotted[ToString(spin.spin)] < o.plot_throws) {
@@ -236,7 +234,7 @@ Result<ExtractionResult> ExtractDataset(SampleSource& source, const ExtractionOp
       ThrowPlot plot;
       plot.throw_id = id;
       plot.spin = ToString(spin.spin);
-      for (const TrackPoint& p : pts) {
+      for (const WorldPoint& p : pts) {
         plot.t_ms.push_back(p.t_ms);
         plot.y_cm.push_back(p.y_cm);
         plot.z_cm.push_back(p.z_cm);

@@ -115,7 +115,7 @@ void AdvanceLanes(const DragModel& m, double ref_speed, double dt_ms, Lanes& s) 
   detail::Rk4Lanes(k, g, inv_ref, h, steps, s);
 }
 
-FitStatus CheckPoints(const TrackPoint* pts, int n) {
+FitStatus CheckPoints(const WorldPoint* pts, int n) {
   for (int i = 0; i < n; ++i) {
     if (!std::isfinite(pts[i].t_ms)) return FitStatus::kBadTimes;
     if (!std::isfinite(pts[i].x_cm) || !std::isfinite(pts[i].y_cm) || !std::isfinite(pts[i].z_cm))
@@ -125,14 +125,14 @@ FitStatus CheckPoints(const TrackPoint* pts, int n) {
   return FitStatus::kOk;
 }
 
-Vector3d Pos(const TrackPoint& p) { return {p.x_cm, p.y_cm, p.z_cm}; }
+Vector3d Pos(const WorldPoint& p) { return {p.x_cm, p.y_cm, p.z_cm}; }
 
 // Per-axis polynomial of `order` in tau = (t - t_ref) / scale. Fills p, v, a at t_ref and
 // the standard error of a per axis, and the residual rms per axis.
 struct PolyFit {
   Vector3d p, v, a, a_sd, rms;
 };
-bool FitPolynomial(const TrackPoint* pts, int n, double t_ref_ms, int order, PolyFit* out) {
+bool FitPolynomial(const WorldPoint* pts, int n, double t_ref_ms, int order, PolyFit* out) {
   using MatP = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
   using VecP = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
   const int m = order + 1;
@@ -212,7 +212,7 @@ const char* ToString(FitStatus status) {
   return "?";
 }
 
-DragFit FitDragModel(const DragModel& model, const TrackPoint* pts, int n, double t_ref_ms) noexcept {
+DragFit FitDragModel(const DragModel& model, const WorldPoint* pts, int n, double t_ref_ms) noexcept {
   DragFit fit;
   fit.points = n;
   if (n < 5 || n > kMaxFitPoints) return fit;
@@ -359,11 +359,11 @@ std::string FeatureOptions::Validate() const {
   return {};
 }
 
-FitStatus ComputeFeatures(const TrackPoint* pts, int count, const FeatureOptions& o, PointFeatures* out,
+FitStatus ComputeFeatures(const WorldPoint* pts, int count, const FeatureOptions& o, PointFeatures* out,
                           DragFit* fit_out) noexcept {
   if (count < o.point || o.point < 2 || o.window > o.point || o.window < 3) return FitStatus::kTooFewPoints;
   if (FitStatus s = CheckPoints(pts, o.point); s != FitStatus::kOk) return s;
-  const TrackPoint* w = pts + (o.point - o.window);
+  const WorldPoint* w = pts + (o.point - o.window);
   const double t11 = pts[o.point - 1].t_ms;
   PointFeatures f;
   f.t11_ms = t11;
@@ -410,7 +410,7 @@ std::string SpinOptions::Validate() const {
   return {};
 }
 
-SpinResult ClassifySpin(const TrackPoint* pts, int count, const SpinOptions& o) noexcept {
+SpinResult ClassifySpin(const WorldPoint* pts, int count, const SpinOptions& o) noexcept {
   if (count < o.min_points || count < 5) {
     SpinResult r;
     r.points = count;
@@ -456,7 +456,7 @@ std::string SegmentOptions::Validate() const {
   return {};
 }
 
-int PreBounceCount(const TrackPoint* pts, int n, double bounce_max_z_cm) noexcept {
+int PreBounceCount(const WorldPoint* pts, int n, double bounce_max_z_cm) noexcept {
   for (int i = 1; i + 1 < n; ++i)
     if (pts[i].z_cm <= pts[i - 1].z_cm && pts[i].z_cm < pts[i + 1].z_cm && pts[i].z_cm < bounce_max_z_cm) return i;
   return n;
@@ -472,9 +472,9 @@ void Segmenter::Reset() noexcept {
   outliers_ = fragments_ = 0;
 }
 
-const TrackPoint& Segmenter::Recent(int back) const noexcept { return recent_[(n_ - 1 - back) & 3]; }
+const WorldPoint& Segmenter::Recent(int back) const noexcept { return recent_[(n_ - 1 - back) & 3]; }
 
-void Segmenter::Push(const TrackPoint& p) noexcept {
+void Segmenter::Push(const WorldPoint& p) noexcept {
   recent_[n_ & 3] = p;
   ++n_;
 }
@@ -486,13 +486,13 @@ void Segmenter::PopPool() noexcept {
 
 // Prediction from the last few points: mean velocity, corrected to the last point's time
 // with gravity, plus the gravity arc.
-bool Segmenter::Consistent(const TrackPoint& p) const noexcept {
-  const TrackPoint& last = Recent(0);
+bool Segmenter::Consistent(const WorldPoint& p) const noexcept {
+  const WorldPoint& last = Recent(0);
   const double dt = MsToS(p.t_ms - last.t_ms);
   const Vector3d a(0, 0, -g_cm_s2_);
   Vector3d pred = Pos(last);
   if (n_ >= 2) {
-    const TrackPoint& first = Recent(std::min(n_, 4) - 1);
+    const WorldPoint& first = Recent(std::min(n_, 4) - 1);
     const double span = MsToS(last.t_ms - first.t_ms);
     const Vector3d v = (Pos(last) - Pos(first)) / span + a * (0.5 * span);
     pred += v * dt + 0.5 * a * dt * dt;
@@ -504,7 +504,7 @@ bool Segmenter::Consistent(const TrackPoint& p) const noexcept {
   return (Pos(p) - pred).norm() <= gate;
 }
 
-bool Segmenter::Triple(const TrackPoint& a, const TrackPoint& b, const TrackPoint& c) const noexcept {
+bool Segmenter::Triple(const WorldPoint& a, const WorldPoint& b, const WorldPoint& c) const noexcept {
   const double dab = MsToS(b.t_ms - a.t_ms), dbc = MsToS(c.t_ms - b.t_ms);
   if (!(dab > 0) || !(dbc > 0)) return false;
   const Vector3d v = (Pos(b) - Pos(a)) / dab;
@@ -538,7 +538,7 @@ void Segmenter::TryStart(Step* step) noexcept {
       const Candidate a = pool_[i], b = pool_[j];
       if (!Triple(a.p, b.p, c.p)) continue;
       if (n_ > 0 && !(a.p.y_cm > Recent(0).y_cm + o_.new_launch_dy_cm)) {
-        const TrackPoint& last = Recent(0);
+        const WorldPoint& last = Recent(0);
         const double dt = MsToS(a.p.t_ms - last.t_ms);
         if (!(dt > 0) || (Pos(a.p) - Pos(last)).norm() > o_.max_speed_cm_s * dt + o_.gate_cm) continue;
       } else {
@@ -559,7 +559,7 @@ void Segmenter::TryStart(Step* step) noexcept {
   }
 }
 
-Segmenter::Step Segmenter::Add(const TrackPoint& p, bool valid, long long id) noexcept {
+Segmenter::Step Segmenter::Add(const WorldPoint& p, bool valid, long long id) noexcept {
   Step step;
   if (close_pending_) {
     close_pending_ = false;

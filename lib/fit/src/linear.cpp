@@ -186,24 +186,5 @@ std::vector<int> FoldAssignment(int n, int folds, std::uint64_t seed) {
   return fold;
 }
 
-ErrorStats AbsErrorStats(const std::vector<double>& errors) {
-  ErrorStats s;
-  double sum_abs = 0, sum = 0, sum2 = 0;
-  for (double e : errors) {
-    if (!std::isfinite(e)) continue;
-    ++s.n;
-    sum_abs += std::abs(e);
-    sum += e;
-    sum2 += e * e;
-  }
-  if (s.n == 0) {
-    s.mae = s.sd = std::nan("");
-    return s;
-  }
-  s.mae = sum_abs / s.n;
-  const double mean = sum / s.n;
-  s.sd = s.n > 1 ? std::sqrt(std::max(0.0, (sum2 - s.n * mean * mean) / (s.n - 1))) : 0.0;
-  return s;
-}
 
 }  // namespace spinstrike

@@ -23,7 +23,7 @@ double HuberResidual(double r, double delta) {
 
 struct FlightResidual {
   PhysicsParams base;
-  std::vector<MeasuredPoint> points;
+  std::vector<WorldPoint> points;
   double sd_cm = 0.3;
   double kw_prior_sd = 0.5;
   Eigen::Vector3d kw_prior = Eigen::Vector3d::Zero();
@@ -42,7 +42,7 @@ struct FlightResidual {
     for (int i = 0; i < n; ++i) t[static_cast<size_t>(i)] = points[static_cast<size_t>(i)].t_ms;
     if (!PositionsAt(ph, s, t[0], t.data(), n, p.data(), BounceMode::kNone, step_ms)) return false;
     for (int i = 0; i < n; ++i) {
-      const MeasuredPoint& m = points[static_cast<size_t>(i)];
+      const WorldPoint& m = points[static_cast<size_t>(i)];
       residuals[3 * i + 0] = (p[static_cast<size_t>(i)].x() - m.x_cm) / sd_cm;
       residuals[3 * i + 1] = (p[static_cast<size_t>(i)].y() - m.y_cm) / sd_cm;
       residuals[3 * i + 2] = (p[static_cast<size_t>(i)].z() - m.z_cm) / sd_cm;
@@ -56,7 +56,7 @@ struct FlightResidual {
 // [rad/s] (3), globals (k_D, k_M, e, mu).
 struct LoggedFlightResidual {
   PhysicsParams base;
-  std::vector<MeasuredPoint> points;
+  std::vector<WorldPoint> points;
   double huber_cm = 1.0;
   double step_ms = 1.0;
   bool operator()(double const* const* params, double* residuals) const {
@@ -78,7 +78,7 @@ struct LoggedFlightResidual {
     for (int i = 0; i < n; ++i) t[static_cast<size_t>(i)] = points[static_cast<size_t>(i)].t_ms;
     if (!PositionsAt(ph, s, t[0], t.data(), n, p.data(), BounceMode::kTable, step_ms)) return false;
     for (int i = 0; i < n; ++i) {
-      const MeasuredPoint& m = points[static_cast<size_t>(i)];
+      const WorldPoint& m = points[static_cast<size_t>(i)];
       residuals[3 * i + 0] = HuberResidual(p[static_cast<size_t>(i)].x() - m.x_cm, huber_cm);
       residuals[3 * i + 1] = HuberResidual(p[static_cast<size_t>(i)].y() - m.y_cm, huber_cm);
       residuals[3 * i + 2] = HuberResidual(p[static_cast<size_t>(i)].z() - m.z_cm, huber_cm);
@@ -114,7 +114,7 @@ std::string Num(double v, int decimals) {
 // needs 6 points before it; with fewer than 6 after it only the pre-bounce part is kept.
 // `pts` is empty when the flight is not usable; `note` says why, or that it was cut.
 struct PreparedFlight {
-  std::vector<MeasuredPoint> pts;
+  std::vector<WorldPoint> pts;
   size_t bounce_index = 0;
   bool with_bounce = false;
   std::string note;
@@ -122,7 +122,7 @@ struct PreparedFlight {
 
 PreparedFlight Prepare(const LoggedFlight& fl, const PhysicsFitOptions& o) {
   PreparedFlight out;
-  std::vector<MeasuredPoint> pts;
+  std::vector<WorldPoint> pts;
   for (const auto& p : fl.points)
     if (p.t_ms - fl.points.front().t_ms <= o.max_flight_ms) pts.push_back(p);
   const double length_cm = MToCm(o.initial.geometry.length_m);
@@ -177,7 +177,7 @@ double RobustSd(std::vector<double> r) {
 
 }  // namespace
 
-FlightEstimate FitFlightCeres(const PhysicsParams& physics, const std::vector<MeasuredPoint>& points,
+FlightEstimate FitFlightCeres(const PhysicsParams& physics, const std::vector<WorldPoint>& points,
                               const EstimatorOptions& options) {
   FlightEstimate seed = EstimateFlight(physics, points.data(), static_cast<int>(points.size()), [&] {
     EstimatorOptions o = options;
@@ -233,7 +233,7 @@ Result<std::vector<LoggedFlight>> ReadFlights(const std::string& positions_csv, 
                                               double gap_ms, int min_points) {
   auto r = CsvReader::Open(positions_csv, {"t_ms", "x_cm", "y_cm", "z_cm"});
   if (!r) return r.error();
-  std::vector<MeasuredPoint> all;
+  std::vector<WorldPoint> all;
   const int ct = r->Column("t_ms"), cx = r->Column("x_cm"), cy = r->Column("y_cm"), cz = r->Column("z_cm");
   // Every row's time must be finite and increase, measured or not (a NaN or out-of-order
   // time in an unmeasured row is a broken log too); rows without a finite position are
@@ -396,7 +396,7 @@ Result<PhysicsFitSummary> FitPhysics(const std::vector<LoggedFlight>& flights, c
       continue;
     }
     const std::string name = "flight " + std::to_string(fl.id);
-    std::vector<MeasuredPoint>& pts = prep.pts;
+    std::vector<WorldPoint>& pts = prep.pts;
     const size_t kmin = prep.bounce_index;
     const bool with_bounce = prep.with_bounce;
     // Initial state from the pre-bounce points (the lowest few excluded).
@@ -490,7 +490,7 @@ Result<PhysicsFitSummary> FitPhysics(const std::vector<LoggedFlight>& flights, c
     AxisTilts(fs.w_radps, fs.v0_mps, &fs.side_deg, &fs.gyro_deg);
     fs.p0_m = {fp.state[0], fp.state[1], fp.state[2]};
     // The fit's residuals per axis (unweighted), for EstimateSpinAxisNoise.
-    const std::vector<MeasuredPoint>& pts = used_residuals[u]->points;
+    const std::vector<WorldPoint>& pts = used_residuals[u]->points;
     std::vector<double> t(pts.size());
     std::vector<Eigen::Vector3d> model(pts.size());
     for (size_t i = 0; i < pts.size(); ++i) t[i] = pts[i].t_ms;
@@ -522,7 +522,7 @@ Result<std::vector<SpinAxisNoise>> EstimateSpinAxisNoise(const std::vector<Logge
   const PhysicsParams& ph = fit.result.physics;
   struct Rebuilt {
     const FlightSpin* spin;
-    std::vector<MeasuredPoint> model;  // noise-free points at the flight's own times
+    std::vector<WorldPoint> model;  // noise-free points at the flight's own times
     BallState start;                   // at model.front().t_ms, spin on the nominal axis
   };
   std::vector<Rebuilt> rebuilt;
@@ -563,7 +563,7 @@ Result<std::vector<SpinAxisNoise>> EstimateSpinAxisNoise(const std::vector<Logge
       const Rebuilt& rb = rebuilt[k];
       std::mt19937_64 rng(seed + 1000003ULL * static_cast<std::uint64_t>(r) + k);
       std::normal_distribution<double> normal(0.0, 1.0);
-      std::vector<MeasuredPoint> noisy = rb.model;
+      std::vector<WorldPoint> noisy = rb.model;
       const Eigen::Vector3d sd = rb.spin->residual_sd_cm.cwiseMax(0.01);
       for (auto& m : noisy) {
         m.x_cm += sd.x() * normal(rng);

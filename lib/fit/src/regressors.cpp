@@ -94,7 +94,6 @@ Result<RegressorsFile> FitRegressors(const Dataset& ds, const ThrowPoints* point
   std::map<int, Sample> samples;
   std::array<std::vector<int>, kSpinClassCount> ids;
   int physics_failed = 0;
-  std::vector<MeasuredPoint> mp;
   for (const DatasetRow& row : ds.rows) {
     SpinClass spin = SpinClass::kNone;
     SpinClassFromString(row.spin, &spin);  // ReadDataset accepts only top, back and none
@@ -109,9 +108,7 @@ Result<RegressorsFile> FitRegressors(const Dataset& ds, const ThrowPoints* point
       if (it == points->end())
         return Error{DatasetPointsPath(ds.path) + ": no points for throw " + std::to_string(row.throw_id) +
                      " of the dataset"};
-      mp.clear();
-      for (const ThrowPoint& p : it->second) mp.push_back({p.t_ms, p.x_cm, p.y_cm, p.z_cm});
-      const PhysicsPrediction ph = PredictPhysics(regs, mp.data(), static_cast<int>(mp.size()));
+      const PhysicsPrediction ph = PredictPhysics(regs, it->second.data(), static_cast<int>(it->second.size()));
       physics_failed += !ph.prediction.ok;
       s.x = MakeFeatures(f, o.y_hp_cm, &ph);
     } else {

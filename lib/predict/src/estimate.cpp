@@ -67,7 +67,7 @@ std::string EstimatorOptions::Validate() const {
   return {};
 }
 
-FlightEstimate EstimateFlight(const PhysicsParams& physics, const MeasuredPoint* points, int n,
+FlightEstimate EstimateFlight(const PhysicsParams& physics, const WorldPoint* points, int n,
                               const EstimatorOptions& o) noexcept {
   FlightEstimate est;
   if (n < 3 || n > kMaxEstimatorPoints || !o.Validate().empty()) return est;

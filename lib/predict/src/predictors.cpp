@@ -12,7 +12,7 @@ std::string RefineOptions::Validate() const {
   return {};
 }
 
-PhysicsPrediction PredictPhysics(const Regressors& regs, const MeasuredPoint* points, int n) noexcept {
+PhysicsPrediction PredictPhysics(const Regressors& regs, const WorldPoint* points, int n) noexcept {
   PhysicsPrediction out;
   const int k = regs.feature_point;
   if (k < 3 || n < k) return out;
@@ -49,7 +49,7 @@ void RefiningPredictor::SetFeaturePointPrediction(const Prediction& p) noexcept 
   }
 }
 
-RefiningPredictor::Update RefiningPredictor::AddPoint(const MeasuredPoint& point) noexcept {
+RefiningPredictor::Update RefiningPredictor::AddPoint(const WorldPoint& point) noexcept {
   if (committed_) return latest_;
   if (n_ >= kMaxEstimatorPoints || (n_ > 0 && !(point.t_ms > points_[static_cast<size_t>(n_ - 1)].t_ms))) return latest_;
   points_[static_cast<size_t>(n_++)] = point;

@@ -142,13 +142,13 @@ void Controller::Apply(const Segmenter::Step& step) noexcept {
   for (int k = 0; k < step.count; ++k) Append(step.points[k]);
 }
 
-void Controller::Append(const TrackPoint& p) noexcept {
+void Controller::Append(const WorldPoint& p) noexcept {
   if (n_ < kMaxTrack) track_[static_cast<size_t>(n_)] = p;
   ++n_;
   const int k = params_.regressors.feature_point;
   const bool refining = params_.refine && state_ != ThrowState::kCommitted;
   RefiningPredictor::Update u;
-  if (refining && n_ <= kMaxTrack) u = refiner_.AddPoint({p.t_ms, p.x_cm, p.y_cm, p.z_cm});
+  if (refining && n_ <= kMaxTrack) u = refiner_.AddPoint(p);
   if (n_ == k && state_ == ThrowState::kTracking) {
     command_ = Plan(track_.data(), n_);
     if (refining && command_.primary.ok) refiner_.SetFeaturePointPrediction(command_.primary);
@@ -262,7 +262,7 @@ FrameStatus Controller::UpdateStereo(const StereoFrame& s) noexcept {
   return rejected && status == FrameStatus::kNoMeasurement ? FrameStatus::kStereoRejected : status;
 }
 
-StrikeCommand Controller::Plan(const TrackPoint* pts, int count) const noexcept {
+StrikeCommand Controller::Plan(const WorldPoint* pts, int count) const noexcept {
   StrikeCommand c;
   const Regressors& regs = params_.regressors;
   const int k = regs.feature_point;
@@ -286,9 +286,7 @@ StrikeCommand Controller::Plan(const TrackPoint* pts, int count) const noexcept 
   PhysicsPrediction ph;
   const bool need_physics = params_.all_predictors || regs.HasHybrid() || regs.primary != PredictorKind::kPaper;
   if (need_physics) {
-    std::array<MeasuredPoint, kMaxEstimatorPoints> mp;
-    for (int i = 0; i < k; ++i) mp[static_cast<size_t>(i)] = {pts[i].t_ms, pts[i].x_cm, pts[i].y_cm, pts[i].z_cm};
-    ph = PredictPhysics(regs, mp.data(), k);
+    ph = PredictPhysics(regs, pts, k);
     c.physics = ph.prediction;
   }
   const FeatureVector x = MakeFeatures(pf, regs.y_hp_cm, ph.prediction.ok ? &ph : nullptr);

@@ -148,7 +148,7 @@ Result<SimulationSummary> RunSimulation(const Scenario& scenario_in, const Simul
   long long frame = 0;  // next frame to write
   double t_cursor_ms = 0.0;
 
-  std::vector<ThrowPoint> observed;  // positions of the throw in flight, for on_throw
+  std::vector<WorldPoint> observed;  // positions of the throw in flight, for on_throw
   auto frame_time = [period_ms](long long k) { return static_cast<double>(k) * period_ms; };
 
   // Writes frames [frame, until) with the given throw in flight (or none).

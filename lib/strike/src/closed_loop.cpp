@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "spinstrike/io.hpp"
+#include "spinstrike/params.hpp"
 #include "spinstrike/sim.hpp"
 #include "spinstrike/strike.hpp"
 
@@ -23,11 +24,11 @@ std::string Percent(int success, int total) { return total > 0 ? Fmt(100.0 * suc
 
 }  // namespace
 
-double Point11TimeMs(const std::vector<ThrowPoint>& observed) {
+double Point11TimeMs(const std::vector<WorldPoint>& observed) {
   return observed.size() >= 11 ? observed[10].t_ms : kNaN;
 }
 
-ContactPrediction PredictTruthPlusError(const SimulatedThrow& ball, const std::vector<ThrowPoint>& observed,
+ContactPrediction PredictTruthPlusError(const SimulatedThrow& ball, const std::vector<WorldPoint>& observed,
                                         const BallModel& model, const PredictionErrors& e, Rng& rng) {
   // Draw every number first, in a fixed order, so one invalid throw does not shift the
   // stream of the next.
@@ -104,13 +105,13 @@ std::string StrikeTable::BriefReport() const {
   return ss.str();
 }
 
-ClosedLoopStriker::ClosedLoopStriker(const ParamsFolder& params, const StrikeModel& model, TiltController controller,
+ClosedLoopStriker::ClosedLoopStriker(const ParamFolder& params, const StrikeModel& model, TiltController controller,
                                      StrikePredictor predictor)
-    : model_(model), robot_(params.robot), controller_(std::move(controller)), predictor_(std::move(predictor)) {}
+    : model_(model), robot_(params.runtime.robot), controller_(std::move(controller)), predictor_(std::move(predictor)) {}
 
-Result<ClosedLoopStriker> ClosedLoopStriker::Create(const ParamsFolder& params, const StrikeModel& model,
+Result<ClosedLoopStriker> ClosedLoopStriker::Create(const ParamFolder& params, const StrikeModel& model,
                                                     StrikePredictor predictor) {
-  auto controller = TiltController::Create(params.fuzzy);
+  auto controller = TiltController::Create(params.runtime.fuzzy);
   if (!controller) return controller.error();
   if (auto problems = ValidateStrikeModel(model); !problems.empty())
     return Error{"strike model: " + problems.front()};
@@ -118,7 +119,7 @@ Result<ClosedLoopStriker> ClosedLoopStriker::Create(const ParamsFolder& params, 
   return ClosedLoopStriker(params, model, *controller, std::move(predictor));
 }
 
-const StrikeRecord& ClosedLoopStriker::Strike(const SimulatedThrow& ball, const std::vector<ThrowPoint>& observed) {
+const StrikeRecord& ClosedLoopStriker::Strike(const SimulatedThrow& ball, const std::vector<WorldPoint>& observed) {
   StrikeRecord r;
   r.throw_id = ball.index;
   r.spin = ToString(ball.spin);

@@ -11,7 +11,7 @@
 
 namespace spinstrike {
 
-ObservedFeatures ComputeObservedFeatures(const std::vector<ThrowPoint>& points, int feature_point) {
+ObservedFeatures ComputeObservedFeatures(const std::vector<WorldPoint>& points, int feature_point) {
   ObservedFeatures out;
   ExtractionOptions o;
   o.features.point = feature_point;
@@ -25,7 +25,7 @@ ObservedFeatures ComputeObservedFeatures(const std::vector<ThrowPoint>& points, 
   // least min_points points; other tracks and the pool are outliers.
   const SegmentationOptions& g = o.segmentation;
   Segmenter seg(g, MToCm(o.features.model.gravity_m_s2));
-  std::vector<TrackPoint> track, pts;
+  std::vector<WorldPoint> track, pts;
   auto apply = [&](const Segmenter::Step& st) {
     if (st.closed) {
       if (pts.empty() && st.closed_points >= g.min_points) pts = track;
@@ -35,9 +35,9 @@ ObservedFeatures ComputeObservedFeatures(const std::vector<ThrowPoint>& points, 
     for (int k = 0; k < st.count; ++k) track.push_back(st.points[k]);
   };
   double last_t = -std::numeric_limits<double>::infinity();
-  for (const ThrowPoint& q : points) {
+  for (const WorldPoint& q : points) {
     if (!pts.empty()) break;
-    const TrackPoint p{q.t_ms, q.x_cm, q.y_cm, q.z_cm};
+    const WorldPoint p{q.t_ms, q.x_cm, q.y_cm, q.z_cm};
     if (!(p.t_ms > last_t) || !std::isfinite(p.t_ms)) continue;  // the segmenter takes increasing times
     last_t = p.t_ms;
     const bool finite = std::isfinite(p.x_cm) && std::isfinite(p.y_cm) && std::isfinite(p.z_cm);
@@ -46,7 +46,7 @@ ObservedFeatures ComputeObservedFeatures(const std::vector<ThrowPoint>& points, 
   if (pts.empty()) apply(seg.Finish());
   if (pts.size() > static_cast<size_t>(kMaxFitPoints)) pts.resize(static_cast<size_t>(kMaxFitPoints));
   const int n = static_cast<int>(pts.size());
-  for (const TrackPoint& p : pts) out.kept.push_back({p.t_ms, p.x_cm, p.y_cm, p.z_cm});
+  for (const WorldPoint& p : pts) out.kept.push_back({p.t_ms, p.x_cm, p.y_cm, p.z_cm});
   // Table bounce as extract-dataset: the first z minimum below bounce_max_z_cm; the points
   // before it are the pre-bounce flight (the minimum itself is left out: it may be after
   // the contact).

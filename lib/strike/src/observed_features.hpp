@@ -11,8 +11,6 @@
 
 namespace spinstrike {
 
-struct ThrowPoint;
-
 struct ObservedFeatures {
   bool ok = false;
   std::string why_invalid;
@@ -28,6 +26,6 @@ struct ObservedFeatures {
 // The defaults of configs/extract-dataset.yml (ExtractionOptions{}) with the feature point
 // `feature_point`. False detections are gated out first (`kept`). Bounce: the first z
 // minimum below the segmentation's bounce_max_z_cm.
-ObservedFeatures ComputeObservedFeatures(const std::vector<ThrowPoint>& points, int feature_point);
+ObservedFeatures ComputeObservedFeatures(const std::vector<WorldPoint>& points, int feature_point);
 
 }  // namespace spinstrike

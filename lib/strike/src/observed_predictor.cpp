@@ -30,7 +30,7 @@ bool ObservedPredictorFromString(const std::string& text, ObservedPredictor* kin
 }
 
 ContactPrediction PredictFromObserved(const Regressors& regs, ObservedPredictor kind,
-                                      const std::vector<ThrowPoint>& observed) {
+                                      const std::vector<WorldPoint>& observed) {
   ContactPrediction out;
   const ObservedFeatures of = ComputeObservedFeatures(observed, regs.feature_point);
   if (!of.ok) {
@@ -39,7 +39,7 @@ ContactPrediction PredictFromObserved(const Regressors& regs, ObservedPredictor 
   }
   const PlaneFeatures f{of.x2,   of.y2,   of.z2,   of.x11, of.y11,   of.z11,
                         of.vx11, of.vy11, of.vz11, of.az11, of.az_vy11};
-  std::vector<MeasuredPoint> mp;
+  std::vector<WorldPoint> mp;
   mp.reserve(of.kept.size());
   for (const auto& p : of.kept) mp.push_back({p[0], p[1], p[2], p[3]});
   const int n = static_cast<int>(std::min<size_t>(mp.size(), kMaxEstimatorPoints));

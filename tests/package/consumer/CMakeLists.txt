@@ -3,7 +3,8 @@
 cmake_minimum_required(VERSION 3.22)
 project(spinstrike_consumer CXX)
 set(CMAKE_CXX_STANDARD 17)
-# The camera side too: spinstrike::vision (the config file finds OpenCV for it).
-find_package(spinstrike REQUIRED COMPONENTS vision)
+# The parameter folder (spinstrike::params) and the camera side (spinstrike::vision); the
+# config file finds OpenCV for them. No optimiser: tests/package checks the link line.
+find_package(spinstrike REQUIRED COMPONENTS params vision)
 add_executable(consumer main.cpp)
-target_link_libraries(consumer PRIVATE spinstrike::runtime spinstrike::vision)
+target_link_libraries(consumer PRIVATE spinstrike::runtime spinstrike::params spinstrike::vision)

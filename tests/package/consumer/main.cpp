@@ -1,10 +1,13 @@
 // Links the installed spinstrike runtime (spinstrike::runtime, <spinstrike/runtime.hpp>):
 // parameters built in code (the paper's Eq. 9-12, uniform fuzzy sets, the default robot),
 // one simulated topspin serve through the controller at 60 fps; exits 0 when a strike
-// command was planned and committed with joint targets, and the installed detector
+// command was planned and committed with joint targets, the parameter folder given as
+// argv[1] loads with the installed spinstrike::params and makes a controller that plans the
+// same serve, and the installed detector
 // (spinstrike::vision) finds an orange disc drawn into a 1280x1024 frame where it is, and the
 // runtime's triangulation (spinstrike::triangulation, with spinstrike::runtime) recovers a
 // point from its two pixels.
+#include <spinstrike/params.hpp>
 #include <spinstrike/runtime.hpp>
 #include <spinstrike/vision.hpp>
 
@@ -51,9 +54,42 @@ bool DetectorFindsADisc(double u, double v, double r_px) {
   return d.found && std::hypot(d.u_px - u, d.v_px - v) < 0.5 && std::abs(d.radius_px - r_px) < 1.0;
 }
 
+// One topspin serve at 60 fps through a controller made from `p`: planned and committed.
+bool StrikesOneServe(const RuntimeParams& p, const char* what) {
+  auto created = Controller::Create(p);
+  if (!created) {
+    std::fprintf(stderr, "%s: %s\n", what, created.error().message.c_str());
+    return false;
+  }
+  Controller& controller = **created;
+  BallState s;
+  s.p_m = {0.1, 2.6, 0.3};
+  s.v_mps = {-0.1, -6.0, 1.0};
+  s.w_radps = {150, 0, 0};
+  bool planned = false;
+  for (int i = 0; i < 40; ++i) {
+    const double t = i * 1000.0 / 60.0;
+    Eigen::Vector3d x;
+    PositionsAt(p.regressors.physics, s, 0.0, &t, 1, &x, BounceMode::kTable, 1.0);
+    controller.Update({t, true, x.x(), x.y(), x.z()});
+    if (controller.events() & kEventPlanned) planned = true;
+    if (controller.state() == ThrowState::kCommitted) break;
+  }
+  const StrikeCommand& c = controller.command();
+  std::printf("%s: spin %s, x_hp %.1f cm, z_hp %.1f cm, contact at %.1f ms, tilt %.1f deg, rail %.1f cm, swing start "
+              "%.1f ms (%s)\n",
+              what, ToString(c.spin), c.refined.x_hp_cm, c.refined.z_hp_cm, c.t_contact_ms, c.tilt_deg,
+              c.plan.rail_x_cm, c.plan.swing_start_ms, ToString(controller.state()));
+  return planned && c.ok && controller.state() == ThrowState::kCommitted;
+}
+
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: consumer PARAMS_DIR\n");
+    return 2;
+  }
   RuntimeParams p;
   Regressors& r = p.regressors;
   r.models[0].paper_z_hp = Paper({34.3083, 0.256, -0.016, 0.028, -0.007, -0.379});
@@ -68,30 +104,10 @@ int main() {
   p.fuzzy.back.spin_per_s = Uniform(0, 4, true);
   p.fuzzy.back.tilt_deg = Uniform(0, 40, false);
   p.fuzzy.back.rules = PaperRuleTable(SpinClass::kBack);
-  auto created = Controller::Create(p);
-  if (!created) {
-    std::fprintf(stderr, "%s\n", created.error().message.c_str());
-    return 1;
-  }
-  Controller& controller = **created;
-
-  BallState s;
-  s.p_m = {0.1, 2.6, 0.3};
-  s.v_mps = {-0.1, -6.0, 1.0};
-  s.w_radps = {150, 0, 0};
-  bool planned = false;
-  for (int i = 0; i < 40; ++i) {
-    const double t = i * 1000.0 / 60.0;
-    Eigen::Vector3d x;
-    PositionsAt(r.physics, s, 0.0, &t, 1, &x, BounceMode::kTable, 1.0);
-    controller.Update({t, true, x.x(), x.y(), x.z()});
-    if (controller.events() & kEventPlanned) planned = true;
-    if (controller.state() == ThrowState::kCommitted) break;
-  }
-  const StrikeCommand& c = controller.command();
-  std::printf("spin %s, x_hp %.1f cm, z_hp %.1f cm, contact at %.1f ms, tilt %.1f deg, rail %.1f cm, swing start %.1f ms (%s)\n",
-              ToString(c.spin), c.refined.x_hp_cm, c.refined.z_hp_cm, c.t_contact_ms, c.tilt_deg, c.plan.rail_x_cm,
-              c.plan.swing_start_ms, ToString(controller.state()));
+  const bool in_code = StrikesOneServe(p, "parameters built in code");
+  auto folder = LoadParamFolder(argv[1], {ParamFileKind::kRegressors, ParamFileKind::kFuzzy, ParamFileKind::kRobot});
+  if (!folder) std::fprintf(stderr, "%s\n", folder.error().message.c_str());
+  const bool from_folder = folder && StrikesOneServe(folder->runtime, "parameter folder");
   const bool detected = DetectorFindsADisc(640.3, 512.7, 8.0);
   // The installed triangulation: a world point seen by two ideal cameras 1 m apart.
   StereoGeometry g;
@@ -108,5 +124,5 @@ int main() {
   std::printf("triangulated (%.4f, %.4f, %.4f) cm, %s\n", sp.world_cm.x(), sp.world_cm.y(), sp.world_cm.z(),
               ToString(sp.status));
   const bool triangulated = sp.ok() && (sp.world_cm - w).norm() < 1e-6;
-  return planned && c.ok && controller.state() == ThrowState::kCommitted && detected && triangulated ? 0 : 1;
+  return in_code && from_folder && detected && triangulated ? 0 : 1;
 }

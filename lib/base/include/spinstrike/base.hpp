@@ -72,6 +72,13 @@ inline bool SpinClassFromString(const std::string& text, SpinClass* spin) noexce
   return true;
 }
 
+// One measured ball position: time t_ms on the frame clock and the position in the world
+// (table) frame, cm. The one point type of logs, tracks, fits and predictions.
+struct WorldPoint {
+  double t_ms = 0;
+  double x_cm = 0, y_cm = 0, z_cm = 0;
+};
+
 // World frame (INTERFACES.md, the paper's Fig. 3a): origin on the table surface at the
 // midpoint of the robot-side end line; +X across the table, +Y toward the launcher, +Z up.
 namespace table {

@@ -19,6 +19,7 @@
 
 #include "spinstrike/base.hpp"
 #include "spinstrike/io.hpp"
+#include "spinstrike/params.hpp"
 
 namespace spinstrike::calib {
 

@@ -1,5 +1,5 @@
 // spinstrike/dataset.hpp — extract-dataset: from a log of 3-D ball positions (a positions
-// CSV, or detections triangulated with spinstrike/stereo.hpp) to the per-throw dataset of
+// CSV, or detections triangulated with spinstrike/triangulation.hpp) to the per-throw dataset of
 // INTERFACES.md. Streaming: one sample at a time, one throw in memory at a time, so peak
 // memory does not grow with the log (only the dataset's rows, one per throw, accumulate).
 // Offline (OpenCV through io/stereo). Rules and figures: docs/dataset.md.
@@ -20,43 +20,10 @@
 #include "spinstrike/base.hpp"
 #include "spinstrike/features.hpp"
 #include "spinstrike/io.hpp"
-#include "spinstrike/stereo.hpp"
+#include "spinstrike/params.hpp"
 #include "spinstrike/vision.hpp"
 
 namespace spinstrike {
-
-// ---------------------------------------------------------------------------------------
-// Options (configs/extract-dataset.yml, format spinstrike-extract, version 1)
-
-// The segmentation rules are the runtime's (SegmentOptions and Segmenter in
-// spinstrike/features.hpp: gap, gate, three-point start, new launch, re-acquire,
-// min_points, max_points); extraction adds the table-bounce height.
-// The segmentation rules of spinstrike/features.hpp (bounce_max_z_cm included: the runtime
-// controller uses it too).
-struct SegmentationOptions : SegmentOptions {};
-
-struct LabelOptions {
-  double y_hp_cm = table::kDefaultHittingPlaneYCm;
-  int points_each_side = 3;         // post-bounce points each side of the plane in the fit
-};
-
-struct ExtractionOptions {
-  SegmentationOptions segmentation;
-  FeatureOptions features;          // .model is shared with spin (k_D, g)
-  SpinOptions spin;
-  TriangulationOptions stereo;
-  LabelOptions labels;
-  int plot_throws = 3;              // throws per spin class kept for the report's Fig. 2 plot
-  // Empty when valid; otherwise "key: what" for the first violation.
-  std::string Validate() const;
-};
-
-inline constexpr const char* kExtractFormat = "spinstrike-extract";
-inline constexpr int kExtractVersion = 1;
-
-// Reads a config over `defaults`; absent keys keep their defaults; unknown keys, wrong
-// types and out-of-range values are errors naming the file and key (all listed).
-Result<ExtractionOptions> LoadExtractionOptions(const std::string& path, ExtractionOptions defaults = {});
 
 // ---------------------------------------------------------------------------------------
 // Inputs

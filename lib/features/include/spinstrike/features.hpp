@@ -27,12 +27,6 @@ namespace spinstrike {
 
 inline constexpr int kMaxFitPoints = 256;  // largest number of points any fit here takes
 
-// One measured ball position at time t_ms (world frame, cm).
-struct TrackPoint {
-  double t_ms = 0;
-  double x_cm = 0, y_cm = 0, z_cm = 0;
-};
-
 // The drag-only flight model (the paper's Eq. 1-2).
 struct DragModel {
   double k_drag_per_m = 0.14;   // k_D (the paper's K_m): a_drag = -k_D |v| v, 1/m
@@ -80,7 +74,7 @@ struct DragFit {
   bool ok() const { return status == FitStatus::kOk; }
 };
 // Needs >= 5 points (9 unknowns, 3 equations each, and enough dof for the sigmas).
-DragFit FitDragModel(const DragModel& model, const TrackPoint* points, int count, double t_ref_ms) noexcept;
+DragFit FitDragModel(const DragModel& model, const WorldPoint* points, int count, double t_ref_ms) noexcept;
 
 // ---------------------------------------------------------------------------------------
 // Point-11 features (the dataset of INTERFACES.md)
@@ -121,7 +115,7 @@ struct PointFeatures {
 // options.point and a valid `options` (check Validate() once at configuration). With the
 // drag_model method and `fit` given, *fit receives the window's FitDragModel (referenced
 // to the feature point), e.g. for ClassifySpin(const DragFit&, ...).
-FitStatus ComputeFeatures(const TrackPoint* points, int count, const FeatureOptions& options,
+FitStatus ComputeFeatures(const WorldPoint* points, int count, const FeatureOptions& options,
                           PointFeatures* out, DragFit* fit = nullptr) noexcept;
 
 // ---------------------------------------------------------------------------------------
@@ -154,7 +148,7 @@ struct SpinResult {
 };
 
 // Classifies from `count` pre-bounce points (any frame rate). status != kOk: spin = none.
-SpinResult ClassifySpin(const TrackPoint* points, int count, const SpinOptions& options) noexcept;
+SpinResult ClassifySpin(const WorldPoint* points, int count, const SpinOptions& options) noexcept;
 // Classifies from a fit the caller already has. ClassifySpin(points, n, o) is exactly
 // ClassifySpin(FitDragModel(o.model, points, n, points[n-1].t_ms), o); ComputeFeatures'
 // fit over points 1..11 is that fit for n = 11, so the runtime controller fits once.
@@ -184,7 +178,7 @@ struct SegmentOptions {
 // then rises) below bounce_max_z_cm, the minimum itself left out (it may be after the
 // contact); `count` when no bounce is seen yet. The closed loop's and the runtime
 // controller's rule (extract-dataset also weighs whether the minimum is pre- or post-contact).
-int PreBounceCount(const TrackPoint* points, int count, double bounce_max_z_cm) noexcept;
+int PreBounceCount(const WorldPoint* points, int count, double bounce_max_z_cm) noexcept;
 
 class Segmenter {
  public:
@@ -198,7 +192,7 @@ class Segmenter {
     int closed_points = 0;
     bool started = false;
     int count = 0;
-    TrackPoint points[3];
+    WorldPoint points[3];
     long long ids[3] = {0, 0, 0};  // the ids given to Add with those points
     bool rejected = false;  // the sample did not fit the active track (kept as a candidate)
   };
@@ -207,7 +201,7 @@ class Segmenter {
 
   // One sample in time order (valid = false: no measurement; its time still ends a track
   // after a gap). `id` is returned with the point (e.g. its frame number).
-  Step Add(const TrackPoint& p, bool valid, long long id = 0) noexcept;
+  Step Add(const WorldPoint& p, bool valid, long long id = 0) noexcept;
   // The end of the stream: closes the active track; the pool counts as outliers.
   Step Finish() noexcept;
   void Reset() noexcept;
@@ -220,20 +214,20 @@ class Segmenter {
 
  private:
   struct Candidate {
-    TrackPoint p;
+    WorldPoint p;
     long long id = 0;
   };
-  bool Consistent(const TrackPoint& p) const noexcept;
-  bool Triple(const TrackPoint& a, const TrackPoint& b, const TrackPoint& c) const noexcept;
+  bool Consistent(const WorldPoint& p) const noexcept;
+  bool Triple(const WorldPoint& a, const WorldPoint& b, const WorldPoint& c) const noexcept;
   void TryStart(Step* step) noexcept;
   void Close(Step* step) noexcept;
-  void Push(const TrackPoint& p) noexcept;  // into the recent-points ring
+  void Push(const WorldPoint& p) noexcept;  // into the recent-points ring
   void PopPool() noexcept;
-  const TrackPoint& Recent(int back) const noexcept;  // back = 0: the latest point
+  const WorldPoint& Recent(int back) const noexcept;  // back = 0: the latest point
 
   SegmentOptions o_;
   double g_cm_s2_;
-  TrackPoint recent_[4];
+  WorldPoint recent_[4];
   int n_ = 0;
   bool close_pending_ = false;  // max_points reached: closed at the next Add or Finish
   Candidate pool_[kPoolSize];

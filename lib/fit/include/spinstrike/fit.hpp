@@ -1,9 +1,9 @@
-// spinstrike/fit.hpp — offline fitting and evaluation of the hitting-plane predictors:
-// linear least squares with diagnostics (Eigen QR/SVD, optional Huber via Ceres), seeded
-// train/test splits and k-fold cross-validation, regressors.yml and physics.yml files,
-// the Ceres fits of a flight's state and spin and of the ball/table constants (k_D, k_M,
-// e, mu) from logged flights, and the per-throw evaluation behind evaluate-dataset.
-// Offline (links Ceres, OpenCV core through io). Errors name the file, column or key.
+// spinstrike/fit.hpp — offline fitting of the hitting-plane predictors: linear least
+// squares with diagnostics (Eigen QR/SVD, optional Huber via Ceres), seeded train/test
+// splits and k-fold cross-validation, the regressors of fit-regressors, and the Ceres fits
+// of a flight's state and spin and of the ball/table constants (k_D, k_M, e, mu) from logged
+// flights (fit-physics). The files they write (regressors.yml, physics.yml) are
+// spinstrike/params.hpp's. Offline (links Ceres). Errors name the file, column or key.
 // Formats and models: docs/predict.md.
 #pragma once
 
@@ -15,6 +15,7 @@
 
 #include "spinstrike/base.hpp"
 #include "spinstrike/io.hpp"
+#include "spinstrike/params.hpp"
 #include "spinstrike/predict.hpp"
 
 namespace spinstrike {
@@ -56,73 +57,18 @@ Split SplitIds(std::vector<int> ids, double test_fraction, std::uint64_t seed);
 std::vector<int> FoldAssignment(int n, int folds, std::uint64_t seed);
 
 // ---------------------------------------------------------------------------------------
-// regressors.yml (format spinstrike-regressors, version 1) and physics.yml
-// (spinstrike-physics, version 1). Keys: docs/predict.md.
-
-inline constexpr const char* kRegressorsFormat = "spinstrike-regressors";
-inline constexpr int kRegressorsVersion = 1;
-inline constexpr const char* kPhysicsFormat = "spinstrike-physics";
-inline constexpr int kPhysicsVersion = 1;
-
-// Error statistics of one model on one set: mean |error| and the sd of the signed error
-// (the paper's Tables 3-4 are consistent with this: sd ~ 1.25 x mean |error|), count.
-struct ErrorStats {
-  int n = 0;
-  double mae = 0, sd = 0;
-};
-ErrorStats AbsErrorStats(const std::vector<double>& errors);  // NaN errors are skipped
-
-// What a fitted model's file entry records besides the model.
-struct ModelScores {
-  ErrorStats train, test;
-  double cv_mae = 0, cv_sd = 0;  // k-fold MAE over folds of the training set
-  int folds = 0;
-};
-
-// A regressors.yml: the runtime parameters plus what made them.
-struct RegressorsFile {
-  Regressors regs;
-  Provenance provenance;
-  std::string dataset, dataset_hash;  // the fit's dataset and its fnv1a-64 hash
-  std::string physics_source;         // where the physics constants came from
-  double test_fraction = 0;
-  std::uint64_t seed = 0;
-  int folds = 0;
-  bool robust = false;
-  std::map<std::string, int> counts;  // e.g. "top.train"
-  std::map<std::string, std::vector<int>> split;  // "top.train" -> throw ids
-  std::map<std::string, ModelScores> scores;      // "top.paper.z_hp" -> scores
-};
-
-// Loads and validates everything (format, version, every model's features and coefficient
-// counts, physics ranges); all problems are listed, naming the file and key.
-Result<RegressorsFile> LoadRegressors(const std::string& path);
-Status SaveRegressors(const std::string& path, const RegressorsFile& file);
-
-// physics.yml: the constants fit-physics estimated, with their standard errors.
-struct PhysicsFile {
-  PhysicsParams physics;
-  double k_drag_sd = 0, k_magnus_sd = 0, restitution_sd = 0, friction_sd = 0;
-  int flights = 0, points = 0;
-  double rms_cm = 0;
-  Provenance provenance;
-};
-Result<PhysicsFile> LoadPhysics(const std::string& path);
-Status SavePhysics(const std::string& path, const PhysicsFile& file);
-
-// ---------------------------------------------------------------------------------------
 // Physics fits (Ceres)
 
 // The 11-point fit of the brief with Ceres (offline reference of the runtime
 // EstimateFlight): state at the first point and kw through drag + Magnus, the same priors.
-FlightEstimate FitFlightCeres(const PhysicsParams& physics, const std::vector<MeasuredPoint>& points,
+FlightEstimate FitFlightCeres(const PhysicsParams& physics, const std::vector<WorldPoint>& points,
                               const EstimatorOptions& options);
 
 // One logged flight: its measured points (cm, ms) and an optional spin label.
 struct LoggedFlight {
   int id = 0;
   std::string spin;  // "top", "back", "none" or empty
-  std::vector<MeasuredPoint> points;
+  std::vector<WorldPoint> points;
 };
 
 // Splits a positions log (frame,t_ms,x_cm,y_cm,z_cm; NaN rows skipped) into flights at time
@@ -209,7 +155,7 @@ Result<std::vector<SpinAxisNoise>> EstimateSpinAxisNoise(const std::vector<Logge
                                                          std::uint64_t seed);
 
 // ---------------------------------------------------------------------------------------
-// fit-regressors and evaluate-dataset
+// fit-regressors
 
 struct RegressorFitOptions {
   double test_fraction = 0.23;  // the paper: 364/110 (z, topspin) etc.
@@ -235,43 +181,8 @@ struct RegressorFitOptions {
 Result<RegressorsFile> FitRegressors(const Dataset& dataset, const ThrowPoints* points,
                                      const RegressorFitOptions& options);
 
-// Per-throw predictions of every predictor (NaN where one does not apply).
-struct ThrowEvaluation {
-  int throw_id = 0;
-  SpinClass spin = SpinClass::kTop;        // the dataset's (the model selector)
-  SpinClass spin_pred = SpinClass::kTop;   // = spin (the dataset's classifier)
-  SpinClass spin_physics = SpinClass::kTop;  // sign of the fitted kw_x
-  int spin_true = -1;                      // SpinClass index from a spin_true column, -1 if unknown
-  double spin_rev_s = 0;                   // from a spin_rev_s column, NaN if unknown
-  bool train = false;                      // in the fit's training split
-  std::map<std::string, Prediction> by_predictor;  // "paper", "physics", "hybrid", "refined"
-  Prediction primary;
-  double x_hit = 0, z_hit = 0, t_hit_ms = 0;
-  // The refinement's trace: time to the true contact and errors after each point.
-  std::vector<double> trace_ttc_ms, trace_err_z_cm, trace_err_x_cm, trace_err_t_ms;
-  double refined_ttc_ms = 0;  // true time to contact when the refinement committed
-};
-
-struct EvaluationOptions {
-  bool refine = true;
-};
-// Errors: throws without points when a physics predictor is needed.
-Result<std::vector<ThrowEvaluation>> EvaluateDataset(const Dataset& dataset, const ThrowPoints* points,
-                                                     const RegressorsFile& regs, const EvaluationOptions& options);
-
-// The paper's Tables 3-4 (mean |error| and sd, train and test) for reports.
-struct PaperTableRow {
-  const char* spin;
-  const char* phase;
-  double z_mae_cm, z_sd_cm, t_mae_ms, t_sd_ms;
-};
-const std::vector<PaperTableRow>& PaperTables();
-
 // Writes the fit report (Markdown + plots) of fit-regressors into `dir`.
 Status WriteFitReport(const std::string& dir, const RegressorsFile& file, const Dataset& dataset);
-// Writes the evaluation report of evaluate-dataset into `dir`.
-Status WriteEvaluationReport(const std::string& dir, const std::vector<ThrowEvaluation>& evals,
-                             const RegressorsFile& regs, const std::string& dataset_path, bool same_dataset);
 // Writes the fit-physics report into `dir`.
 Status WritePhysicsReport(const std::string& dir, const PhysicsFitSummary& summary);
 

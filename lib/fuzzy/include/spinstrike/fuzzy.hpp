@@ -20,8 +20,8 @@
 // "forward and downward", topspin). 0 = face vertical, normal along the swing direction.
 //
 // Targets: spinstrike_fuzzy (this header's runtime part; depends on nothing but the C++
-// standard library and spinstrike_base) and spinstrike_fuzzy_io (LoadFuzzyParams /
-// SaveFuzzyParams; offline, links spinstrike_io and OpenCV core).
+// standard library and spinstrike_base) and spinstrike_fuzzy_io (the FLL/FIS exporters).
+// fuzzy.yml is read and written by spinstrike/params.hpp.
 #pragma once
 
 #include <array>
@@ -131,15 +131,7 @@ double AggregateMembership(const FuzzyVariable& output, const std::array<double,
 double ExactCentroid(const FuzzyVariable& output, const std::array<double, kFuzzySets>& strength) noexcept;
 
 // ---------------------------------------------------------------------------------------
-// Offline: fuzzy.yml (link spinstrike_fuzzy_io). Errors name the file and every bad key.
-
-inline constexpr const char* kFuzzyFormat = "spinstrike-fuzzy";
-inline constexpr int kFuzzyVersion = 1;
-
-Result<FuzzyParams> LoadFuzzyParams(const std::string& path);
-// Writes atomically with provenance (command line, input files and their hashes).
-Status SaveFuzzyParams(const std::string& path, const FuzzyParams& params, const std::string& command,
-                       const std::vector<std::string>& input_paths);
+// Offline: exports (link spinstrike_fuzzy_io).
 
 // Exports for peer tools: fuzzylite 6 FLL and MATLAB FIS text of one spin class's engine,
 // inputs `z_hp` and `spin`, output `tilt`, numbers with %.17g (exact round trip).

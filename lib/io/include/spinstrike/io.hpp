@@ -193,33 +193,6 @@ void WriteProvenance(cv::FileStorage& fs, const Provenance& provenance);
 std::string HashFile(const std::string& path);
 
 // ---------------------------------------------------------------------------------------
-// stereo.yml (INTERFACES.md): OpenCV stereo calibration plus the left camera's pose in the
-// world (table) frame. x_world_cm = R_world * x_left_cm + t_world_cm.
-
-struct StereoCalibration {
-  int image_width = 0, image_height = 0;
-  cv::Mat K1, D1, K2, D2;  // 3x3 camera matrices, 1xN distortion (N = 4, 5, 8, 12 or 14)
-  cv::Mat R, T;            // left camera -> right camera (T in cm), as cv::stereoCalibrate
-  cv::Mat E, F;
-  cv::Mat R1, R2, P1, P2, Q;  // cv::stereoRectify of the above
-  double rms_px = 0.0;
-  cv::Mat R_world, t_world_cm;  // world_from_cam_left
-  // Standard deviations where known (empty otherwise), same layout as the values.
-  cv::Mat K1_sd, D1_sd, K2_sd, D2_sd, rvec_sd_deg, T_sd_cm;
-  Provenance provenance;
-};
-
-inline constexpr const char* kStereoFormat = "spinstrike-stereo";
-inline constexpr int kStereoVersion = 1;
-
-// Fills E, F, R1, R2, P1, P2, Q from K/D/R/T (cv::stereoRectify with alpha = 0).
-void CompleteStereoCalibration(StereoCalibration& calib);
-Status SaveStereoCalibration(const std::string& path, const StereoCalibration& calib);
-// Validates everything (format, version, sizes, finiteness, R orthonormal) and lists all
-// problems in one Error.
-Result<StereoCalibration> LoadStereoCalibration(const std::string& path);
-
-// ---------------------------------------------------------------------------------------
 // Dataset CSV (INTERFACES.md): one row per throw, written by extract-dataset and read by
 // fit-regressors, tune-fuzzy and evaluate-dataset. Points are counted from the throw's
 // first valid stereo measurement (1-based); *_11 values are at point 11; t_hit_ms counts
@@ -260,10 +233,7 @@ Status WriteDataset(const std::string& path, const Dataset& dataset);
 // `throw,point,t_ms,x_cm,y_cm,z_cm`, point numbered from 1 like the dataset's. Physics-based
 // and refined predictors need the points themselves, not only the point-11 features.
 // Its path is the dataset's with "_points" before the extension (DatasetPointsPath).
-struct ThrowPoint {
-  double t_ms = 0, x_cm = 0, y_cm = 0, z_cm = 0;
-};
-using ThrowPoints = std::map<int, std::vector<ThrowPoint>>;  // throw id -> points in time order
+using ThrowPoints = std::map<int, std::vector<WorldPoint>>;  // throw id -> points in time order
 std::string DatasetPointsPath(const std::string& dataset_path);
 // Errors: missing file or column, non-finite values, points of a throw out of order.
 Result<ThrowPoints> ReadThrowPoints(const std::string& path);

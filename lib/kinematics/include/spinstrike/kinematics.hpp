@@ -21,8 +21,8 @@
 //
 // Units: cm, ms, deg in every name; the time origin is the caller's (the predictors'
 // T_h counts from point 11). Everything in the runtime part is noexcept and allocates
-// nothing. Target spinstrike_kinematics (Eigen only); LoadRobotParams lives in
-// spinstrike_kinematics_io (offline, OpenCV FileStorage).
+// nothing. Target spinstrike_kinematics (Eigen only); robot.yml is read by
+// spinstrike/params.hpp (LoadRobotParams).
 #pragma once
 
 #include <Eigen/Core>
@@ -137,11 +137,5 @@ struct RacketState {
   double swing_deg = 0.0;  // Joint-1 angle phi, 0 in the hitting plane
 };
 RacketState RacketAt(const RobotParams& robot, const StrikePlan& plan, double t_ms) noexcept;
-
-// ---------------------------------------------------------------------------------------
-// Offline: robot.yml (link spinstrike_kinematics_io). Errors name the file and every key.
-inline constexpr const char* kRobotFormat = "spinstrike-robot";
-inline constexpr int kRobotVersion = 1;
-Result<RobotParams> LoadRobotParams(const std::string& path);
 
 }  // namespace spinstrike

@@ -128,10 +128,6 @@ BallState Advance(const PhysicsParams& physics, const BallState& start, double d
 // ---------------------------------------------------------------------------------------
 // State estimation from measured points (runtime, Eigen only)
 
-struct MeasuredPoint {
-  double t_ms = 0, x_cm = 0, y_cm = 0, z_cm = 0;
-};
-
 // A flight segment (no bounce inside) fitted with the drag + Magnus model: the state at
 // the segment's last point and the spin term kw = k_M * w.
 struct FlightEstimate {
@@ -167,7 +163,7 @@ inline constexpr int kMaxEstimatorPoints = 128;
 // Gauss-Newton (Levenberg-damped, Eigen LDLT, fixed-size) fit of initial position,
 // velocity and kw to points[0..n) (3 <= n <= kMaxEstimatorPoints, time order, no bounce).
 // Initial guess from a per-axis quadratic fit. Real-time safe (no allocation).
-FlightEstimate EstimateFlight(const PhysicsParams& physics, const MeasuredPoint* points, int n,
+FlightEstimate EstimateFlight(const PhysicsParams& physics, const WorldPoint* points, int n,
                               const EstimatorOptions& options) noexcept;
 
 // ---------------------------------------------------------------------------------------
@@ -228,7 +224,7 @@ struct PhysicsPrediction {
 // uncertainty at point 11 (several cm) would otherwise turn some of them into a fall past
 // the table, tens of cm off (docs/decisions.md). Real-time safe.
 inline constexpr BounceMode kPredictionBounce = BounceMode::kInfinitePlane;
-PhysicsPrediction PredictPhysics(const Regressors& regs, const MeasuredPoint* points, int n) noexcept;
+PhysicsPrediction PredictPhysics(const Regressors& regs, const WorldPoint* points, int n) noexcept;
 
 // The features of a throw: dataset values plus, when `physics` is given and ok, the physics
 // ones (NaN otherwise).
@@ -261,7 +257,7 @@ class RefiningPredictor {
     bool post_bounce = false;  // the post-bounce fit was used
     bool committed = false;
   };
-  Update AddPoint(const MeasuredPoint& point) noexcept;
+  Update AddPoint(const WorldPoint& point) noexcept;
   void SetFeaturePointPrediction(const Prediction& p) noexcept;
   bool committed() const { return committed_; }
   // The committed prediction, or the latest one if the deadline never came.
@@ -271,7 +267,7 @@ class RefiningPredictor {
   Update Predict() noexcept;
   const Regressors* regs_;
   SpinClass spin_;
-  std::array<MeasuredPoint, kMaxEstimatorPoints> points_{};
+  std::array<WorldPoint, kMaxEstimatorPoints> points_{};
   int n_ = 0;
   double t_feature_ms_ = 0;
   bool committed_ = false;

@@ -14,8 +14,8 @@
 // ClassifySpin), the predictions from spinstrike/predict.hpp (PredictPaper,
 // PredictPhysics, PredictHybrid, RefiningPredictor) exactly as evaluate-dataset calls them.
 //
-// Target spinstrike_runtime: Eigen only. Loading the parameter files (LoadParams) is the
-// offline target spinstrike_runtime_io (spinstrike/runtime_io.hpp).
+// Target spinstrike_runtime: Eigen only. Loading a parameter folder (LoadParamFolder) is
+// spinstrike_params (spinstrike/params.hpp).
 //
 // Real time: Controller::Update is noexcept, allocates nothing and does bounded work
 // (fixed-capacity buffers sized at compile time). A Controller is not thread-safe: one
@@ -42,7 +42,7 @@ namespace spinstrike {
 // Segmenter in spinstrike/features.hpp; same defaults as the dataset's SegmentationOptions).
 using TrackerOptions = SegmentOptions;
 
-// Everything the controller needs, already loaded (LoadParams) or built in code.
+// Everything the controller needs, already loaded (LoadParamFolder) or built in code.
 struct RuntimeParams {
   Regressors regressors;    // regressors.yml
   FuzzyParams fuzzy;        // fuzzy.yml
@@ -50,7 +50,7 @@ struct RuntimeParams {
   FeatureOptions features;  // point-11 features (extract-dataset's options)
   SpinOptions spin;         // spin classifier over the first feature_point points
   TrackerOptions tracker;
-  // stereo.yml (LoadParams: when present): needed only for UpdateStereo(const StereoFrame&).
+  // stereo.yml (LoadParamFolder: when present): needed only for UpdateStereo(const StereoFrame&).
   std::optional<StereoGeometry> stereo;
   TriangulationOptions triangulation;  // extract-dataset's stereo options
   bool refine = true;       // refine after the feature point (one physics fit per frame)
@@ -155,7 +155,7 @@ class Controller {
 
   // The planning step alone over a throw's first points (benchmarks, tests): features,
   // spin, the predictors, tilt, kinematics. points[0] is point 1; count >= feature_point.
-  StrikeCommand Plan(const TrackPoint* points, int count) const noexcept;
+  StrikeCommand Plan(const WorldPoint* points, int count) const noexcept;
 
   Controller(const Controller&) = delete;
   Controller& operator=(const Controller&) = delete;
@@ -166,7 +166,7 @@ class Controller {
   static constexpr int kMaxTrack = kMaxEstimatorPoints;
 
   void Apply(const Segmenter::Step& step) noexcept;  // the segmenter's verdict on a frame
-  void Append(const TrackPoint& p) noexcept;
+  void Append(const WorldPoint& p) noexcept;
   void StartTrack() noexcept;
   void Close() noexcept;
 
@@ -182,7 +182,7 @@ class Controller {
   StereoPoint last_stereo_;
 
   Segmenter segmenter_;                        // the extract-dataset segmentation
-  std::array<TrackPoint, kMaxTrack> track_{};  // the first kMaxTrack points of the throw
+  std::array<WorldPoint, kMaxTrack> track_{};  // the first kMaxTrack points of the throw
   int n_ = 0;                                   // points in the throw (may exceed kMaxTrack)
   bool have_last_t_ = false;
   double last_t_ms_ = 0;

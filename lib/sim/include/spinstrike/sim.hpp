@@ -19,6 +19,7 @@
 
 #include "spinstrike/base.hpp"
 #include "spinstrike/io.hpp"
+#include "spinstrike/params.hpp"
 #include "spinstrike/physics.hpp"
 
 namespace spinstrike {
@@ -213,7 +214,7 @@ struct SimulationOptions {
   // holds for the frames it was in flight (both cameras detected something and it
   // triangulated; false detections included), in time order; an Error stops the run.
   // The closed-loop strike simulation runs here.
-  std::function<Status(const SimulatedThrow&, const std::vector<ThrowPoint>&)> on_throw;
+  std::function<Status(const SimulatedThrow&, const std::vector<WorldPoint>&)> on_throw;
 };
 
 struct SpinSummary {

@@ -9,8 +9,8 @@
 // Units: cm, cm/s, ms, deg in names that say so; BallState is SI (spinstrike/physics.hpp).
 //
 // Targets: spinstrike_strike (judge and ideal tilt: physics + kinematics, Eigen and
-// header-only Boost.Math; no OpenCV, no Ceres) and spinstrike_strike_sim (strike.yml, the
-// parameter folder and the closed loop on simulated throws; offline, links sim and io).
+// header-only Boost.Math; no OpenCV, no Ceres) and spinstrike_strike_sim (the closed
+// loop on simulated throws; offline, links sim and params).
 // docs/strike.md has the models, the verdict rules and the measured tables.
 #pragma once
 
@@ -186,49 +186,23 @@ struct PredictionErrors {
 };
 
 // ---------------------------------------------------------------------------------------
-// Offline: strike.yml, the parameter folder, the closed loop (link spinstrike_strike_sim).
+// Offline: the closed loop (link spinstrike_strike_sim; strike.yml and the parameter folder
+// are spinstrike/params.hpp's).
 
 class Rng;              // spinstrike/sim.hpp
 struct SimulatedThrow;  // spinstrike/sim.hpp
-struct ThrowPoint;      // spinstrike/io.hpp
-
-inline constexpr const char* kStrikeFormat = "spinstrike-strike";
-inline constexpr int kStrikeVersion = 1;
-
-// strike.yml: racket (radius, restitution, friction), contact scan step, ideal-tilt
-// target, and the truth+error predictor's error sizes. Ball and table come from the
-// scenario (simulate) or the defaults (tune-fuzzy without --scenario).
-struct StrikeConfig {
-  StrikeModel model;
-  IdealTiltOptions ideal;
-  PredictionErrors errors;
-};
-Result<StrikeConfig> LoadStrikeConfig(const std::string& path);
-
-// A --params folder: fuzzy.yml and robot.yml are required; strike.yml is optional (the
-// built-in defaults, equal to configs/strike.yml, otherwise); regressors.yml and
-// stereo.yml are recognised (for the predictors) and not read here. Any other *.yml or
-// *.yaml file is an error naming it (a typo such as fuzy.yml must not be ignored).
-struct ParamsFolder {
-  std::string dir;
-  FuzzyParams fuzzy;
-  RobotParams robot;
-  StrikeConfig strike;
-  bool has_strike_file = false;
-  std::vector<std::string> files;  // the files read, for provenance
-};
-Result<ParamsFolder> LoadParamsFolder(const std::string& dir);
+struct ParamFolder;     // spinstrike/params.hpp
 
 // The "truth + error" predictor: the simulator's true hitting-plane crossing and T_h plus
 // Gaussian errors of the given sizes, the spin class from the truth (flipped with
 // misclassify_prob) and the spin strength |a_z/v_y| of the true Magnus acceleration at
 // point 11, plus noise. Point 11 is the 11th observed (triangulated) point of the throw;
 // invalid when there are fewer than 11 or the ball never reaches the plane.
-ContactPrediction PredictTruthPlusError(const SimulatedThrow& ball, const std::vector<ThrowPoint>& observed,
+ContactPrediction PredictTruthPlusError(const SimulatedThrow& ball, const std::vector<WorldPoint>& observed,
                                         const BallModel& model, const PredictionErrors& errors, Rng& rng);
 
 // Time (ms, log clock) of the 11th observed point, NaN when there are fewer.
-double Point11TimeMs(const std::vector<ThrowPoint>& observed);
+double Point11TimeMs(const std::vector<WorldPoint>& observed);
 
 // One strikes.csv row (INTERFACES.md) and what led to it.
 struct StrikeRecord {
@@ -259,7 +233,7 @@ struct StrikeTable {
 // Prediction from one simulated throw and its observed points (the seam where the real
 // predictors plug in).
 using StrikePredictor =
-    std::function<ContactPrediction(const SimulatedThrow& ball, const std::vector<ThrowPoint>& observed)>;
+    std::function<ContactPrediction(const SimulatedThrow& ball, const std::vector<WorldPoint>& observed)>;
 
 // The real runtime predictors on the points the rig triangulated for a throw
 // (docs/strike.md "The prediction seam"): point-11 features and the spin class by
@@ -273,17 +247,17 @@ enum class ObservedPredictor { kPaper, kPhysics, kHybrid, kRefined };
 const char* ToString(ObservedPredictor kind) noexcept;  // paper, physics, hybrid, refined
 bool ObservedPredictorFromString(const std::string& text, ObservedPredictor* kind) noexcept;
 ContactPrediction PredictFromObserved(const Regressors& regs, ObservedPredictor kind,
-                                      const std::vector<ThrowPoint>& observed);
+                                      const std::vector<WorldPoint>& observed);
 
 // The closed loop on simulated throws: prediction -> fuzzy tilt -> PlanStrike -> judge.
 // Invariant: the controller was built from params.fuzzy (Create checks).
 class ClosedLoopStriker {
  public:
-  static Result<ClosedLoopStriker> Create(const ParamsFolder& params, const StrikeModel& model,
+  static Result<ClosedLoopStriker> Create(const ParamFolder& params, const StrikeModel& model,
                                           StrikePredictor predictor);
   // Strikes one throw and records it. Throws that are not top/back are recorded as
   // misses with plan_status "no spin class".
-  const StrikeRecord& Strike(const SimulatedThrow& ball, const std::vector<ThrowPoint>& observed);
+  const StrikeRecord& Strike(const SimulatedThrow& ball, const std::vector<WorldPoint>& observed);
   const std::vector<StrikeRecord>& records() const { return records_; }
   const StrikeTable& table() const { return table_; }
   // strikes.csv: throw,spin,launch_deg,success,reason,contact_err_cm,t_err_ms,land_x_cm,
@@ -291,7 +265,7 @@ class ClosedLoopStriker {
   Status WriteCsv(const std::string& path) const;
 
  private:
-  ClosedLoopStriker(const ParamsFolder& params, const StrikeModel& model, TiltController controller,
+  ClosedLoopStriker(const ParamFolder& params, const StrikeModel& model, TiltController controller,
                     StrikePredictor predictor);
   StrikeModel model_;
   RobotParams robot_;

@@ -3,7 +3,7 @@
 // constraint, optimal triangulation and the map into the world (table) frame with
 // stereo.yml's R_world, t_world_cm. Eigen only: the runtime controller triangulates pixel
 // detections with it (Controller::UpdateStereo(const StereoFrame&)), and offline code builds it
-// from stereo.yml through spinstrike/stereo.hpp (MakeStereoTriangulator). Triangulate is
+// from stereo.yml through spinstrike/params.hpp (MakeStereoTriangulator). Triangulate is
 // noexcept and allocates nothing (fixed-size arithmetic); one call per frame, no state.
 //
 // Method. Both detections are undistorted into ideal pixels of K1/K2 by OpenCV's own

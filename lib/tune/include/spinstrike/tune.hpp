@@ -24,6 +24,7 @@
 #include "spinstrike/base.hpp"
 #include "spinstrike/fuzzy.hpp"
 #include "spinstrike/io.hpp"
+#include "spinstrike/params.hpp"
 #include "spinstrike/kinematics.hpp"
 #include "spinstrike/physics.hpp"
 #include "spinstrike/strike.hpp"

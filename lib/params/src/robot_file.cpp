@@ -1,8 +1,7 @@
-// spinstrike_kinematics_io: robot.yml (OpenCV FileStorage through spinstrike_io).
+// robot.yml (spinstrike_params).
 #include <opencv2/core.hpp>
 
-#include "spinstrike/io.hpp"
-#include "spinstrike/kinematics.hpp"
+#include "spinstrike/params.hpp"
 
 namespace spinstrike {
 namespace {

@@ -3,7 +3,7 @@
 
 #include <filesystem>
 
-#include "spinstrike/fit.hpp"
+#include "spinstrike/params.hpp"
 
 namespace spinstrike {
 namespace {

@@ -5,8 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "spinstrike/io.hpp"
-#include "spinstrike/kinematics.hpp"
+#include "spinstrike/params.hpp"
 
 namespace spinstrike {
 namespace {

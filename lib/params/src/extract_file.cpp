@@ -1,6 +1,7 @@
+// extract.yml: the extract-dataset settings (spinstrike_params).
 #include <cmath>
 
-#include "spinstrike/dataset.hpp"
+#include "spinstrike/params.hpp"
 
 namespace spinstrike {
 

@@ -1,10 +1,7 @@
-// strike.yml and the --params folder (spinstrike_strike_sim).
-#include <algorithm>
-#include <filesystem>
+// strike.yml (spinstrike_params).
 #include <opencv2/core.hpp>
 
-#include "spinstrike/io.hpp"
-#include "spinstrike/strike.hpp"
+#include "spinstrike/params.hpp"
 
 namespace spinstrike {
 namespace {
@@ -98,51 +95,6 @@ Result<StrikeConfig> LoadStrikeConfig(const std::string& path) {
   for (const auto& p : problems) rd.Fail(p.substr(0, p.find(": ")), p.substr(p.find(": ") + 2));
   if (!rd.ok()) return rd.ToError();
   return c;
-}
-
-Result<ParamsFolder> LoadParamsFolder(const std::string& dir) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) return Error{dir + ": parameter folder not found (--params)"};
-  static const std::vector<std::string> kKnown = {"fuzzy.yml", "robot.yml", "strike.yml", "regressors.yml",
-                                                  "stereo.yml"};
-  std::vector<std::string> unknown;
-  for (const auto& entry : fs::directory_iterator(dir, ec)) {
-    const std::string name = entry.path().filename().string();
-    const std::string ext = entry.path().extension().string();
-    if ((ext == ".yml" || ext == ".yaml") && std::find(kKnown.begin(), kKnown.end(), name) == kKnown.end())
-      unknown.push_back(name);
-  }
-  if (ec) return Error{dir + ": cannot list the parameter folder: " + ec.message()};
-  if (!unknown.empty()) {
-    std::sort(unknown.begin(), unknown.end());
-    std::string list;
-    for (const auto& u : unknown) list += (list.empty() ? "" : ", ") + u;
-    return Error{dir + ": unknown parameter file(s) " + list +
-                 " (a parameter folder holds fuzzy.yml, robot.yml and optionally strike.yml, regressors.yml, "
-                 "stereo.yml)"};
-  }
-  ParamsFolder p;
-  p.dir = dir;
-  for (const char* required : {"fuzzy.yml", "robot.yml"})
-    if (!fs::exists(JoinPath(dir, required)))
-      return Error{JoinPath(dir, required) + ": missing (a parameter folder needs fuzzy.yml and robot.yml)"};
-  auto fuzzy = LoadFuzzyParams(JoinPath(dir, "fuzzy.yml"));
-  if (!fuzzy) return fuzzy.error();
-  p.fuzzy = *fuzzy;
-  auto robot = LoadRobotParams(JoinPath(dir, "robot.yml"));
-  if (!robot) return robot.error();
-  p.robot = *robot;
-  p.files = {JoinPath(dir, "fuzzy.yml"), JoinPath(dir, "robot.yml")};
-  const std::string strike = JoinPath(dir, "strike.yml");
-  if (fs::exists(strike)) {
-    auto s = LoadStrikeConfig(strike);
-    if (!s) return s.error();
-    p.strike = *s;
-    p.has_strike_file = true;
-    p.files.push_back(strike);
-  }
-  return p;
 }
 
 }  // namespace spinstrike

@@ -1,6 +1,7 @@
-#include "spinstrike/stereo.hpp"
-
+// stereo.yml's OpenCV matrices as the triangulation's Eigen geometry (spinstrike_params).
 #include <cmath>
+
+#include "spinstrike/params.hpp"
 
 namespace spinstrike {
 namespace {

@@ -2,7 +2,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "spinstrike/runtime_io.hpp"
+#include "spinstrike/evaluate.hpp"
 
 namespace spinstrike {
 namespace {

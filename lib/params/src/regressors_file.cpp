@@ -1,9 +1,30 @@
 // regressors.yml and physics.yml (OpenCV FileStorage YAML), validated completely on load.
+#include <algorithm>
 #include <cmath>
 
-#include "spinstrike/fit.hpp"
+#include "spinstrike/params.hpp"
 
 namespace spinstrike {
+
+ErrorStats AbsErrorStats(const std::vector<double>& errors) {
+  ErrorStats s;
+  double sum_abs = 0, sum = 0, sum2 = 0;
+  for (double e : errors) {
+    if (!std::isfinite(e)) continue;
+    ++s.n;
+    sum_abs += std::abs(e);
+    sum += e;
+    sum2 += e * e;
+  }
+  if (s.n == 0) {
+    s.mae = s.sd = std::nan("");
+    return s;
+  }
+  s.mae = sum_abs / s.n;
+  const double mean = sum / s.n;
+  s.sd = s.n > 1 ? std::sqrt(std::max(0.0, (sum2 - s.n * mean * mean) / (s.n - 1))) : 0.0;
+  return s;
+}
 namespace {
 
 const char* kModelNames[] = {"z_hp", "t_h", "x_hp"};

@@ -1,6 +1,7 @@
+// stereo.yml load/save and its derived keys (spinstrike_params).
 #include <opencv2/calib3d.hpp>
 
-#include "spinstrike/io.hpp"
+#include "spinstrike/params.hpp"
 
 namespace spinstrike {
 

@@ -2,7 +2,7 @@
 #include <cmath>
 #include <set>
 
-#include "spinstrike/fit.hpp"
+#include "spinstrike/evaluate.hpp"
 
 namespace spinstrike {
 
@@ -29,7 +29,7 @@ Result<std::vector<ThrowEvaluation>> EvaluateDataset(const Dataset& ds, const Th
       if (key.size() > 6 && key.compare(key.size() - 6, 6, "_train") == 0) train_ids.insert(list.begin(), list.end());
 
   std::vector<ThrowEvaluation> out;
-  std::vector<MeasuredPoint> mp;
+  std::vector<WorldPoint> mp;
   for (const DatasetRow& row : ds.rows) {
     ThrowEvaluation ev;
     ev.throw_id = row.throw_id;
@@ -50,7 +50,7 @@ Result<std::vector<ThrowEvaluation>> EvaluateDataset(const Dataset& ds, const Th
       if (it == points->end() && need_points)
         return Error{DatasetPointsPath(ds.path) + ": no points for throw " + std::to_string(row.throw_id)};
       if (it != points->end())
-        for (const ThrowPoint& p : it->second) mp.push_back({p.t_ms, p.x_cm, p.y_cm, p.z_cm});
+        for (const WorldPoint& p : it->second) mp.push_back({p.t_ms, p.x_cm, p.y_cm, p.z_cm});
       ph = PredictPhysics(regs, mp.data(), static_cast<int>(mp.size()));
     }
     const FeatureVector x = MakeFeatures(f, regs.y_hp_cm, ph.prediction.ok ? &ph : nullptr);

@@ -3,11 +3,28 @@
 
 #include <regex>
 
-#include "spinstrike/io.hpp"
-#include "test_util.hpp"
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "spinstrike/params.hpp"
 
 namespace spinstrike {
 namespace {
+namespace test {
+
+const std::string kDefaultFuzzy = std::string(SPINSTRIKE_SOURCE_DIR) + "/configs/fuzzy-default.yml";
+
+std::string WriteText(const std::string& name, const std::string& text) {
+  auto dir = std::filesystem::temp_directory_path() / ("spinstrike_fuzzy_file_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / name).string();
+  std::ofstream(path) << text;
+  return path;
+}
+
+}  // namespace test
 
 // The default file with one text substitution applied.
 std::string Variant(const std::string& name, const std::string& from, const std::string& to) {
@@ -34,7 +51,7 @@ TEST(FuzzyFile, DefaultFileLoadsAndValidates) {
 }
 
 TEST(FuzzyFile, MissingFileIsAnError) {
-  EXPECT_NE(LoadError(test::TempPath("no-such.yml")).find("file not found"), std::string::npos);
+  EXPECT_NE(LoadError("/nonexistent/no-such.yml").find("file not found"), std::string::npos);
 }
 
 TEST(FuzzyFile, UnknownVersionIsRejected) {

@@ -1,27 +1,33 @@
-// strike.yml and the --params folder: defaults, and every bad input a clear error.
+// strike.yml: the shipped file holds the defaults, and every bad input is a clear error.
 #include <gtest/gtest.h>
 
-#include <filesystem>
+#include <unistd.h>
 
-#include "spinstrike/io.hpp"
-#include "test_util.hpp"
+#include <filesystem>
+#include <fstream>
+
+#include "spinstrike/params.hpp"
 
 namespace spinstrike {
 namespace {
+namespace test {
+
+const std::string kSource = SPINSTRIKE_SOURCE_DIR;
+
+std::string TempPath(const std::string& name) {
+  auto dir = std::filesystem::temp_directory_path() / ("spinstrike_strike_file_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return (dir / name).string();
+}
+
+std::string WriteText(const std::string& path, const std::string& text) {
+  std::ofstream(path) << text;
+  return path;
+}
+
+}  // namespace test
 
 const std::string kStrikeYml = test::kSource + "/configs/strike.yml";
-
-std::string ParamsDir(const std::string& name, bool with_strike = true) {
-  const std::string dir = test::TempPath(name);
-  std::filesystem::create_directories(dir);
-  std::filesystem::copy_file(test::kSource + "/configs/fuzzy-default.yml", dir + "/fuzzy.yml",
-                             std::filesystem::copy_options::overwrite_existing);
-  std::filesystem::copy_file(test::kSource + "/configs/robot.yml", dir + "/robot.yml",
-                             std::filesystem::copy_options::overwrite_existing);
-  if (with_strike)
-    std::filesystem::copy_file(kStrikeYml, dir + "/strike.yml", std::filesystem::copy_options::overwrite_existing);
-  return dir;
-}
 
 TEST(StrikeConfig, TheShippedFileHoldsTheBuiltInDefaults) {
   auto c = LoadStrikeConfig(kStrikeYml);
@@ -70,46 +76,6 @@ TEST(StrikeConfig, ANanOrAnOutOfRangeValueIsAnErrorNamingFileAndKey) {
   auto u = LoadStrikeConfig(test::WriteText(test::TempPath("typo-strike.yml"), text));
   ASSERT_FALSE(u.ok());
   EXPECT_NE(u.error().message.find("rackett"), std::string::npos) << u.error().message;
-}
-
-TEST(ParamsFolder, LoadsFuzzyRobotAndOptionalStrike) {
-  auto p = LoadParamsFolder(ParamsDir("params-ok"));
-  ASSERT_TRUE(p.ok()) << p.error().message;
-  EXPECT_TRUE(p->has_strike_file);
-  EXPECT_EQ(p->files.size(), 3u);
-  auto q = LoadParamsFolder(ParamsDir("params-nostrike", false));
-  ASSERT_TRUE(q.ok()) << q.error().message;
-  EXPECT_FALSE(q->has_strike_file);
-}
-
-TEST(ParamsFolder, AMissingFolderOrFileIsAnErrorNamingIt) {
-  auto none = LoadParamsFolder(test::TempPath("no-such-folder"));
-  ASSERT_FALSE(none.ok());
-  EXPECT_NE(none.error().message.find("no-such-folder"), std::string::npos);
-  const std::string dir = ParamsDir("params-nofuzzy");
-  std::filesystem::remove(dir + "/fuzzy.yml");
-  auto p = LoadParamsFolder(dir);
-  ASSERT_FALSE(p.ok());
-  EXPECT_NE(p.error().message.find(dir + "/fuzzy.yml: missing"), std::string::npos) << p.error().message;
-}
-
-TEST(ParamsFolder, AnUnknownParameterFileIsAnErrorNamingIt) {
-  const std::string dir = ParamsDir("params-typo");
-  std::filesystem::rename(dir + "/strike.yml", dir + "/strikes.yml");
-  auto p = LoadParamsFolder(dir);
-  ASSERT_FALSE(p.ok());
-  EXPECT_NE(p.error().message.find("unknown parameter file(s) strikes.yml"), std::string::npos) << p.error().message;
-}
-
-TEST(ParamsFolder, ABadFileInsideIsReportedWithItsOwnName) {
-  const std::string dir = ParamsDir("params-badrobot");
-  std::string text = *ReadFile(dir + "/robot.yml");
-  text.replace(text.find("l3_cm: 25"), 9, "l3_cm: .nan");
-  test::WriteText(dir + "/robot.yml", text);
-  auto p = LoadParamsFolder(dir);
-  ASSERT_FALSE(p.ok());
-  EXPECT_NE(p.error().message.find(dir + "/robot.yml"), std::string::npos) << p.error().message;
-  EXPECT_NE(p.error().message.find("arm.l3_cm"), std::string::npos) << p.error().message;
 }
 
 }  // namespace

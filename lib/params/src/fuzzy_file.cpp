@@ -1,8 +1,7 @@
-// spinstrike_fuzzy_io: fuzzy.yml load/save (OpenCV FileStorage through spinstrike_io).
+// fuzzy.yml load/save (spinstrike_params).
 #include <opencv2/core.hpp>
 
-#include "spinstrike/fuzzy.hpp"
-#include "spinstrike/io.hpp"
+#include "spinstrike/params.hpp"
 
 namespace spinstrike {
 namespace {

@@ -1,0 +1,208 @@
+// The evaluation report of evaluate-dataset: Markdown with PLplot figures.
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+
+#include "spinstrike/evaluate.hpp"
+#include "spinstrike/report.hpp"
+
+namespace spinstrike {
+namespace {
+
+using report::Fixed;
+
+std::string Cell(const ErrorStats& s, int decimals) {
+  if (s.n == 0) return "—";
+  return Fixed(s.mae, decimals) + " ± " + Fixed(s.sd, decimals) + " (" + std::to_string(s.n) + ")";
+}
+
+const char* kPredictors[] = {"paper", "physics", "hybrid", "refined"};
+
+double Quantity(const Prediction& p, int q) { return !p.ok ? std::nan("") : q == 0 ? p.z_hp_cm : q == 1 ? p.t_h_ms : p.x_hp_cm; }
+double Truth(const ThrowEvaluation& e, int q) { return q == 0 ? e.z_hit : q == 1 ? e.t_hit_ms : e.x_hit; }
+
+}  // namespace
+
+Status WriteEvaluationReport(const std::string& dir, const std::vector<ThrowEvaluation>& evals,
+                             const RegressorsFile& regs, const std::string& dataset_path, bool same_dataset) {
+  if (Status s = EnsureDirectory(dir); !s) return s;
+  report::Markdown md;
+  md.Heading(1, "evaluate-dataset");
+  md.Paragraph("Dataset `" + dataset_path + "`, regressors fitted on `" + regs.dataset + "`. " +
+               (same_dataset ? "Same dataset as the fit: rows are split into the fit's train and test throws."
+                             : "Another dataset than the fit's: every throw is unseen and counted as test.") +
+               " Errors against the dataset's labels (x_hit, z_hit, t_hit_ms); mean |error| ± sd of the signed error (n). "
+               "`paper` = Eq. 6 + Eq. 7/8 with the file's coefficients; `physics` = drag + Magnus fit of points 1.." +
+               std::to_string(regs.regs.feature_point) + " through the Nakashima bounce; `hybrid` = linear models on "
+               "physics-informed features; `refined` = progressive refinement committed " +
+               Fixed(regs.regs.refine.deadline_ms, 0) + " ms before the predicted contact. Primary predictor: " +
+               ToString(regs.regs.primary) + ".");
+  const char* quantity[] = {"z_hp (cm)", "T_h (ms)", "x_hp (cm)"};
+  for (int q = 0; q < 3; ++q) {
+    md.Heading(2, std::string("Mean absolute error of ") + quantity[q]);
+    std::vector<std::string> header = {"spin", "phase"};
+    if (q < 2) header.push_back("Sun et al. 2024");
+    for (const char* p : kPredictors) header.push_back(p);
+    std::vector<std::vector<std::string>> rows;
+    for (const char* spin : {"top", "back"}) {
+      for (const char* phase : {"train", "test"}) {
+        std::vector<std::string> row = {spin, phase};
+        if (q < 2) {
+          std::string paper = "—";
+          for (const auto& r : PaperTables())
+            if (std::string(r.spin) == spin && std::string(r.phase) == phase)
+              paper = q == 0 ? Fixed(r.z_mae_cm, 2) + " ± " + Fixed(r.z_sd_cm, 2) : Fixed(r.t_mae_ms, 2) + " ± " + Fixed(r.t_sd_ms, 2);
+          row.push_back(paper);
+        }
+        bool any = false;
+        for (const char* p : kPredictors) {
+          std::vector<double> err;
+          for (const auto& e : evals) {
+            if (std::string(ToString(e.spin)) != spin || e.train != (std::string(phase) == "train")) continue;
+            auto it = e.by_predictor.find(p);
+            if (it != e.by_predictor.end()) err.push_back(Quantity(it->second, q) - Truth(e, q));
+          }
+          const ErrorStats s = AbsErrorStats(err);
+          any = any || s.n > 0;
+          row.push_back(Cell(s, 2));
+        }
+        if (any) rows.push_back(row);
+      }
+    }
+    md.Table(header, rows);
+  }
+  // Spin classification.
+  bool have_truth = false;
+  for (const auto& e : evals) have_truth = have_truth || e.spin_true >= 0;
+  if (have_truth) {
+    md.Heading(2, "Spin classification (rows: true spin, columns: predicted)");
+    for (int which = 0; which < 2; ++which) {
+      int m[3][3] = {};
+      for (const auto& e : evals)
+        if (e.spin_true >= 0) ++m[e.spin_true][static_cast<int>(which == 0 ? e.spin_pred : e.spin_physics)];
+      std::vector<std::vector<std::string>> rows;
+      for (int t = 0; t < 3; ++t)
+        rows.push_back({ToString(static_cast<SpinClass>(t)), std::to_string(m[t][0]), std::to_string(m[t][1]), std::to_string(m[t][2])});
+      md.Paragraph(which == 0 ? "Dataset classifier (`spin` column, selects the models):"
+                              : "Physics classifier (sign of the fitted k_M w_x):");
+      md.Table({"true \\ predicted", "top", "back", "none"}, rows);
+    }
+  }
+  // Plots.
+  auto split_label = [](const ThrowEvaluation& e) { return !e.train; };
+  {
+    report::Plot plot;
+    plot.title = "z_hp predicted vs actual (test throws)";
+    plot.x_label = "actual z_hit (cm)";
+    plot.y_label = "predicted z_hp (cm)";
+    plot.identity_line = true;
+    plot.equal_axes = true;
+    for (const char* p : {"paper", ToString(regs.regs.primary), "refined"}) {
+      report::Series s;
+      s.label = p;
+      s.style = report::Series::Style::kPoints;
+      for (const auto& e : evals) {
+        if (!split_label(e)) continue;
+        auto it = e.by_predictor.find(p);
+        if (it == e.by_predictor.end() || !it->second.ok) continue;
+        s.x.push_back(e.z_hit);
+        s.y.push_back(it->second.z_hp_cm);
+      }
+      if (!s.x.empty()) plot.series.push_back(s);
+    }
+    if (!plot.series.empty()) {
+      if (Status st = report::WritePng(plot, JoinPath(dir, "z_pred_vs_actual.png")); !st) return st;
+      md.Image("z_pred_vs_actual.png", "z predicted vs actual");
+    }
+  }
+  const char* hist_name[] = {"err_z_hist.png", "err_t_hist.png", "err_x_hist.png"};
+  const char* hist_unit[] = {"z error (cm)", "T_h error (ms)", "x error (cm)"};
+  const double hist_range[] = {6.0, 30.0, 8.0};
+  for (int q = 0; q < 3; ++q) {
+    report::Plot plot;
+    plot.title = std::string("Test error histogram: ") + quantity[q];
+    plot.x_label = hist_unit[q];
+    plot.y_label = "throws";
+    for (const char* p : kPredictors) {
+      std::vector<double> err;
+      for (const auto& e : evals) {
+        if (!split_label(e)) continue;
+        auto it = e.by_predictor.find(p);
+        if (it != e.by_predictor.end()) err.push_back(Quantity(it->second, q) - Truth(e, q));
+      }
+      std::vector<double> finite;
+      for (double v : err)
+        if (std::isfinite(v)) finite.push_back(std::clamp(v, -hist_range[q], hist_range[q]));
+      if (finite.size() > 1) plot.series.push_back(report::Histogram(p, finite, 40, -hist_range[q], hist_range[q]));
+    }
+    if (!plot.series.empty()) {
+      if (Status st = report::WritePng(plot, JoinPath(dir, hist_name[q])); !st) return st;
+      md.Image(hist_name[q], hist_unit[q]);
+    }
+  }
+  {
+    report::Plot plot;
+    plot.title = "z_hp test error vs spin strength";
+    plot.x_label = "true spin (rev/s; backspin negative)";
+    plot.y_label = "z error (cm)";
+    for (const char* p : {"paper", ToString(regs.regs.primary)}) {
+      report::Series s;
+      s.label = p;
+      s.style = report::Series::Style::kPoints;
+      for (const auto& e : evals) {
+        auto it = e.by_predictor.find(p);
+        if (!split_label(e) || !std::isfinite(e.spin_rev_s) || it == e.by_predictor.end() || !it->second.ok) continue;
+        s.x.push_back(e.spin == SpinClass::kBack ? -e.spin_rev_s : e.spin_rev_s);
+        s.y.push_back(it->second.z_hp_cm - e.z_hit);
+      }
+      if (!s.x.empty()) plot.series.push_back(s);
+    }
+    if (!plot.series.empty()) {
+      if (Status st = report::WritePng(plot, JoinPath(dir, "err_vs_spin.png")); !st) return st;
+      md.Image("err_vs_spin.png", "error vs spin");
+    }
+  }
+  {
+    // Refinement: mean |error| in 20 ms bins of the true time to contact.
+    const double bin = 20.0;
+    const int bins = 25;
+    std::vector<double> sum[3], cnt(bins, 0.0);
+    for (auto& s : sum) s.assign(bins, 0.0);
+    for (const auto& e : evals) {
+      if (!split_label(e)) continue;
+      for (size_t i = 0; i < e.trace_ttc_ms.size(); ++i) {
+        const int b = static_cast<int>(e.trace_ttc_ms[i] / bin);
+        if (b < 0 || b >= bins) continue;
+        sum[0][static_cast<size_t>(b)] += std::abs(e.trace_err_z_cm[i]);
+        sum[1][static_cast<size_t>(b)] += std::abs(e.trace_err_t_ms[i]) / 10.0;
+        sum[2][static_cast<size_t>(b)] += std::abs(e.trace_err_x_cm[i]);
+        cnt[static_cast<size_t>(b)] += 1;
+      }
+    }
+    report::Plot plot;
+    plot.title = "Refinement: mean |error| vs time to contact (test throws)";
+    plot.x_label = "time to contact (ms)";
+    plot.y_label = "cm (z, x) or 10 ms (T_h)";
+    const char* labels[] = {"z (cm)", "T_h (10 ms)", "x (cm)"};
+    for (int q = 0; q < 3; ++q) {
+      report::Series s;
+      s.label = labels[q];
+      s.style = report::Series::Style::kLinePoints;
+      for (int b = 0; b < bins; ++b)
+        if (cnt[static_cast<size_t>(b)] >= 3) {
+          s.x.push_back((b + 0.5) * bin);
+          s.y.push_back(sum[q][static_cast<size_t>(b)] / cnt[static_cast<size_t>(b)]);
+        }
+      if (!s.x.empty()) plot.series.push_back(s);
+    }
+    if (!plot.series.empty()) {
+      plot.x_min = 500;
+      plot.x_max = 0;
+      if (Status st = report::WritePng(plot, JoinPath(dir, "refine_err_vs_ttc.png")); !st) return st;
+      md.Image("refine_err_vs_ttc.png", "refinement error vs time to contact");
+    }
+  }
+  return md.Write(JoinPath(dir, "evaluate-dataset.md"));
+}
+
+}  // namespace spinstrike
