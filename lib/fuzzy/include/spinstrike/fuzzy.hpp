@@ -142,9 +142,55 @@ Status SaveFuzzyParams(const std::string& path, const FuzzyParams& params, const
                        const std::vector<std::string>& input_paths);
 
 // Exports for peer tools: fuzzylite 6 FLL and MATLAB FIS text of one spin class's engine,
-// inputs `z_hp` and `spin`, output `tilt`, numbers with %.17g (exact round trip).
-// `resolution` is the Centroid resolution fuzzylite/MATLAB sample with.
-std::string ToFll(const FuzzyParams& params, SpinClass spin, int resolution = 100);
-std::string ToFis(const FuzzyParams& params, SpinClass spin, int resolution = 101);
+// inputs `z_hp` and `spin`, output `tilt`, numbers with %.17g (exact round trip). The sets
+// are the same functions in the peers (Triangle/trimf for a one-point core between two
+// sloped edges, else Trapezoid/trapmf, shoulders included).
+//
+// Centroid sampling, the cause of disagreement: the peers do not integrate the aggregate
+// exactly as Evaluate does, they sample it. fuzzylite's Centroid takes the midpoints of
+// `resolution` = N equal cells of the output range. A set narrower than a cell, or a
+// steep edge, is then caught or missed a whole cell at a time: at fuzzylite's usual 100
+// cells, random valid sets were off by up to 1.8 deg in our property test, or got NaN
+// (no sample inside the aggregate).
+// CentroidSamplingBound proves, for every input, |midpoint centroid - exact| <= B(N):
+//   h = R / N (R = tilt range width); s = the strongest rule's strength, s >= sigma = the
+//   least over each input universe of its largest membership (every set pair has a rule);
+//   A(s) = min over output sets of s w - s^2 q / 2 (w = d - a, q = its two edge widths);
+//   for each output-set edge inside the range (V of them; width r, D = the largest
+//   distance from it to a point of the range, t = 2 (1 + other sets whose support
+//   starts/ends on it)):
+//   short (r <= h, or s_k r <= h: it lies in <= 2 cells; first order):
+//     moment error h^2 (s + (D + h) L) + (h/2)(D + h) min(s, h/r), area error h^2 L + (h/2) min(s, h/r)
+//   long (second order: h^2/8 per unit of slope change, t/r of them):
+//     moment error h^2 t D / (8 r), area error h^2 t / (8 r)        (L = max 1/r of long edges)
+//   plus h^2 V s / 4 of moment error; B(N) = max over s in [sigma, 1] of moment error /
+//   (A(s) - area error), taking per s the better of the two ways to call edges short.
+// T(N) bounds what fuzzylite's 1e-6 tolerance (fl::fuzzylite::macheps) adds: it drops
+// rules firing <= 1e-6 and misreads output samples within 1e-6 of a break point. It is
+// no matter of resolution and exceeds 0.01 deg only when input sets overlap narrowly
+// (sigma small); then evaluate after fl::fuzzylite::setMachEps(1e-12). Not covered: an
+// input within 1e-6 of an input break point, where fuzzylite's comparisons may change
+// that membership by up to 1e-6 / the ramp's width.
+// Both need valid params (ValidateFuzzyParams). Derivation and measurements: docs/fuzzy.md.
+inline constexpr int kMaxCentroidResolution = 100000000;
+struct CentroidSampling {
+  int resolution = 0;           // N, cells over the tilt range (fuzzylite's Centroid resolution)
+  double sampling_deg = 0.0;    // B(N), deg; inf when the bound says nothing
+  double tolerance_deg = 0.0;   // T(N), deg: fuzzylite's tolerances, on top of B(N)
+};
+CentroidSampling CentroidSamplingBound(const FuzzyParams& params, SpinClass spin, int resolution);
+// The first N on a 1% geometric grid from 16 with B(N) <= max_sampling_deg (1e-3 deg, a
+// tenth of the 0.01 deg we promise; the default sets get N = 1478 topspin, 1706 backspin),
+// capped at kMaxCentroidResolution (B may then exceed the target: callers should say so).
+CentroidSampling ChooseCentroidResolution(const FuzzyParams& params, SpinClass spin, double max_sampling_deg = 1e-3);
+
+// resolution 0: ChooseCentroidResolution's N; the FLL description states N, B and T.
+std::string ToFll(const FuzzyParams& params, SpinClass spin, int resolution = 0);
+// MATLAB's evalfis samples at NumSamplePoints evenly spaced points including both range
+// ends. The FIS widens the tilt Range by half a cell each side, so NumSamplePoints = N + 2
+// gives exactly the N midpoints above (plus two points outside every set): the same
+// resolution logic and bound B(N). The header comment names N + 2 and B(N); evalfis's
+// default (101 points) is NOT covered by it.
+std::string ToFis(const FuzzyParams& params, SpinClass spin, int resolution = 0);
 
 }  // namespace spinstrike
