@@ -26,19 +26,37 @@ TEST(ExportFuzzyCommand, WritesFllFilesThatFuzzyliteEvaluatesLikeOurController) 
   const RunResult r = Spinstrike("export-fuzzy --fuzzy " + test::kDefaultFuzzy + " --format fll --out " + dir);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("topspin.fll"), std::string::npos);
-  auto ours = TiltController::Create(test::DefaultParams());
+  const FuzzyParams p = test::DefaultParams();
+  auto ours = TiltController::Create(p);
   ASSERT_TRUE(ours.ok());
   for (SpinClass spin : {SpinClass::kTop, SpinClass::kBack}) {
-    const std::string path = dir + (spin == SpinClass::kTop ? "/topspin.fll" : "/backspin.fll");
+    const std::string name = spin == SpinClass::kTop ? "topspin.fll" : "backspin.fll";
+    const CentroidSampling chosen = ChooseCentroidResolution(p, spin);
+    EXPECT_NE(r.out.find(name + ": Centroid resolution " + std::to_string(chosen.resolution) + ", |fuzzylite"),
+              std::string::npos)
+        << r.out;
     fl::FllImporter importer;
-    std::unique_ptr<fl::Engine> engine(importer.fromFile(path));
+    std::unique_ptr<fl::Engine> engine(importer.fromFile(dir + "/" + name));
     std::string why;
     ASSERT_TRUE(engine->isReady(&why)) << why;
     engine->getInputVariable("z_hp")->setValue(27.3);
     engine->getInputVariable("spin")->setValue(0.44);
     engine->process();
-    EXPECT_NEAR(engine->getOutputVariable("tilt")->getValue(), ours->Evaluate(spin, 27.3, 0.44).tilt_deg, 0.02);
+    EXPECT_NEAR(engine->getOutputVariable("tilt")->getValue(), ours->Evaluate(spin, 27.3, 0.44).tilt_deg, 1e-3);
   }
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+}
+
+TEST(ExportFuzzyCommand, ExplicitResolutionIsWrittenAndATooCoarseOneIsWarnedAbout) {
+  const std::string dir = test::TempPath("fll-coarse");
+  const RunResult r =
+      Spinstrike("export-fuzzy --fuzzy " + test::kDefaultFuzzy + " --format fll --resolution 20 --out " + dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto text = ReadFile(dir + "/backspin.fll");
+  ASSERT_TRUE(text.ok());
+  EXPECT_NE(text->find("defuzzifier: Centroid 20\n"), std::string::npos);
+  EXPECT_NE(r.err.find("warning: backspin.fll: the bound exceeds 0.01 deg (raise --resolution)"), std::string::npos)
+      << r.err;
 }
 
 TEST(ExportFuzzyCommand, WritesMatlabFisFiles) {
@@ -48,6 +66,12 @@ TEST(ExportFuzzyCommand, WritesMatlabFisFiles) {
   auto text = ReadFile(dir + "/backspin.fis");
   ASSERT_TRUE(text.ok());
   EXPECT_NE(text->find("DefuzzMethod='centroid'"), std::string::npos);
+  const int n = ChooseCentroidResolution(test::DefaultParams(), SpinClass::kBack).resolution;
+  EXPECT_NE(text->find("evalfisOptions('NumSamplePoints', " + std::to_string(n + 2) + ")"), std::string::npos);
+  EXPECT_NE(r.out.find("backspin.fis: Centroid resolution " + std::to_string(n) + " (NumSamplePoints " +
+                       std::to_string(n + 2) + "), |evalfis"),
+            std::string::npos)
+      << r.out;
 }
 
 TEST(ExportFuzzyCommand, BadParameterFileExitsOneNamingFileAndKey) {
