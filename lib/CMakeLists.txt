@@ -6,7 +6,7 @@
 #   Eigen + header-only Boost.Math:      strike (the strike judge is physics)
 #   OpenCV core (parameter files):       io, params (installed with the runtime)
 #   OpenCV (offline):                    vision, render, sim, dataset, report, evaluate,
-#                                        strike_sim, fuzzy_io
+#                                        closed_loop, fuzzy_io
 #   Ceres + OpenCV (offline fitting):    calib, fit, tune
 # The executables list what they link in apps/*/CMakeLists.txt.
 file(GLOB SPINSTRIKE_LIB_DIRS CONFIGURE_DEPENDS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} *)

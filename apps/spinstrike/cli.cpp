@@ -90,6 +90,31 @@ std::string ShippedConfigDir() {
   return {};
 }
 
+void AddPredictorOption(CLI::App& sub, std::string& predictor) {
+  sub.add_option("--predictor", predictor,
+                 "What the controller strikes with: refined (default: the point-11 plan of regressors.yml's primary\n"
+                 "predictor, refined with every later point until the commit deadline), or one point-11 predictor\n"
+                 "committed at the plan: hybrid, physics, paper")
+      ->check(CLI::IsMember({"refined", "hybrid", "physics", "paper"}))
+      ->capture_default_str();
+}
+
+Status UsePredictorOption(const std::string& predictor, const std::string& regressors_path, RuntimeParams* params) {
+  StrikePredictor kind = StrikePredictor::kRefined;
+  if (!StrikePredictorFromString(predictor, &kind)) return Error{"--predictor: unknown predictor '" + predictor + "'"};
+  if (std::string why = UsePredictor(kind, params); !why.empty())
+    return Error{regressors_path + ": " + why.substr(why.find(": ") + 2) + " (--predictor " + predictor + ")"};
+  return Status::Ok();
+}
+
+Status DefaultToShipped(std::string* path, const std::string& name) {
+  if (!path->empty()) return Status::Ok();
+  auto shipped = ShippedConfig(name);
+  if (!shipped) return shipped.error();
+  *path = *shipped;
+  return Status::Ok();
+}
+
 Result<std::string> ShippedConfig(const std::string& name) {
   const std::string dir = ShippedConfigDir();
   if (!dir.empty() && std::filesystem::is_regular_file(std::filesystem::path(dir) / name))

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "spinstrike/base.hpp"
+#include "spinstrike/runtime.hpp"
 
 namespace spinstrike::cli {
 
@@ -48,6 +49,15 @@ class Progress {
 std::string ShippedConfigDir();
 // ShippedConfigDir()/name, or an Error naming the places searched.
 Result<std::string> ShippedConfig(const std::string& name);
+// Leaves a given *path alone; an empty one becomes ShippedConfig(name).
+Status DefaultToShipped(std::string* path, const std::string& name);
+
+// --predictor refined|hybrid|physics|paper: which prediction the controller strikes with
+// (spinstrike/runtime.hpp StrikePredictor; the same flag in simulate --strike, replay,
+// evaluate-dataset, tune-fuzzy).
+void AddPredictorOption(CLI::App& sub, std::string& predictor);
+// UsePredictor for the flag's value; an Error names `regressors_path` when it cannot serve it.
+Status UsePredictorOption(const std::string& predictor, const std::string& regressors_path, RuntimeParams* params);
 
 // The command line as one string, for provenance.
 std::string CommandLine();

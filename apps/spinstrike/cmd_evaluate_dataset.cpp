@@ -1,106 +1,96 @@
-// spinstrike evaluate-dataset — every predictor on every throw: predictions CSV + report.
+// spinstrike evaluate-dataset — every throw of a dataset through the runtime controller:
+// predictions CSV + report.
 #include <cmath>
+#include <cstdio>
 #include <iostream>
-#include <optional>
 
 #include "cli.hpp"
 #include "spinstrike/evaluate.hpp"
-#include "spinstrike/fuzzy.hpp"
 
 namespace spinstrike::cli {
 namespace {
 
 void RegisterEvaluateDataset(CLI::App& app, Runner& runner) {
   struct Args {
-    std::string dataset, regressors, fuzzy, predictions, report;
-    bool no_refine = false;
+    std::string dataset, regressors, fuzzy, robot, extract, predictions, report;
+    std::string predictor = "refined";
     CommonOptions common;
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand(
       "evaluate-dataset",
-      "Predict every throw of a dataset with the paper's predictors, the physics, hybrid and refined ones,\n"
-      "and compare with the labels. Writes the predictions CSV (throw,spin,spin_pred,x_hp,z_hp,t_h_ms,\n"
-      "tilt_deg,err_x_cm,err_z_cm,err_t_ms, then x_hp_<p>,z_hp_<p>,t_h_ms_<p> per predictor and *_refined)\n"
-      "and prints the mean absolute test errors; --report adds tables like the paper's Tables 3-4 and plots.\n"
+      "Run every throw of a dataset through the robot's runtime controller (the measured points of its\n"
+      "_points.csv, frame by frame: spin class, the paper's, physics, hybrid and refined predictors, fuzzy\n"
+      "tilt, swing), and compare with the labels. Writes the predictions CSV (throw,spin,spin_pred,x_hp,z_hp,\n"
+      "t_h_ms,tilt_deg,err_x_cm,err_z_cm,err_t_ms, x_hp_<p>,z_hp_<p>,t_h_ms_<p> per predictor, the tilt\n"
+      "controller's inputs tilt_z_cm,tilt_spin_per_s, the command) and prints the mean absolute test errors;\n"
+      "--report adds tables like the paper's Tables 3-4 and plots. The same decisions as replay on the log.\n"
       "Example: spinstrike evaluate-dataset --dataset out/dataset.csv --regressors out/regressors.yml\n"
-      "         --predictions out/predictions.csv --report reports/evaluation");
+      "         --fuzzy out/fuzzy.yml --predictions out/predictions.csv --report reports/evaluation");
   sub->add_option("--dataset", args->dataset, "Dataset CSV (its _points.csv is read too)")->required();
   sub->add_option("--regressors", args->regressors, "regressors.yml (fit-regressors or configs/paper-regressors.yml)")
       ->required();
-  sub->add_option("--fuzzy", args->fuzzy, "fuzzy.yml: tilt_deg from the primary z_hp and |az_vy11| (empty without it)");
+  sub->add_option("--fuzzy", args->fuzzy, "fuzzy.yml of the tilt (default: the shipped configs/fuzzy-default.yml)");
+  sub->add_option("--robot", args->robot, "robot.yml (default: the shipped configs/robot.yml)");
+  sub->add_option("--extract-config", args->extract,
+                  "The extract-dataset config the dataset was made with (default: the built-in settings)");
   sub->add_option("--predictions", args->predictions, "Predictions CSV to write")->required();
   sub->add_option("--report", args->report, "Folder for the evaluation report (Markdown + PNG)");
-  sub->add_flag("--no-refine", args->no_refine, "Skip the progressive refinement");
+  AddPredictorOption(*sub, args->predictor);
   AddCommonOptions(*sub, args->common);
   sub->callback([args, &runner] {
     runner = [args]() -> int {
       const std::string cmd = "evaluate-dataset";
+      for (auto [path, name] : {std::pair{&args->robot, "robot.yml"}, {&args->fuzzy, "fuzzy-default.yml"}})
+        if (Status s = DefaultToShipped(path, name); !s) return Fail(cmd, s.error());
       auto regs = LoadRegressors(args->regressors);
       if (!regs) return Fail(cmd, regs.error());
-      // tilt_deg: the fuzzy controller on the primary prediction's z_hp and |az_vy11|, per
-      // the dataset's (predicted) spin class; empty without --fuzzy or for spin none.
-      std::optional<TiltController> controller;
-      if (!args->fuzzy.empty()) {
-        auto fuzzy = LoadFuzzyParams(args->fuzzy);
-        if (!fuzzy) return Fail(cmd, fuzzy.error());
-        auto c = TiltController::Create(*fuzzy);
-        if (!c) return Fail(cmd, Error{args->fuzzy + ": " + c.error().message});
-        controller = std::move(*c);
+      RuntimeParams params;
+      params.regressors = regs->regs;
+      auto fuzzy = LoadFuzzyParams(args->fuzzy);
+      if (!fuzzy) return Fail(cmd, fuzzy.error());
+      params.fuzzy = *fuzzy;
+      auto robot = LoadRobotParams(args->robot);
+      if (!robot) return Fail(cmd, robot.error());
+      params.robot = *robot;
+      ExtractionOptions extract;
+      extract.features.point = regs->regs.feature_point;
+      if (!args->extract.empty()) {
+        auto e = LoadExtractionOptions(args->extract);
+        if (!e) return Fail(cmd, e.error());
+        extract = *e;
       }
+      UseExtractionOptions(extract, &params);
+      if (Status s = UsePredictorOption(args->predictor, args->regressors, &params); !s) return Fail(cmd, s.error());
+      params.all_predictors = true;
       auto ds = ReadDataset(args->dataset);
       if (!ds) return Fail(cmd, ds.error());
       const std::string points_path = DatasetPointsPath(args->dataset);
-      Result<ThrowPoints> points = ThrowPoints{};
-      const bool have_points = ReadFile(points_path).ok();
-      if (have_points) {
-        points = ReadThrowPoints(points_path);
-        if (!points) return Fail(cmd, points.error());
-      }
-      EvaluationOptions eo;
-      eo.refine = !args->no_refine && have_points;
+      auto points = ReadThrowPoints(points_path);
+      if (!points) return Fail(cmd, Error{points.error().message + " (the controller runs on the throws' points)"});
       Progress progress("evaluating", args->common.quiet);
-      auto evals = EvaluateDataset(*ds, have_points ? &*points : nullptr, *regs, eo);
+      auto evals = EvaluateDataset(*ds, *points, params, &*regs, [&](int done, int total) { progress.Update(done, total); });
       progress.Done();
       if (!evals) return Fail(cmd, evals.error());
-      std::vector<std::string> predictors = {"paper"};
-      if (have_points) predictors.push_back("physics");
-      if (regs->regs.HasHybrid()) predictors.push_back("hybrid");
-      if (eo.refine) predictors.push_back("refined");
-      std::vector<std::string> header = {"throw", "spin", "spin_pred", "spin_physics", "x_hp", "z_hp", "t_h_ms",
-                                         "tilt_deg", "err_x_cm", "err_z_cm", "err_t_ms"};
-      for (const auto& p : predictors)
-        for (const char* q : {"x_hp_", "z_hp_", "t_h_ms_"}) header.push_back(q + p);
-      auto csv = CsvWriter::Open(args->predictions, header, 8);
-      if (!csv) return Fail(cmd, csv.error());
-      const double nan = std::nan("");
-      for (size_t k = 0; k < evals->size(); ++k) {
-        const ThrowEvaluation& e = (*evals)[k];
-        const Prediction& p = e.primary;
-        double tilt = nan;
-        if (controller && p.ok && e.spin_pred != SpinClass::kNone) {
-          const TiltResult t = controller->Evaluate(e.spin_pred, p.z_hp_cm, std::abs(ds->rows[k].az_vy11));
-          if (t.status == TiltStatus::kOk) tilt = t.tilt_deg;
-        }
-        std::vector<CsvWriter::Field> row = {e.throw_id, ToString(e.spin), ToString(e.spin_pred), ToString(e.spin_physics),
-                                             p.ok ? p.x_hp_cm : nan, p.ok ? p.z_hp_cm : nan, p.ok ? p.t_h_ms : nan, tilt,
-                                             p.ok ? p.x_hp_cm - e.x_hit : nan, p.ok ? p.z_hp_cm - e.z_hit : nan,
-                                             p.ok ? p.t_h_ms - e.t_hit_ms : nan};
-        for (const auto& name : predictors) {
-          auto it = e.by_predictor.find(name);
-          const bool ok = it != e.by_predictor.end() && it->second.ok;
-          row.emplace_back(ok ? it->second.x_hp_cm : nan);
-          row.emplace_back(ok ? it->second.z_hp_cm : nan);
-          row.emplace_back(ok ? it->second.t_h_ms : nan);
-        }
-        csv->Row(row);
-      }
-      if (Status s = csv->Commit(); !s) return Fail(cmd, s.error());
+      std::vector<PredictionRow> rows;
+      rows.reserve(evals->size());
+      for (const ThrowEvaluation& e : *evals)
+        rows.push_back({e.throw_id, ToString(e.spin), &e.decision, true, e.x_hit, e.z_hit, e.t_hit_ms});
+      if (Status s = WritePredictionsCsv(args->predictions, rows); !s) return Fail(cmd, s.error());
       const bool same = !regs->dataset_hash.empty() && regs->dataset_hash == HashFile(args->dataset);
       if (!args->report.empty())
         if (Status s = WriteEvaluationReport(args->report, *evals, *regs, args->dataset, same); !s) return Fail(cmd, s.error());
-      std::cout << "evaluate-dataset: " << evals->size() << " throws, primary predictor " << ToString(regs->regs.primary)
+      int planned = 0, undecided = 0;
+      for (const ThrowEvaluation& e : *evals) {
+        planned += e.decision.planned;
+        undecided += e.decision.planned && e.decision.first.spin_from_physics;
+      }
+      std::cout << "evaluate-dataset: " << evals->size() << " throws, " << planned << " planned (" << undecided
+                << " with the spin class undecided at point 11), primary predictor " << ToString(regs->regs.primary)
                 << (same ? " (test throws of the fit's split)" : " (all throws unseen)") << "\n";
+      std::vector<std::string> predictors = {"paper", "physics"};
+      if (regs->regs.HasHybrid()) predictors.push_back("hybrid");
+      if (params.refine) predictors.push_back("refined");
       for (const char* spin : {"top", "back"}) {
         for (const auto& name : predictors) {
           std::vector<double> ez, et, ex;

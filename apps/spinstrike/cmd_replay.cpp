@@ -11,6 +11,7 @@ namespace {
 void RegisterReplay(CLI::App& app, Runner& runner) {
   struct Args {
     std::string detections, positions, params, out;
+    std::string predictor = "refined";
     CommonOptions common;
   };
   auto args = std::make_shared<Args>();
@@ -19,8 +20,9 @@ void RegisterReplay(CLI::App& app, Runner& runner) {
       "Run the robot's runtime controller (spinstrike_runtime) frame by frame over a log, as the robot would,\n"
       "and write its strike commands, one row per throw that reached point 11: the predictions CSV of\n"
       "INTERFACES.md (throw,spin,spin_pred,x_hp,z_hp,t_h_ms,tilt_deg, x_hp_<p>,z_hp_<p>,t_h_ms_<p> for paper,\n"
-      "physics, hybrid, refined) plus the command (committed, t11_ms, t_contact_ms, plan_status, Joint-0..5\n"
-      "targets, swing_start_ms). Same features and predictors as extract-dataset/evaluate-dataset.\n"
+      "physics, hybrid, refined, the tilt controller's inputs) plus the command (committed, t11_ms,\n"
+      "t_contact_ms, plan_status, Joint-0..5 targets, swing_start_ms). The same decisions as evaluate-dataset\n"
+      "on the dataset extract-dataset makes of the log, and as simulate --strike.\n"
       "--params DIR holds regressors.yml, fuzzy.yml, robot.yml, stereo.yml (for --detections) and\n"
       "optionally extract.yml (the extract-dataset config the dataset was made with).\n"
       "Example: spinstrike replay --positions out/sim/positions.csv --params out/params --out out/replay.csv");
@@ -29,6 +31,7 @@ void RegisterReplay(CLI::App& app, Runner& runner) {
   det->excludes(pos);
   sub->add_option("--params", args->params, "Parameter folder")->required();
   sub->add_option("--out", args->out, "Predictions CSV to write")->required();
+  AddPredictorOption(*sub, args->predictor);
   AddCommonOptions(*sub, args->common);
   sub->callback([args, &runner] {
     if (args->detections.empty() == args->positions.empty())
@@ -41,18 +44,24 @@ void RegisterReplay(CLI::App& app, Runner& runner) {
       auto params = LoadParamFolder(args->params, need);
       if (!params) return Fail(cmd, params.error());
       params->runtime.all_predictors = true;
+      if (Status s = UsePredictorOption(args->predictor, JoinPath(args->params, "regressors.yml"), &params->runtime); !s)
+        return Fail(cmd, s.error());
       auto controller = Controller::Create(params->runtime);
       if (!controller) return Fail(cmd, controller.error());
       auto source = stereo ? OpenDetectionsLog(args->detections, *params->stereo, params->runtime.triangulation)
                            : OpenPositionsLog(args->positions);
       if (!source) return Fail(cmd, source.error());
       Progress progress("replaying", args->common.quiet);
-      std::vector<ReplayRow> rows;
-      auto sum = Replay(**source, **controller, &rows, [&](long long frames) { progress.Update(frames, 0); });
+      std::vector<ThrowDecision> decisions;
+      auto sum = Replay(**source, **controller, &decisions, [&](long long frames) { progress.Update(frames, 0); });
       progress.Done();
       if (!sum) return Fail(cmd, sum.error());
-      if (rows.empty()) return Fail(cmd, Error{(*source)->name() + ": no throw reached the feature point (" + sum->BriefReport() + ")"});
-      if (Status s = WriteReplayCsv(args->out, rows); !s) return Fail(cmd, s.error());
+      if (decisions.empty())
+        return Fail(cmd, Error{(*source)->name() + ": no throw reached the feature point (" + sum->BriefReport() + ")"});
+      // spin: the controller's final class (every pre-bounce point, extract-dataset's view).
+      std::vector<PredictionRow> rows;
+      for (const ThrowDecision& d : decisions) rows.push_back({d.throw_id, ToString(d.last.spin), &d});
+      if (Status s = WritePredictionsCsv(args->out, rows); !s) return Fail(cmd, s.error());
       if (!args->common.quiet) std::cout << "replay: " << sum->BriefReport() << "\n";
       std::cout << "wrote: " << args->out << std::endl;
       return kExitOk;

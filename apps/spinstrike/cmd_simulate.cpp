@@ -1,47 +1,18 @@
 // spinstrike simulate — the paper's rig in software: launcher, flight, stereo logs, truth.
 #include <iostream>
 #include <memory>
+#include <set>
 
 #include "cli.hpp"
-#include "spinstrike/fit.hpp"
+#include "spinstrike/closed_loop.hpp"
 #include "spinstrike/render.hpp"
 #include "spinstrike/io.hpp"
 #include "spinstrike/params.hpp"
 #include "spinstrike/report.hpp"
 #include "spinstrike/sim.hpp"
-#include "spinstrike/strike.hpp"
 
 namespace spinstrike::cli {
 namespace {
-
-// The predictor of the closed loop. "truth-error": the truth + error stand-in
-// (docs/strike.md) with the error sizes of the folder's strike.yml. Otherwise the real
-// runtime predictor (PredictFromObserved) with the folder's regressors.yml, on the points
-// the rig triangulated for the throw (already in the world frame, so stereo.yml is not
-// needed here).
-Result<StrikePredictor> MakeStrikePredictor(const ParamFolder& params, const Scenario& scenario, std::uint64_t seed,
-                                            const std::string& predictor) {
-  if (predictor == "truth-error") {
-    auto rng = std::make_shared<Rng>(seed ^ 0x5DEECE66DULL);
-    const PredictionErrors errors = params.strike.errors;
-    const BallModel ball = scenario.ball;
-    return StrikePredictor([rng, errors, ball](const SimulatedThrow& th, const std::vector<WorldPoint>& observed) {
-      return PredictTruthPlusError(th, observed, ball, errors, *rng);
-    });
-  }
-  ObservedPredictor kind = ObservedPredictor::kRefined;
-  if (!ObservedPredictorFromString(predictor, &kind)) return Error{"--predictor: unknown predictor '" + predictor + "'"};
-  const std::string path = JoinPath(params.dir, "regressors.yml");
-  if (!params.regressors)
-    return Error{path + ": file not found (--predictor " + predictor +
-                 " needs the folder's regressors.yml from fit-regressors; --predictor truth-error does not)"};
-  if (kind == ObservedPredictor::kHybrid && !params.regressors->regs.HasHybrid())
-    return Error{path + ": models: no hybrid models (fit-regressors without --hybrid?) for --predictor hybrid"};
-  auto regs = std::make_shared<const Regressors>(params.regressors->regs);
-  return StrikePredictor([regs, kind](const SimulatedThrow&, const std::vector<WorldPoint>& observed) {
-    return PredictFromObserved(*regs, kind, observed);
-  });
-}
 
 // The judge's physics: the scenario's ball and table (the truth), the folder's racket.
 StrikeModel StrikeModelFor(const ParamFolder& params, const Scenario& scenario) {
@@ -124,13 +95,24 @@ void RegisterSimulate(CLI::App& app, Runner& runner) {
       if (!scenario) return Fail("simulate", scenario.error());
       std::unique_ptr<ClosedLoopStriker> striker;
       if (args->strike) {
-        auto folder = LoadParamFolder(args->params, {ParamFileKind::kFuzzy, ParamFileKind::kRobot});
+        // The real predictors run the robot's controller (regressors.yml needed); truth-error is
+        // the stand-in (fuzzy.yml and robot.yml only, strike.yml's error sizes).
+        const bool stand_in = args->predictor == "truth-error";
+        std::set<ParamFileKind> need = {ParamFileKind::kFuzzy, ParamFileKind::kRobot};
+        if (!stand_in) need.insert(ParamFileKind::kRegressors);
+        auto folder = LoadParamFolder(args->params, need);
         if (!folder) return Fail("simulate", folder.error());
-        const std::uint64_t seed = args->seed >= 0 ? static_cast<std::uint64_t>(args->seed) : scenario->seed;
-        auto predictor = MakeStrikePredictor(*folder, *scenario, seed, args->predictor);
-        if (!predictor) return Fail("simulate", predictor.error());
-        auto s = ClosedLoopStriker::Create(*folder, StrikeModelFor(*folder, *scenario), std::move(*predictor));
-        if (!s) return Fail("simulate", s.error());
+        const StrikeModel model = StrikeModelFor(*folder, *scenario);
+        Result<ClosedLoopStriker> s = Error{""};
+        if (stand_in) {
+          const std::uint64_t seed = args->seed >= 0 ? static_cast<std::uint64_t>(args->seed) : scenario->seed;
+          s = ClosedLoopStriker::CreateTruthPlusError(folder->runtime, model, folder->strike.errors, seed);
+        } else {
+          if (Status st = UsePredictorOption(args->predictor, JoinPath(args->params, "regressors.yml"), &folder->runtime); !st)
+            return Fail("simulate", st.error());
+          s = ClosedLoopStriker::Create(folder->runtime, model);
+        }
+        if (!s) return Fail("simulate", Error{args->params + ": " + s.error().message});
         striker = std::make_unique<ClosedLoopStriker>(std::move(*s));
       }
       SimulationOptions opt;

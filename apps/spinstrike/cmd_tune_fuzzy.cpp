@@ -14,42 +14,38 @@
 namespace spinstrike::cli {
 namespace {
 
-// The controller inputs of a training throw as the robot sees them: z_hp PREDICTED by
-// `predictor` (evaluate-dataset's code on the dataset and its _points.csv) and the measured
-// spin strength |az_vy11| of point 11. A throw the predictor fails on falls back to the
-// paper predictor (counted in *fallbacks). The ideal tilt stays the truth's.
-Result<TuningInputs> MakeTuningInputs(const Dataset& ds, const RegressorsFile& regs, const std::string& predictor,
-                                      int* fallbacks) {
-  const std::string points_path = DatasetPointsPath(ds.path);
-  const bool have_points = ReadFile(points_path).ok();
-  Result<ThrowPoints> points = ThrowPoints{};
-  if (have_points) points = ReadThrowPoints(points_path);
-  if (!points) return points.error();
-  if (predictor != "paper" && !have_points)
-    return Error{points_path + ": file not found (--predictor " + predictor + " needs the throw points)"};
-  if (predictor == "hybrid" && !regs.regs.HasHybrid())
-    return Error{"regressors: no hybrid models for --predictor hybrid"};
-  EvaluationOptions eo;
-  eo.refine = predictor == "refined";
-  auto evals = EvaluateDataset(ds, have_points ? &*points : nullptr, regs, eo);
+// The controller inputs of a training throw as the robot sees them: the runtime controller
+// (evaluate-dataset's decisions on the dataset and its _points.csv), set up to strike with
+// `predictor` as simulate --strike is, gives the committed command's tilt inputs (z_hp and
+// |az_vy11|). Throws it did not plan are counted in *unplanned and left out. The ideal tilt
+// stays the truth's.
+Result<TuningInputs> MakeTuningInputs(const Dataset& ds, const std::string& regs_path, const RegressorsFile& regs,
+                                      const FuzzyParams& fuzzy, const RobotParams& robot, const std::string& predictor,
+                                      int* unplanned) {
+  auto points = ReadThrowPoints(DatasetPointsPath(ds.path));
+  if (!points) return Error{points.error().message + " (the controller runs on the throws' points)"};
+  RuntimeParams params;
+  params.regressors = regs.regs;
+  params.fuzzy = fuzzy;
+  params.robot = robot;
+  ExtractionOptions extract;
+  extract.features.point = regs.regs.feature_point;
+  UseExtractionOptions(extract, &params);
+  if (Status s = UsePredictorOption(predictor, regs_path, &params); !s) return s.error();
+  auto evals = EvaluateDataset(ds, *points, params, &regs);
   if (!evals) return evals.error();
-  auto z = std::make_shared<std::map<int, double>>();
+  auto inputs = std::make_shared<std::map<int, std::pair<double, double>>>();
   for (const ThrowEvaluation& e : *evals) {
-    auto it = e.by_predictor.find(predictor);
-    if (it != e.by_predictor.end() && it->second.ok && std::isfinite(it->second.z_hp_cm)) {
-      (*z)[e.throw_id] = it->second.z_hp_cm;
-      continue;
-    }
-    auto paper = e.by_predictor.find("paper");
-    if (paper != e.by_predictor.end() && paper->second.ok) {
-      (*z)[e.throw_id] = paper->second.z_hp_cm;
-      ++*fallbacks;
-    }
+    const StrikeCommand& c = e.decision.last;
+    if (e.decision.planned && c.refined.ok && c.tilt_status == TiltStatus::kOk)
+      (*inputs)[e.throw_id] = {c.tilt_z_cm, c.tilt_spin_per_s};
+    else
+      ++*unplanned;
   }
-  return TuningInputs([z](const DatasetRow& row, double* z_hp_cm, double* spin_per_s) {
-    auto it = z->find(row.throw_id);
-    *z_hp_cm = it != z->end() ? it->second : std::nan("");
-    *spin_per_s = std::abs(row.az_vy11);
+  return TuningInputs([inputs](const DatasetRow& row, double* z_hp_cm, double* spin_per_s) {
+    auto it = inputs->find(row.throw_id);
+    *z_hp_cm = it != inputs->end() ? it->second.first : std::nan("");
+    *spin_per_s = it != inputs->end() ? it->second.second : std::nan("");
   });
 }
 
@@ -67,7 +63,8 @@ void RegisterTuneFuzzy(CLI::App& app, Runner& runner) {
   CLI::App* sub = app.add_subcommand(
       "tune-fuzzy",
       "Tune the membership sets of both racket-tilt controllers to the ideal tilts of training throws.\n"
-      "The controller inputs are the z_hp predicted with --regressors (--predictor) and |az_vy11|.\n"
+      "The controller inputs are the runtime controller's (the robot's decision path on the dataset's points,\n"
+      "striking with --predictor): the predicted z_hp and |az_vy11| it commits with.\n"
       "For every top/back throw of --dataset the ideal tilt (the middle of the success window of tilt, or the\n"
       "tilt landing on strike.yml's target) is found in\n"
       "the strike simulation with the true ball at the hitting plane (--truth truth.csv of simulate, or\n"
@@ -79,9 +76,7 @@ void RegisterTuneFuzzy(CLI::App& app, Runner& runner) {
   sub->add_option("--regressors", args->regressors,
                   "regressors.yml: the controller inputs are the predicted z_hp (as the robot sees it)")
       ->required();
-  sub->add_option("--predictor", args->predictor, "Predictor of z_hp: refined (default), hybrid, physics or paper")
-      ->check(CLI::IsMember({"refined", "hybrid", "physics", "paper"}))
-      ->capture_default_str();
+  AddPredictorOption(*sub, args->predictor);
   sub->add_option("--out", args->out, "Tuned fuzzy.yml to write")->required();
   sub->add_option("--truth", args->truth, "truth.csv of spinstrike simulate (ball state at the plane per throw)");
   sub->add_option("--robot", args->robot, "robot.yml (default: the shipped configs/robot.yml)");
@@ -115,12 +110,8 @@ void RegisterTuneFuzzy(CLI::App& app, Runner& runner) {
       if (!dataset) return Fail(cmd, dataset.error());
       auto regs = LoadRegressors(args->regressors);
       if (!regs) return Fail(cmd, regs.error());
-      for (auto [path, name] : {std::pair{&args->robot, "robot.yml"}, {&args->fuzzy, "fuzzy-default.yml"}}) {
-        if (!path->empty()) continue;
-        auto shipped = ShippedConfig(name);
-        if (!shipped) return Fail(cmd, shipped.error());
-        *path = *shipped;
-      }
+      for (auto [path, name] : {std::pair{&args->robot, "robot.yml"}, {&args->fuzzy, "fuzzy-default.yml"}})
+        if (Status s = DefaultToShipped(path, name); !s) return Fail(cmd, s.error());
       auto robot = LoadRobotParams(args->robot);
       if (!robot) return Fail(cmd, robot.error());
       auto start = LoadFuzzyParams(args->fuzzy);
@@ -141,12 +132,11 @@ void RegisterTuneFuzzy(CLI::App& app, Runner& runner) {
       auto states = args->truth.empty() ? DatasetPlaneStates(*dataset, robot->hitting_plane_y_cm)
                                         : ReadTruthPlaneStates(args->truth, robot->hitting_plane_y_cm);
       if (!states) return Fail(cmd, states.error());
-      int fallbacks = 0;
-      auto inputs = MakeTuningInputs(*dataset, *regs, args->predictor, &fallbacks);
+      int unplanned = 0;
+      auto inputs = MakeTuningInputs(*dataset, args->regressors, *regs, *start, *robot, args->predictor, &unplanned);
       if (!inputs) return Fail(cmd, inputs.error());
-      if (fallbacks > 0 && !args->common.quiet)
-        std::cerr << "tune-fuzzy: note: " << fallbacks << " throws use the paper predictor's z_hp (" << args->predictor
-                  << " failed)\n";
+      if (unplanned > 0 && !args->common.quiet)
+        std::cerr << "tune-fuzzy: note: the controller planned no strike for " << unplanned << " throws (left out)\n";
       Progress progress("ideal tilts", args->common.quiet);
       SampleBuildSummary built;
       auto samples = BuildTuningSamples(*dataset, *states, strike.model, *robot, strike.ideal, *inputs,

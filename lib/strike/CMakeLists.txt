@@ -12,11 +12,3 @@ target_link_libraries(spinstrike_strike PUBLIC spinstrike_physics spinstrike_kin
   PRIVATE spinstrike_warnings)
 spinstrike_install(spinstrike_strike)
 
-# spinstrike_strike_sim: the closed loop on simulated throws (offline: the simulator's
-# throws, the parameter folder of spinstrike_params).
-add_library(spinstrike_strike_sim src/closed_loop.cpp src/observed_features.cpp
-  src/observed_predictor.cpp)
-add_library(spinstrike::strike_sim ALIAS spinstrike_strike_sim)
-target_link_libraries(spinstrike_strike_sim PUBLIC spinstrike_strike spinstrike_sim
-  PRIVATE spinstrike_io spinstrike_params spinstrike_predict spinstrike_features
-  spinstrike_dataset spinstrike_warnings)

@@ -35,4 +35,15 @@ inline RuntimeParams ShippedRuntimeParams(PredictorKind primary = PredictorKind:
   return p;
 }
 
+// The runtime parameters evaluate-dataset runs `regs` with by default: the shipped fuzzy sets
+// and robot, the built-in extraction settings at regs' feature point, every predictor.
+inline RuntimeParams EvaluationParams(const Regressors& regs, bool refine = true) {
+  RuntimeParams p = ShippedRuntimeParams(regs.primary, refine, /*all_predictors=*/true);
+  p.regressors = regs;
+  ExtractionOptions extract;
+  extract.features.point = regs.feature_point;
+  UseExtractionOptions(extract, &p);
+  return p;
+}
+
 }  // namespace spinstrike::test

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "sim_dataset.hpp"
+#include "../common/shipped_params.hpp"
 #include "spinstrike/evaluate.hpp"
 #include "spinstrike/fit.hpp"
 
@@ -29,7 +30,7 @@ TEST(Accuracy, HybridAndRefinedPredictorsMeetTheIssueGoalsOnAnUnseenSeed) {
   o.test_fraction = 0.0;
   auto fit = FitRegressors(train->dataset, &train->points, o);
   ASSERT_TRUE(fit.ok()) << fit.error().message;
-  auto evals = EvaluateDataset(test->dataset, &test->points, *fit, EvaluationOptions{});
+  auto evals = EvaluateDataset(test->dataset, test->points, test::EvaluationParams(fit->regs), &*fit);
   ASSERT_TRUE(evals.ok());
   for (SpinClass spin : {SpinClass::kTop, SpinClass::kBack}) {
     std::map<std::string, std::vector<double>> ez, et, ex;

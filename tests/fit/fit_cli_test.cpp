@@ -49,8 +49,7 @@ TEST(FitRegressorsCli, WritesRegressorsAndAReportThenEvaluateWritesPredictions) 
           rep + " --quiet");
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string csv = *ReadFile(pred);
-  EXPECT_EQ(csv.rfind("throw,spin,spin_pred,spin_physics,x_hp,z_hp,t_h_ms,tilt_deg,err_x_cm,err_z_cm,err_t_ms,x_hp_paper", 0),
-            0u)
+  EXPECT_EQ(csv.rfind("throw,spin,spin_pred,x_hp,z_hp,t_h_ms,tilt_deg,err_x_cm,err_z_cm,err_t_ms,x_hp_paper", 0), 0u)
       << csv.substr(0, 200);
   EXPECT_NE(csv.find("t_h_ms_refined"), std::string::npos);
   const std::string md = *ReadFile(rep + "/evaluate-dataset.md");

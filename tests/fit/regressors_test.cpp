@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "sim_dataset.hpp"
+#include "../common/shipped_params.hpp"
 #include "spinstrike/evaluate.hpp"
 #include "spinstrike/fit.hpp"
 
@@ -96,7 +97,7 @@ TEST(EvaluateDataset, MarksTheFitsTrainingThrowsAndRefinesEveryThrow) {
   const auto& ds = Small();
   auto fit = FitRegressors(ds.dataset, &ds.points, Options());
   ASSERT_TRUE(fit.ok());
-  auto evals = EvaluateDataset(ds.dataset, &ds.points, *fit, EvaluationOptions{});
+  auto evals = EvaluateDataset(ds.dataset, ds.points, test::EvaluationParams(fit->regs), &*fit);
   ASSERT_TRUE(evals.ok()) << evals.error().message;
   int train = 0, refined = 0, correct_spin = 0;
   for (const auto& e : *evals) {
@@ -107,7 +108,7 @@ TEST(EvaluateDataset, MarksTheFitsTrainingThrowsAndRefinesEveryThrow) {
       EXPECT_LT(std::abs(r.z_hp_cm - e.z_hit), 3.0);
       EXPECT_GT(e.refined_ttc_ms, 60.0);  // committed near the 100 ms deadline, not at contact
     }
-    correct_spin += e.spin_true == static_cast<int>(e.spin_pred);
+    correct_spin += e.spin_true == static_cast<int>(e.decision.last.plan_spin);
   }
   EXPECT_EQ(train, fit->counts["top_train"] + fit->counts["back_train"]);
   EXPECT_EQ(refined, static_cast<int>(evals->size()));

@@ -8,4 +8,4 @@ spinstrike_test(fuzzy_test SOURCES rules_test.cpp controller_test.cpp
 spinstrike_test(fuzzylite_test SOURCES fuzzylite_test.cpp
   LIBS spinstrike_fuzzy spinstrike_fuzzy_io spinstrike_params PkgConfig::FUZZYLITE)
 spinstrike_test(fuzzy_cli_test SOURCES fuzzy_cli_test.cpp
-  LIBS spinstrike_fuzzy spinstrike_fuzzy_io spinstrike_params PkgConfig::FUZZYLITE LABELS cli)
+  LIBS spinstrike_fuzzy spinstrike_fuzzy_io spinstrike_params spinstrike_test_fixtures PkgConfig::FUZZYLITE LABELS cli)

@@ -6,9 +6,11 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <memory>
 
 #include "../common/run_spinstrike.hpp"
+#include "sim_dataset.hpp"
 #include "spinstrike/io.hpp"
 #include "test_util.hpp"
 
@@ -89,6 +91,65 @@ TEST(ExportFuzzyCommand, UnknownFormatIsBadUsageAndHelpWorks) {
   const RunResult help = Spinstrike("export-fuzzy --help");
   EXPECT_EQ(help.code, 0);
   EXPECT_NE(help.out.find("--quiet"), std::string::npos);
+}
+
+// The tilt is reproducible: on a whole dataset, with sets tuned by tune-fuzzy (not only the
+// defaults), fuzzylite on the exported FLL of each row's tilt controller (plan_spin), fed the
+// row's own tilt_z_cm and tilt_spin_per_s, gives its tilt_deg within 0.01 deg — at the plan
+// and at the commit.
+TEST(ExportFuzzyCommand, FuzzyliteOnTheExportedTunedSetsReproducesEveryPredictionsRowsTilt) {
+  const std::string dir = test::TempPath("fll-dataset");
+  auto ds = testing::SimulatePaperDataset(SPINSTRIKE_SOURCE_DIR, dir, 120, 41);
+  ASSERT_TRUE(ds.ok()) << ds.error().message;
+  const std::string src = SPINSTRIKE_SOURCE_DIR;
+  const std::string regs = src + "/configs/paper-regressors.yml", tuned = dir + "/tuned.yml";
+  RunResult r = test::RunSpinstrike("tune-fuzzy --dataset " + ds->dataset.path + " --regressors " + regs +
+                                        " --truth " + dir + "/truth.csv --scenario " + src +
+                                        "/configs/paper-scenario.yml --out " + tuned + " --iterations 20 --quiet",
+                                    dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto tuned_params = LoadFuzzyParams(tuned);
+  ASSERT_TRUE(tuned_params.ok());
+  const FuzzyParams defaults = test::DefaultParams();
+  EXPECT_NE(tuned_params->top.tilt_deg.sets[2].b, defaults.top.tilt_deg.sets[2].b) << "the sets were tuned";
+  const std::string pred = dir + "/predictions.csv";
+  r = test::RunSpinstrike("evaluate-dataset --dataset " + ds->dataset.path + " --regressors " + regs + " --fuzzy " +
+                              tuned + " --predictions " + pred + " --quiet",
+                          dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = test::RunSpinstrike("export-fuzzy --fuzzy " + tuned + " --format fll --out " + dir + "/fll", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::map<std::string, std::unique_ptr<fl::Engine>> engines;
+  for (const char* spin : {"top", "back"}) {
+    fl::FllImporter importer;
+    engines[spin].reset(importer.fromFile(dir + "/fll/" + std::string(spin) + "spin.fll"));
+    std::string why;
+    ASSERT_TRUE(engines[spin]->isReady(&why)) << why;
+  }
+  auto csv = CsvReader::Open(pred, {"throw", "plan_spin", "tilt_z_cm", "tilt_spin_per_s", "tilt_deg", "plan_spin_refined",
+                                    "tilt_z_cm_refined", "tilt_spin_per_s_refined", "tilt_deg_refined"});
+  ASSERT_TRUE(csv.ok()) << csv.error().message;
+  int rows = 0;
+  double worst = 0;
+  while (*csv->Next()) {
+    for (const char* suffix : {"", "_refined"}) {
+      const std::string spin = csv->Text(csv->Column(std::string("plan_spin") + suffix));
+      const double z = *csv->Number(csv->Column(std::string("tilt_z_cm") + suffix));
+      const double s = *csv->Number(csv->Column(std::string("tilt_spin_per_s") + suffix));
+      const double tilt = *csv->Number(csv->Column(std::string("tilt_deg") + suffix));
+      ASSERT_TRUE(spin == "top" || spin == "back") << "throw " << csv->Text(0) << ": '" << spin << "'";
+      fl::Engine& e = *engines.at(spin);
+      e.getInputVariable("z_hp")->setValue(z);
+      e.getInputVariable("spin")->setValue(s);
+      e.process();
+      const double d = std::abs(e.getOutputVariable("tilt")->getValue() - tilt);
+      EXPECT_LE(d, 0.01) << "throw " << csv->Text(0) << suffix << ": z " << z << " s " << s;
+      worst = std::max(worst, d);
+      ++rows;
+    }
+  }
+  std::printf("fuzzylite on the exported tuned FLL: %d tilts, largest difference %.3g deg\n", rows, worst);
+  EXPECT_GE(rows, 2 * 100);
 }
 
 }  // namespace

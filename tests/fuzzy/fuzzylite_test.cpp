@@ -126,7 +126,9 @@ TEST(FuzzyliteOracle, RandomValidSetsAgreeWithin0p01DegAtTheExportedResolution) 
     ASSERT_TRUE(ours.ok()) << ours.error().message;
     for (SpinClass spin : {SpinClass::kTop, SpinClass::kBack}) {
       const CentroidSampling chosen = ChooseCentroidResolution(p, spin);
-      ASSERT_LE(chosen.sampling_deg, 1e-3);
+      // The target bound, or the cap (the bound is then reported, and the measured
+      // difference below must still hold).
+      if (chosen.resolution < kMaxCentroidResolution) ASSERT_LE(chosen.sampling_deg, 1e-3);
       auto peer = Import(ToFll(p, spin));
       const Worst w = MaxDifferenceAtProbes(*ours, spin, *peer, AffordablePairs(chosen.resolution), rng);
       worst_exported = std::max(worst_exported, w.diff);

@@ -398,6 +398,16 @@ Table EvaluateDataset() {
   r.push_back({"regressors_paper_config_accepted",
                "evaluate-dataset --dataset {F}/dataset.csv --regressors {S}/configs/paper-regressors.yml --predictions {OUT}",
                {}, {}, 0});
+  // The controller runs on the throws' points: without them, or with features that are not
+  // the controller's (a dataset extracted with other settings), the run names the file.
+  r.push_back({"points_missing", "evaluate-dataset --dataset {C}/d.csv " + opts, {{"d.csv", [] { return Fx("dataset.csv"); }}},
+               {"{C}/d_points.csv"}});
+  r.push_back({"dataset_other_extraction_settings", "evaluate-dataset --dataset {C}/d.csv " + opts,
+               {{"d.csv", Csv("dataset.csv", [](const std::string& s) { return SetField(s, 2, "az_vy11", "5"); })},
+                {"d_points.csv", [] { return Fx("dataset_points.csv"); }}},
+               {"{C}/d.csv", "az_vy11", "extract config"}});
+  r.push_back({"extract_config_missing", "evaluate-dataset --dataset {F}/dataset.csv --regressors {F}/regressors.yml "
+               "--predictions {OUT} --extract-config {C}/nothere.yml", {}, {"{C}/nothere.yml"}});
   r.push_back(Unwritable("out_unwritable", "evaluate-dataset --dataset {F}/dataset.csv --regressors {F}/regressors.yml --predictions " +
                                                std::string(kUnwritableFile) + ".csv"));
   return t;

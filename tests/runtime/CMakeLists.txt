@@ -1,3 +1,3 @@
 # The controller is Eigen-only; the tests load its parameters with the offline loaders.
 spinstrike_test(runtime_test SOURCES controller_test.cpp replay_test.cpp replay_cli_test.cpp
-  LIBS spinstrike_evaluate spinstrike_params spinstrike_sim)
+  LIBS spinstrike_evaluate spinstrike_closed_loop spinstrike_params spinstrike_sim)

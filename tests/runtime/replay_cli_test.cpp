@@ -47,7 +47,7 @@ TEST(ReplayCommand, WritesOneCommandPerThrowAndRejectsBadInput) {
     ASSERT_EQ(RunCli(std::string("replay ") + input + " " + log + " --params " + params.string() + " --out " + out, err), 0);
     auto csv = CsvReader::Open(out);
     ASSERT_TRUE(csv.ok());
-    EXPECT_EQ(csv->header(), ReplayColumns());
+    EXPECT_EQ(csv->header(), PredictionColumns());
     int rows = 0;
     while (*csv->Next()) ++rows;
     EXPECT_GE(rows, 6) << input;  // most of the 8 throws reach point 11

@@ -1,11 +1,17 @@
-// One code path: the controller replaying a simulated positions log gives the numbers
-// evaluate-dataset computes from the dataset extract-dataset made of the same log.
+// One decision path: on the same simulated serves, the closed loop (simulate --strike),
+// evaluate-dataset (on the dataset extract-dataset makes of the positions log) and replay
+// (the log frame by frame) make the same decisions — every throw, not only those whose
+// point-11 class is clear, to 1e-6.
 #include <gtest/gtest.h>
+
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <map>
 
+#include "../common/shipped_params.hpp"
+#include "spinstrike/closed_loop.hpp"
 #include "spinstrike/evaluate.hpp"
 #include "spinstrike/sim.hpp"
 
@@ -15,107 +21,135 @@ namespace {
 namespace fs = std::filesystem;
 const std::string kConfigs = std::string(SPINSTRIKE_SOURCE_DIR) + "/configs/";
 
-TEST(Replay, EqualsEvaluateDatasetOnTheSameSimulatedThrows) {
-  const fs::path dir = fs::temp_directory_path() / ("spinstrike_replay_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  auto scenario = LoadScenario(kConfigs + "paper-scenario.yml");
-  ASSERT_TRUE(scenario.ok());
-  SimulationOptions so;
-  so.out_dir = (dir / "sim").string();
-  so.throws = 40;
-  so.seed = 23;
-  ASSERT_TRUE(RunSimulation(*scenario, so).ok());
-  const std::string positions = (dir / "sim" / "positions.csv").string();
-
-  // Offline path: extract-dataset -> files -> evaluate-dataset.
-  auto source = OpenPositionsLog(positions);
-  ASSERT_TRUE(source.ok());
-  auto extracted = ExtractDataset(**source, ExtractionOptions{});
-  ASSERT_TRUE(extracted.ok()) << extracted.error().message;
-  const std::string dataset_path = (dir / "dataset.csv").string();
-  ASSERT_TRUE(WriteDataset(dataset_path, extracted->dataset).ok());
-  ASSERT_TRUE(WriteThrowPoints(DatasetPointsPath(dataset_path), extracted->points).ok());
-  auto dataset = ReadDataset(dataset_path);
-  ASSERT_TRUE(dataset.ok());
-  auto points = ReadThrowPoints(DatasetPointsPath(dataset_path));
-  ASSERT_TRUE(points.ok());
-  auto regs = LoadRegressors(kConfigs + "paper-regressors.yml");
-  ASSERT_TRUE(regs.ok());
-  auto evals = EvaluateDataset(*dataset, &*points, *regs, EvaluationOptions{});
-  ASSERT_TRUE(evals.ok()) << evals.error().message;
-  ASSERT_GE(evals->size(), 30u);
-
-  // Runtime path: a parameter folder, the controller over the same log.
-  const fs::path params = dir / "params";
-  fs::create_directories(params);
-  fs::copy_file(kConfigs + "paper-regressors.yml", params / "regressors.yml");
-  fs::copy_file(kConfigs + "fuzzy-default.yml", params / "fuzzy.yml");
-  fs::copy_file(kConfigs + "robot.yml", params / "robot.yml");
-  fs::copy_file(dir / "sim" / "stereo.yml", params / "stereo.yml");
-  auto set = LoadParamFolder(params.string(), {ParamFileKind::kRegressors, ParamFileKind::kFuzzy, ParamFileKind::kRobot, ParamFileKind::kStereo});
-  ASSERT_TRUE(set.ok()) << set.error().message;
-  set->runtime.all_predictors = true;
-  auto controller = Controller::Create(set->runtime);
-  ASSERT_TRUE(controller.ok());
-  auto replay_source = OpenPositionsLog(positions);
-  ASSERT_TRUE(replay_source.ok());
-  std::vector<ReplayRow> rows;
-  auto sum = Replay(**replay_source, **controller, &rows);
-  ASSERT_TRUE(sum.ok());
-  std::map<int, const ReplayRow*> by_id;
-  for (const ReplayRow& r : rows) by_id[r.throw_id] = &r;
-  ASSERT_TRUE(WriteReplayCsv((dir / "replay.csv").string(), rows).ok());
-
-  int matched = 0, same_spin = 0, same_spin_at_commit = 0, refined_compared = 0;
+// Largest difference seen, and a failure per differing field.
+struct Compare {
   double worst = 0;
-  auto expect_same = [&](const Prediction& offline, const Prediction& runtime, int id, const char* what) {
-    ASSERT_EQ(offline.ok, runtime.ok) << "throw " << id << " " << what;
-    if (!offline.ok) return;
-    EXPECT_NEAR(runtime.x_hp_cm, offline.x_hp_cm, 1e-6) << "throw " << id << " " << what;
-    EXPECT_NEAR(runtime.z_hp_cm, offline.z_hp_cm, 1e-6) << "throw " << id << " " << what;
-    EXPECT_NEAR(runtime.t_h_ms, offline.t_h_ms, 1e-6) << "throw " << id << " " << what;
-    worst = std::max({worst, std::abs(runtime.x_hp_cm - offline.x_hp_cm), std::abs(runtime.z_hp_cm - offline.z_hp_cm),
-                      std::abs(runtime.t_h_ms - offline.t_h_ms)});
-  };
-  for (size_t k = 0; k < evals->size(); ++k) {
-    const ThrowEvaluation& e = (*evals)[k];
-    const DatasetRow& row = dataset->rows[k];
-    auto it = by_id.find(e.throw_id);
-    ASSERT_NE(it, by_id.end()) << "throw " << e.throw_id << " was not planned by the controller";
-    ++matched;
-    const StrikeCommand& first = it->second->first;
-    const StrikeCommand& last = it->second->last;
-    EXPECT_NEAR(first.t11_ms, row.t11_ms, 1e-6);
-    // The physics predictor does not depend on the spin class: equal on every throw.
-    expect_same(e.by_predictor.at("physics"), first.physics, e.throw_id, "physics");
-    // The paper models are chosen by the class; the runtime classifies from the first 11
-    // points, the dataset from all pre-bounce points. Where they agree, equal numbers.
-    // Until the commit the controller re-classifies from the pre-bounce points it has, so the
-    // committed command carries the dataset's class (all pre-bounce points).
-    same_spin_at_commit += last.spin == e.spin;
-    if (first.spin != e.spin)
-      std::printf("  throw %d: point 11 %s (score %.2f, %d points), commit %s (%d points), dataset %s\n", e.throw_id,
-                  ToString(first.spin), first.spin_score, first.spin_points, ToString(last.spin), last.spin_points,
-                  ToString(e.spin));
-    if (first.spin == e.spin) {
-      ++same_spin;
-      expect_same(e.by_predictor.at("paper"), first.paper, e.throw_id, "paper");
-      // The refinement is seeded with the primary prediction at point 11; evaluate-dataset
-      // stops feeding at the labelled contact, the controller at its commit: compare when
-      // the controller's last point came before the contact.
-      if (last.committed && last.t_latest_ms < row.t11_ms + row.t_hit_ms) {
-        ++refined_compared;
-        expect_same(e.by_predictor.at("refined"), last.refined, e.throw_id, "refined");
-      }
+  void Near(double a, double b, const std::string& what) {
+    if (std::isnan(a) && std::isnan(b)) return;
+    EXPECT_NEAR(a, b, 1e-6) << what;
+    if (std::isfinite(a) && std::isfinite(b)) worst = std::max(worst, std::abs(a - b));
+  }
+  void Same(const Prediction& a, const Prediction& b, const std::string& what) {
+    ASSERT_EQ(a.ok, b.ok) << what;
+    if (!a.ok) return;
+    Near(a.x_hp_cm, b.x_hp_cm, what + " x_hp");
+    Near(a.z_hp_cm, b.z_hp_cm, what + " z_hp");
+    Near(a.t_h_ms, b.t_h_ms, what + " t_h");
+  }
+  void Same(const StrikeCommand& a, const StrikeCommand& b, const std::string& what) {
+    EXPECT_EQ(a.ok, b.ok) << what;
+    EXPECT_EQ(a.spin, b.spin) << what;
+    EXPECT_EQ(a.plan_spin, b.plan_spin) << what;
+    EXPECT_EQ(a.spin_from_physics, b.spin_from_physics) << what;
+    EXPECT_EQ(a.committed, b.committed) << what;
+    EXPECT_EQ(a.replans, b.replans) << what;
+    EXPECT_EQ(a.points, b.points) << what;
+    Near(a.t11_ms, b.t11_ms, what + " t11");
+    Same(a.primary, b.primary, what + " primary");
+    Same(a.paper, b.paper, what + " paper");
+    Same(a.physics, b.physics, what + " physics");
+    Same(a.refined, b.refined, what + " refined");
+    Near(a.t_contact_ms, b.t_contact_ms, what + " t_contact");
+    Near(a.tilt_z_cm, b.tilt_z_cm, what + " tilt_z");
+    Near(a.tilt_spin_per_s, b.tilt_spin_per_s, what + " tilt_spin");
+    Near(a.tilt_deg, b.tilt_deg, what + " tilt");
+    if (a.ok && b.ok) {
+      Near(a.plan.rail_x_cm, b.plan.rail_x_cm, what + " rail");
+      Near(a.plan.swing_start_ms, b.plan.swing_start_ms, what + " swing start");
     }
   }
-  std::printf("replay vs evaluate-dataset: %d throws matched, %d same spin class at point 11, %d at the commit, "
-              "%d refined compared, largest difference %.3g\n",
-              matched, same_spin, same_spin_at_commit, refined_compared, worst);
-  EXPECT_GE(same_spin_at_commit, matched - 1);
-  EXPECT_EQ(matched, static_cast<int>(evals->size()));
-  EXPECT_GE(same_spin, matched * 3 / 4);
-  EXPECT_GE(refined_compared, same_spin / 2);
+};
+
+TEST(OneDecisionPath, ClosedLoopEvaluateDatasetAndReplayDecideEveryThrowAlike) {
+  const fs::path dir = fs::temp_directory_path() / ("spinstrike_one_path_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  // A parameter folder, loaded as replay and simulate --strike load it.
+  const fs::path params_dir = dir / "params";
+  fs::create_directories(params_dir);
+  fs::copy_file(kConfigs + "paper-regressors.yml", params_dir / "regressors.yml");
+  fs::copy_file(kConfigs + "fuzzy-default.yml", params_dir / "fuzzy.yml");
+  fs::copy_file(kConfigs + "robot.yml", params_dir / "robot.yml");
+  auto folder = LoadParamFolder(params_dir.string(), {ParamFileKind::kRegressors, ParamFileKind::kFuzzy, ParamFileKind::kRobot});
+  ASSERT_TRUE(folder.ok()) << folder.error().message;
+  auto scenario = LoadScenario(kConfigs + "paper-scenario.yml");
+  ASSERT_TRUE(scenario.ok());
+  StrikeModel model;
+  model.ball = scenario->ball;
+  model.table = scenario->table;
+  model.geometry = scenario->geometry;
+
+  for (StrikePredictor kind : {StrikePredictor::kRefined, StrikePredictor::kPaper}) {
+    SCOPED_TRACE(ToString(kind));
+    RuntimeParams params = folder->runtime;
+    ASSERT_EQ(UsePredictor(kind, &params), "");
+    params.all_predictors = true;
+
+    // The closed loop, during the simulation, on the points the rig triangulated.
+    auto striker = ClosedLoopStriker::Create(params, model);
+    ASSERT_TRUE(striker.ok()) << striker.error().message;
+    SimulationOptions so;
+    so.out_dir = (dir / "sim").string();
+    so.throws = 60;
+    so.seed = 23;
+    so.on_throw = [&](const SimulatedThrow& th, const std::vector<WorldPoint>& observed) {
+      striker->Strike(th, observed);
+      return Status::Ok();
+    };
+    ASSERT_TRUE(RunSimulation(*scenario, so).ok());
+    const std::string positions = (dir / "sim" / "positions.csv").string();
+
+    // evaluate-dataset: extract-dataset -> files -> the controller on every throw's points.
+    auto source = OpenPositionsLog(positions);
+    ASSERT_TRUE(source.ok());
+    auto extracted = ExtractDataset(**source, ExtractionOptions{});
+    ASSERT_TRUE(extracted.ok()) << extracted.error().message;
+    const std::string dataset_path = (dir / "dataset.csv").string();
+    ASSERT_TRUE(WriteDataset(dataset_path, extracted->dataset).ok());
+    ASSERT_TRUE(WriteThrowPoints(DatasetPointsPath(dataset_path), extracted->points).ok());
+    auto dataset = ReadDataset(dataset_path);
+    ASSERT_TRUE(dataset.ok());
+    auto points = ReadThrowPoints(DatasetPointsPath(dataset_path));
+    ASSERT_TRUE(points.ok());
+    auto evals = EvaluateDataset(*dataset, *points, params, nullptr);
+    ASSERT_TRUE(evals.ok()) << evals.error().message;
+    ASSERT_GE(evals->size(), 50u);
+
+    // replay: the whole log, frame by frame.
+    auto controller = Controller::Create(params);
+    ASSERT_TRUE(controller.ok());
+    auto replay_source = OpenPositionsLog(positions);
+    ASSERT_TRUE(replay_source.ok());
+    std::vector<ThrowDecision> replayed;
+    ASSERT_TRUE(Replay(**replay_source, **controller, &replayed).ok());
+
+    // Match by the feature point's time (the same frame in all three).
+    std::map<double, const ThrowDecision*> by_t11;
+    for (const ThrowDecision& d : replayed) by_t11[d.first.t11_ms] = &d;
+    std::map<double, const StrikeRecord*> struck;
+    for (const StrikeRecord& r : striker->records())
+      if (r.planned) struck[r.command.t11_ms] = &r;
+    Compare cmp;
+    int undecided = 0, replanned = 0;
+    for (const ThrowEvaluation& e : *evals) {
+      ASSERT_TRUE(e.decision.planned) << "throw " << e.throw_id;
+      const double t11 = e.decision.first.t11_ms;
+      auto r = by_t11.find(t11);
+      ASSERT_NE(r, by_t11.end()) << "throw " << e.throw_id << " was not planned by replay";
+      auto s = struck.find(t11);
+      ASSERT_NE(s, struck.end()) << "throw " << e.throw_id << " was not planned by the closed loop";
+      const std::string id = "throw " + std::to_string(e.throw_id);
+      cmp.Same(e.decision.first, r->second->first, id + " at point 11, evaluate vs replay");
+      cmp.Same(e.decision.last, r->second->last, id + " committed, evaluate vs replay");
+      cmp.Same(e.decision.last, s->second->command, id + " committed, evaluate vs closed loop");
+      undecided += e.decision.first.spin_from_physics;
+      replanned += e.decision.last.replans > 0;
+    }
+    EXPECT_EQ(by_t11.size(), evals->size());
+    std::printf("%s: %zu throws alike in all three paths (largest difference %.3g), %d undecided at point 11, "
+                "%d re-planned\n",
+                ToString(kind), evals->size(), cmp.worst, undecided, replanned);
+    fs::remove_all(dir / "sim");
+  }
   fs::remove_all(dir);
 }
 

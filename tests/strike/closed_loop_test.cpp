@@ -5,6 +5,8 @@
 #include <cmath>
 #include <filesystem>
 
+#include "../common/shipped_params.hpp"
+#include "spinstrike/closed_loop.hpp"
 #include "spinstrike/io.hpp"
 #include "test_util.hpp"
 
@@ -32,12 +34,12 @@ std::vector<Observed> Simulate(int throws, long long seed) {
   return out;
 }
 
-ParamFolder DefaultFolder() {
-  ParamFolder p;
+RuntimeParams DefaultParams() {
+  RuntimeParams p;
   auto fuzzy = LoadFuzzyParams(test::kSource + "/configs/fuzzy-default.yml");
   if (!fuzzy) throw std::runtime_error(fuzzy.error().message);
-  p.runtime.fuzzy = *fuzzy;
-  p.runtime.robot = test::Robot();
+  p.fuzzy = *fuzzy;
+  p.robot = test::Robot();
   return p;
 }
 
@@ -91,11 +93,7 @@ TEST(ClosedLoopStriker, PerfectPredictionsRecordZeroErrorsAndTheTableCountsEvery
   const auto throws = Simulate(30, 8);
   const Scenario sc = test::PaperScenario();
   PredictionErrors exact{0, 0, 0, 0, 0, 0, 0.0, 0.0};
-  auto rng = std::make_shared<Rng>(2);
-  auto striker = ClosedLoopStriker::Create(DefaultFolder(), test::ModelFor(sc),
-                                           [&](const SimulatedThrow& th, const std::vector<WorldPoint>& pts) {
-                                             return PredictTruthPlusError(th, pts, sc.ball, exact, *rng);
-                                           });
+  auto striker = ClosedLoopStriker::CreateTruthPlusError(DefaultParams(), test::ModelFor(sc), exact, 2);
   ASSERT_TRUE(striker.ok()) << striker.error().message;
   for (const auto& o : throws) {
     const StrikeRecord& r = striker->Strike(o.ball, o.points);
@@ -120,6 +118,48 @@ TEST(ClosedLoopStriker, PerfectPredictionsRecordZeroErrorsAndTheTableCountsEvery
     ++rows;
   }
   EXPECT_EQ(rows, 30);
+}
+
+TEST(ClosedLoopStriker, TheControllerStrikesEveryThrowItPlannedAndWritesItsInputs) {
+  // The robot's decision path on the rig's points: the shipped paper regressors, refined.
+  const auto throws = Simulate(40, 9);
+  const Scenario sc = test::PaperScenario();
+  RuntimeParams params = test::ShippedRuntimeParams();
+  ASSERT_EQ(UsePredictor(StrikePredictor::kRefined, &params), "");
+  auto striker = ClosedLoopStriker::Create(params, test::ModelFor(sc));
+  ASSERT_TRUE(striker.ok()) << striker.error().message;
+  int planned = 0, ok = 0, committed = 0;
+  for (const auto& o : throws) {
+    const StrikeRecord& r = striker->Strike(o.ball, o.points);
+    planned += r.planned;
+    committed += r.command.committed;
+    ok += r.judgement.success();
+    if (!r.planned) continue;
+    EXPECT_LT(r.contact_err_cm, 5.0) << "throw " << r.throw_id;
+    EXPECT_LT(std::abs(r.t_err_ms), 30.0) << "throw " << r.throw_id;
+    // The committed command aims at its refined prediction before the contact it predicts.
+    EXPECT_LT(r.command.t_latest_ms, r.command.t_contact_ms) << "throw " << r.throw_id;
+  }
+  EXPECT_GE(planned, 38);
+  EXPECT_EQ(committed, planned);
+  EXPECT_GE(ok, 1);  // the default sets return some balls; Table 5 measures how many
+  const std::string csv = test::TempPath("controller-strikes.csv");
+  ASSERT_TRUE(striker->WriteCsv(csv).ok());
+  auto reader = CsvReader::Open(csv, {"z_hp", "spin_per_s", "tilt_deg", "plan_spin", "spin_pred"});
+  ASSERT_TRUE(reader.ok()) << reader.error().message;
+  auto tilt = TiltController::Create(params.fuzzy);
+  ASSERT_TRUE(tilt.ok());
+  int rows = 0;
+  while (*reader->Next()) {
+    const double z = *reader->Number(reader->Column("z_hp")), s = *reader->Number(reader->Column("spin_per_s"));
+    if (!std::isfinite(z)) continue;
+    SpinClass c;
+    ASSERT_TRUE(SpinClassFromString(reader->Text(reader->Column("plan_spin")), &c));
+    // strikes.csv holds what tune-fuzzy --strikes learns from: the tilt follows from its inputs.
+    EXPECT_NEAR(tilt->Evaluate(c, z, s).tilt_deg, *reader->Number(reader->Column("tilt_deg")), 1e-9);
+    ++rows;
+  }
+  EXPECT_EQ(rows, planned);
 }
 
 }  // namespace

@@ -132,7 +132,7 @@ TEST(WiredClosedLoop, WithoutRegressorsTheRealPredictorsExitOneNamingTheFileAndW
   const RunResult r = Spinstrike("simulate --config " + kScenario + " --out " + out + " --throws 3 --params " + dir +
                                  " --strike --predictor hybrid");
   EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.err.find(dir + "/regressors.yml: file not found"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(dir + "/regressors.yml: missing"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(out + "/strikes.csv"));
   // The stand-in needs none.
   EXPECT_EQ(Spinstrike("simulate --config " + kScenario + " --out " + TempPath("te") + " --throws 3 --params " + dir +
@@ -164,18 +164,20 @@ TEST(WiredClosedLoop, EvaluateDatasetFillsTiltFromTheFuzzyControllerOnThePredict
   ASSERT_TRUE(Train().ok) << Train().why;
   const std::string pred = TempPath("predictions.csv");
   const RunResult r = Spinstrike("evaluate-dataset --dataset " + Train().dataset + " --regressors " + Train().regressors +
-                                 " --fuzzy configs/fuzzy-default.yml --predictions " + pred + " --no-refine --quiet");
+                                 " --fuzzy configs/fuzzy-default.yml --predictions " + pred + " --predictor paper --quiet");
   ASSERT_EQ(r.code, 0) << r.err;
-  auto csv = CsvReader::Open(pred, {"spin_pred", "tilt_deg"});
+  auto csv = CsvReader::Open(pred, {"spin_pred", "plan_spin", "tilt_deg"});
   ASSERT_TRUE(csv.ok()) << csv.error().message;
   int top = 0, back = 0;
   double top_sum = 0, back_sum = 0;
   while (*csv->Next()) {
     const double tilt = Num(*csv, "tilt_deg");
-    if (csv->Text(csv->Column("spin_pred")) == "top") {
+    // An undecided class (spin_pred none) plans with the physics estimate's class (plan_spin).
+    EXPECT_NE(csv->Text(csv->Column("plan_spin")), "none");
+    if (csv->Text(csv->Column("plan_spin")) == "top") {
       ASSERT_TRUE(std::isfinite(tilt));
       ++top, top_sum += tilt;
-    } else if (csv->Text(csv->Column("spin_pred")) == "back") {
+    } else if (csv->Text(csv->Column("plan_spin")) == "back") {
       ASSERT_TRUE(std::isfinite(tilt));
       ++back, back_sum += tilt;
     }

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 
+#include "sim_dataset.hpp"
 #include "tuning_data.hpp"
 #include "../common/run_spinstrike.hpp"
 #include "spinstrike/fuzzy.hpp"
@@ -17,8 +18,17 @@ RunResult Spinstrike(const std::string& args) {
   return test::RunSpinstrike(args, std::filesystem::path(test::TempPath("stdout")).parent_path().string(), test::kSource);
 }
 
-const test::SimulatedData& Data() {
-  static const test::SimulatedData data = test::SimulateDataset("tune-cli", 40, 31);
+// A simulated dataset with its measured points (the controller's inputs) and truth.csv.
+struct CliData {
+  std::string dataset_csv, truth_csv;
+};
+const CliData& Data() {
+  static const CliData data = [] {
+    const std::string dir = test::TempPath("tune-cli");
+    auto ds = testing::SimulatePaperDataset(test::kSource, dir, 40, 31);
+    if (!ds) throw std::runtime_error(ds.error().message);
+    return CliData{ds->dataset.path, dir + "/truth.csv"};
+  }();
   return data;
 }
 

@@ -15,6 +15,7 @@
 #include "spinstrike/io.hpp"
 #include "spinstrike/kinematics.hpp"
 #include "spinstrike/sim.hpp"
+#include "spinstrike/closed_loop.hpp"
 #include "spinstrike/strike.hpp"
 #include "../strike/test_util.hpp"  // kSource, TempPath, PaperScenario, Robot, ModelFor
 

@@ -1,6 +1,8 @@
-// evaluate-dataset: every predictor on every throw, plus the refinement's trace.
+// evaluate-dataset: every throw of a dataset through the runtime controller, against the labels.
+#include <algorithm>
 #include <cmath>
 #include <set>
+#include <sstream>
 
 #include "spinstrike/evaluate.hpp"
 
@@ -17,24 +19,42 @@ const std::vector<PaperTableRow>& PaperTables() {
   return rows;
 }
 
-Result<std::vector<ThrowEvaluation>> EvaluateDataset(const Dataset& ds, const ThrowPoints* points,
-                                                     const RegressorsFile& file, const EvaluationOptions& options) {
-  const Regressors& regs = file.regs;
-  const bool need_points = regs.HasHybrid() || regs.primary != PredictorKind::kPaper || options.refine;
-  if (need_points && points == nullptr) return Error{ds.path + ": the physics predictors need the throw-points file"};
+namespace {
+
+// The controller's point-11 features must be the dataset's (same points, same code): a
+// difference means other extraction settings. Tolerances cover the dataset's 10 digits.
+std::string FeatureMismatch(const DatasetRow& row, const StrikeCommand& plan) {
+  std::ostringstream ss;
+  ss.precision(10);
+  if (!(std::abs(plan.t11_ms - row.t11_ms) <= 1e-6 * std::max(1.0, std::abs(row.t11_ms))))
+    ss << "t11_ms " << plan.t11_ms << " (dataset " << row.t11_ms << ")";
+  else if (!(std::abs(plan.spin_az_vy_per_s - row.az_vy11) <= 1e-3 * std::max(0.01, std::abs(row.az_vy11))))
+    ss << "az_vy11 " << plan.spin_az_vy_per_s << " (dataset " << row.az_vy11 << ")";
+  return ss.str();
+}
+
+}  // namespace
+
+Result<std::vector<ThrowEvaluation>> EvaluateDataset(const Dataset& ds, const ThrowPoints& points,
+                                                     const RuntimeParams& params, const RegressorsFile* fit,
+                                                     const std::function<void(int, int)>& progress) {
+  auto created = Controller::Create(params);
+  if (!created) return created.error();
+  Controller& controller = **created;
   std::set<int> train_ids;
-  const bool same = !file.dataset_hash.empty() && file.dataset_hash == HashFile(ds.path);
+  const bool same = fit != nullptr && !fit->dataset_hash.empty() && fit->dataset_hash == HashFile(ds.path);
   if (same)
-    for (const auto& [key, list] : file.split)
+    for (const auto& [key, list] : fit->split)
       if (key.size() > 6 && key.compare(key.size() - 6, 6, "_train") == 0) train_ids.insert(list.begin(), list.end());
 
   std::vector<ThrowEvaluation> out;
-  std::vector<WorldPoint> mp;
+  out.reserve(ds.rows.size());
   for (const DatasetRow& row : ds.rows) {
+    auto it = points.find(row.throw_id);
+    if (it == points.end()) return Error{DatasetPointsPath(ds.path) + ": no points for throw " + std::to_string(row.throw_id)};
     ThrowEvaluation ev;
     ev.throw_id = row.throw_id;
     SpinClassFromString(row.spin, &ev.spin);
-    ev.spin_pred = ev.spin;
     ev.train = train_ids.count(row.throw_id) != 0;
     ev.x_hit = row.x_hit;
     ev.z_hit = row.z_hit;
@@ -42,44 +62,30 @@ Result<std::vector<ThrowEvaluation>> EvaluateDataset(const Dataset& ds, const Th
     const double code = ds.Extra(row, "spin_true");
     ev.spin_true = std::isfinite(code) ? static_cast<int>(code > 0 ? SpinClass::kTop : code < 0 ? SpinClass::kBack : SpinClass::kNone) : -1;
     ev.spin_rev_s = ds.Extra(row, "spin_rev_s");
-    const PlaneFeatures f{row.x2, row.y2, row.z2, row.x11, row.y11, row.z11, row.vx11, row.vy11, row.vz11, row.az11, row.az_vy11};
-    PhysicsPrediction ph;
-    mp.clear();
-    if (points != nullptr) {
-      auto it = points->find(row.throw_id);
-      if (it == points->end() && need_points)
-        return Error{DatasetPointsPath(ds.path) + ": no points for throw " + std::to_string(row.throw_id)};
-      if (it != points->end())
-        for (const WorldPoint& p : it->second) mp.push_back({p.t_ms, p.x_cm, p.y_cm, p.z_cm});
-      ph = PredictPhysics(regs, mp.data(), static_cast<int>(mp.size()));
-    }
-    const FeatureVector x = MakeFeatures(f, regs.y_hp_cm, ph.prediction.ok ? &ph : nullptr);
-    ev.spin_physics = ph.flight.ok && ph.flight.kw_per_s.x() < 0 ? SpinClass::kBack : SpinClass::kTop;
-    ev.by_predictor["paper"] = PredictPaper(regs, ev.spin, x);
-    if (points != nullptr) ev.by_predictor["physics"] = ph.prediction;
-    if (regs.HasHybrid()) ev.by_predictor["hybrid"] = PredictHybrid(regs, ev.spin, x);
-    auto primary = ev.by_predictor.find(ToString(regs.primary));
-    ev.primary = primary != ev.by_predictor.end() ? primary->second : Prediction{};
-    if (options.refine && !mp.empty()) {
-      RefiningPredictor rp(regs, ev.spin);
-      const double t_contact = row.t11_ms + row.t_hit_ms;
-      for (size_t i = 0; i < mp.size() && !rp.committed(); ++i) {
-        if (mp[i].t_ms >= t_contact) break;
-        RefiningPredictor::Update u = rp.AddPoint(mp[i]);
-        if (static_cast<int>(i + 1) == regs.feature_point && ev.primary.ok) {
-          rp.SetFeaturePointPrediction(ev.primary);
-          u = rp.latest();
-        }
-        if (!u.ok) continue;
-        ev.trace_ttc_ms.push_back(t_contact - mp[i].t_ms);
-        ev.trace_err_z_cm.push_back(u.prediction.z_hp_cm - row.z_hit);
-        ev.trace_err_x_cm.push_back(u.prediction.x_hp_cm - row.x_hit);
-        ev.trace_err_t_ms.push_back(u.prediction.t_h_ms - row.t_hit_ms);
+    const double t_contact = row.t11_ms + row.t_hit_ms;  // the labelled contact, frame clock
+    ev.decision = controller.Decide(it->second.data(), static_cast<int>(it->second.size()), [&](const StrikeCommand& c) {
+      if (!params.refine || !c.refined.ok) return;
+      ev.trace_ttc_ms.push_back(t_contact - c.t_latest_ms);
+      ev.trace_err_z_cm.push_back(c.refined.z_hp_cm - row.z_hit);
+      ev.trace_err_x_cm.push_back(c.refined.x_hp_cm - row.x_hit);
+      ev.trace_err_t_ms.push_back(c.refined.t_h_ms - row.t_hit_ms);
+    });
+    const ThrowDecision& d = ev.decision;
+    if (d.planned) {
+      if (std::string why = FeatureMismatch(row, d.first); !why.empty())
+        return Error{ds.path + ": throw " + std::to_string(row.throw_id) + ": the controller's point-11 " + why +
+                     " differs from the dataset's: it was extracted with other settings (pass its extract config)"};
+      ev.primary = d.first.primary;
+      ev.by_predictor["paper"] = d.first.paper;
+      ev.by_predictor["physics"] = d.first.physics;
+      if (params.regressors.HasHybrid()) ev.by_predictor["hybrid"] = d.first.hybrid;
+      if (params.refine) {
+        ev.by_predictor["refined"] = d.last.refined;
+        ev.refined_ttc_ms = d.last.refined.ok ? t_contact - d.last.t_latest_ms : std::nan("");
       }
-      ev.by_predictor["refined"] = rp.latest().ok ? rp.latest().prediction : Prediction{};
-      ev.refined_ttc_ms = rp.latest().ok ? t_contact - rp.latest().t_latest_ms : std::nan("");
     }
     out.push_back(std::move(ev));
+    if (progress) progress(static_cast<int>(out.size()), static_cast<int>(ds.rows.size()));
   }
   return out;
 }

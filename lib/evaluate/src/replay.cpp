@@ -1,5 +1,6 @@
-// The replay of a log through the runtime controller, and its predictions CSV.
+// The replay of a log through the runtime controller, and the predictions CSV.
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "spinstrike/evaluate.hpp"
@@ -19,23 +20,32 @@ std::string ReplaySummary::BriefReport() const {
   return ss.str();
 }
 
-Result<ReplaySummary> Replay(SampleSource& source, Controller& controller, std::vector<ReplayRow>* rows,
+Result<ReplaySummary> Replay(SampleSource& source, Controller& controller, std::vector<ThrowDecision>* rows,
                              const std::function<void(long long)>& progress) {
   ReplaySummary sum;
   StrikeCommand first;
+  bool planned = false;
   auto after = [&] {
     const unsigned ev = controller.events();
-    if (ev & kEventPlanned) first = controller.command();
+    if (ev & kEventPlanned) {
+      first = controller.command();
+      planned = true;
+    }
     if (ev & kEventThrowEnded) {
       ++sum.throws;
-      const StrikeCommand& last = controller.last_throw();
       if (ev & kEventTrackLost) ++sum.lost;
-      if (last.points > 0 && (last.primary.ok || last.physics.ok || last.paper.ok)) {
+      if (planned) {
+        ThrowDecision d;
+        d.throw_id = controller.last_throw_id();
+        d.planned = true;
+        d.first = first;
+        d.last = controller.last_throw();
+        d.tracks = 1;
         ++sum.planned;
-        if (last.committed) ++sum.committed;
-        rows->push_back({controller.last_throw_id(), first, last});
+        if (d.last.committed) ++sum.committed;
+        rows->push_back(d);
       }
-      first = StrikeCommand{};
+      planned = false;
     }
   };
   LogSample s;
@@ -63,52 +73,69 @@ Result<ReplaySummary> Replay(SampleSource& source, Controller& controller, std::
   return sum;
 }
 
-const std::vector<std::string>& ReplayColumns() {
+const std::vector<std::string>& PredictionColumns() {
   static const std::vector<std::string> cols = [] {
-    std::vector<std::string> c = {"throw", "spin", "spin_pred", "x_hp", "z_hp", "t_h_ms", "tilt_deg"};
+    std::vector<std::string> c = {"throw", "spin", "spin_pred", "x_hp", "z_hp", "t_h_ms", "tilt_deg",
+                                  "err_x_cm", "err_z_cm", "err_t_ms"};
     for (const char* p : {"paper", "physics", "hybrid", "refined"})
       for (const char* q : {"x_hp_", "z_hp_", "t_h_ms_"}) c.push_back(std::string(q) + p);
-    for (const char* q : {"committed", "t11_ms", "t_contact_ms", "spin_az_vy", "spin_score", "plan_status", "rail_x_cm",
-                          "swing_radius_cm", "theta2_deg", "theta3_deg", "theta4_deg", "swing_start_ms",
-                          "tilt_deg_refined", "swing_start_ms_refined"})
+    for (const char* q : {"plan_spin", "tilt_z_cm", "tilt_spin_per_s", "plan_spin_refined", "tilt_z_cm_refined",
+                          "tilt_spin_per_s_refined", "tilt_deg_refined", "spin_from_physics", "spin_final", "replans",
+                          "committed", "t11_ms", "t_contact_ms", "spin_az_vy", "spin_score", "plan_status",
+                          "rail_x_cm", "swing_radius_cm", "theta2_deg", "theta3_deg", "theta4_deg", "swing_start_ms",
+                          "swing_start_ms_refined"})
       c.push_back(q);
     return c;
   }();
   return cols;
 }
 
-Status WriteReplayCsv(const std::string& path, const std::vector<ReplayRow>& rows) {
-  auto csv = CsvWriter::Open(path, ReplayColumns(), 12);
+Status WritePredictionsCsv(const std::string& path, const std::vector<PredictionRow>& rows) {
+  auto csv = CsvWriter::Open(path, PredictionColumns(), 17);
   if (!csv) return csv.error();
-  for (const ReplayRow& r : rows) {
-    const StrikeCommand& c = r.first;
+  auto v = [](const Prediction& q, double Prediction::*m) { return q.ok ? q.*m : kNaN; };
+  for (const PredictionRow& r : rows) {
+    static const ThrowDecision kNone;
+    const ThrowDecision& d = r.decision != nullptr ? *r.decision : kNone;
+    const StrikeCommand& c = d.first;
+    const StrikeCommand& last = d.last;
     const Prediction& p = c.primary;
-    auto v = [](const Prediction& q, double Prediction::*m) { return q.ok ? q.*m : kNaN; };
-    const bool planned = c.plan.status == KinematicsStatus::kOk && c.ok;
-    // spin: the class at the end (every pre-bounce point, extract-dataset's view); spin_pred: at point 11.
-    std::vector<CsvWriter::Field> row = {r.throw_id, ToString(r.last.spin), ToString(c.spin), v(p, &Prediction::x_hp_cm),
-                                         v(p, &Prediction::z_hp_cm), v(p, &Prediction::t_h_ms),
-                                         c.tilt_status == TiltStatus::kOk && p.ok ? c.tilt_deg : kNaN};
-    for (const Prediction* q : {&c.paper, &c.physics, &c.hybrid, &r.last.refined}) {
+    const bool tilted = d.planned && p.ok && c.tilt_status == TiltStatus::kOk;
+    const bool tilted_last = d.planned && last.refined.ok && last.tilt_status == TiltStatus::kOk;
+    const bool planned = d.planned && c.ok;
+    auto err = [&](double pred, double label) { return r.labelled && p.ok ? pred - label : kNaN; };
+    std::vector<CsvWriter::Field> row = {r.throw_id, r.spin, d.planned ? ToString(c.spin) : "",
+                                         v(p, &Prediction::x_hp_cm), v(p, &Prediction::z_hp_cm),
+                                         v(p, &Prediction::t_h_ms), tilted ? c.tilt_deg : kNaN,
+                                         err(p.x_hp_cm, r.x_hit), err(p.z_hp_cm, r.z_hit), err(p.t_h_ms, r.t_hit_ms)};
+    for (const Prediction* q : {&c.paper, &c.physics, &c.hybrid, &last.refined}) {
       row.emplace_back(v(*q, &Prediction::x_hp_cm));
       row.emplace_back(v(*q, &Prediction::z_hp_cm));
       row.emplace_back(v(*q, &Prediction::t_h_ms));
     }
-    row.emplace_back(r.last.committed ? 1 : 0);
-    row.emplace_back(c.t11_ms);
+    row.emplace_back(tilted ? ToString(c.plan_spin) : "");
+    row.emplace_back(tilted ? c.tilt_z_cm : kNaN);
+    row.emplace_back(tilted ? c.tilt_spin_per_s : kNaN);
+    row.emplace_back(tilted_last ? ToString(last.plan_spin) : "");
+    row.emplace_back(tilted_last ? last.tilt_z_cm : kNaN);
+    row.emplace_back(tilted_last ? last.tilt_spin_per_s : kNaN);
+    row.emplace_back(tilted_last ? last.tilt_deg : kNaN);
+    row.emplace_back(d.planned && c.spin_from_physics ? 1 : 0);
+    row.emplace_back(d.planned ? ToString(last.spin) : "");
+    row.emplace_back(last.replans);
+    row.emplace_back(last.committed ? 1 : 0);
+    row.emplace_back(d.planned ? c.t11_ms : kNaN);
     row.emplace_back(p.ok ? c.t_contact_ms : kNaN);
-    row.emplace_back(c.spin_az_vy_per_s);
-    row.emplace_back(c.spin_score);
-    row.emplace_back(ToString(c.plan.status));
+    row.emplace_back(d.planned ? c.spin_az_vy_per_s : kNaN);
+    row.emplace_back(d.planned ? c.spin_score : kNaN);
+    row.emplace_back(d.planned ? ToString(c.plan.status) : "not planned");
     row.emplace_back(planned ? c.plan.rail_x_cm : kNaN);
     row.emplace_back(planned ? c.plan.swing_radius_cm : kNaN);
     row.emplace_back(planned ? c.plan.arm.theta2_deg : kNaN);
     row.emplace_back(planned ? c.plan.arm.theta3_deg : kNaN);
     row.emplace_back(planned ? c.plan.arm.theta4_deg : kNaN);
     row.emplace_back(planned ? c.plan.swing_start_ms : kNaN);
-    const bool last_ok = r.last.ok;
-    row.emplace_back(last_ok ? r.last.tilt_deg : kNaN);
-    row.emplace_back(last_ok ? r.last.plan.swing_start_ms : kNaN);
+    row.emplace_back(d.planned && last.ok ? last.plan.swing_start_ms : kNaN);
     csv->Row(row);
   }
   return csv->Commit();

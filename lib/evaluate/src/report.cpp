@@ -32,7 +32,9 @@ Status WriteEvaluationReport(const std::string& dir, const std::vector<ThrowEval
                (same_dataset ? "Same dataset as the fit: rows are split into the fit's train and test throws."
                              : "Another dataset than the fit's: every throw is unseen and counted as test.") +
                " Errors against the dataset's labels (x_hit, z_hit, t_hit_ms); mean |error| ± sd of the signed error (n). "
-               "`paper` = Eq. 6 + Eq. 7/8 with the file's coefficients; `physics` = drag + Magnus fit of points 1.." +
+               "Every throw's measured points went through the runtime controller (the robot's decision path); its "
+               "point-11 plan gives `paper` = Eq. 6 + Eq. 7/8 with the file's coefficients of the plan's class, "
+               "`physics` = drag + Magnus fit of points 1.." +
                std::to_string(regs.regs.feature_point) + " through the Nakashima bounce; `hybrid` = linear models on "
                "physics-informed features; `refined` = progressive refinement committed " +
                Fixed(regs.regs.refine.deadline_ms, 0) + " ms before the predicted contact. Primary predictor: " +
@@ -71,21 +73,67 @@ Status WriteEvaluationReport(const std::string& dir, const std::vector<ThrowEval
     }
     md.Table(header, rows);
   }
-  // Spin classification.
+  // Spin classification: the controller's class at the plan and at the commit.
   bool have_truth = false;
   for (const auto& e : evals) have_truth = have_truth || e.spin_true >= 0;
-  if (have_truth) {
-    md.Heading(2, "Spin classification (rows: true spin, columns: predicted)");
-    for (int which = 0; which < 2; ++which) {
+  {
+    struct View {
+      const char* what;
+      SpinClass (*of)(const ThrowEvaluation&);
+    };
+    const View views[] = {
+        {"The controller's classifier at point 11 (`spin_pred`; none = undecided):",
+         [](const ThrowEvaluation& e) { return e.decision.first.spin; }},
+        {"The class the plan at point 11 used (`plan_spin`: the classifier's, or the physics estimate's when undecided):",
+         [](const ThrowEvaluation& e) { return e.decision.first.plan_spin; }},
+        {"The class struck with (`plan_spin_refined`, at the commit):",
+         [](const ThrowEvaluation& e) { return e.decision.last.plan_spin; }},
+    };
+    md.Heading(2, std::string("Spin classification (rows: ") + (have_truth ? "true" : "dataset") +
+                      " spin, columns: the controller's)");
+    for (const View& view : views) {
       int m[3][3] = {};
-      for (const auto& e : evals)
-        if (e.spin_true >= 0) ++m[e.spin_true][static_cast<int>(which == 0 ? e.spin_pred : e.spin_physics)];
+      for (const auto& e : evals) {
+        if (!e.decision.planned) continue;
+        const int row = have_truth ? e.spin_true : static_cast<int>(e.spin);
+        if (row >= 0) ++m[row][static_cast<int>(view.of(e))];
+      }
       std::vector<std::vector<std::string>> rows;
       for (int t = 0; t < 3; ++t)
         rows.push_back({ToString(static_cast<SpinClass>(t)), std::to_string(m[t][0]), std::to_string(m[t][1]), std::to_string(m[t][2])});
-      md.Paragraph(which == 0 ? "Dataset classifier (`spin` column, selects the models):"
-                              : "Physics classifier (sign of the fitted k_M w_x):");
-      md.Table({"true \\ predicted", "top", "back", "none"}, rows);
+      md.Paragraph(view.what);
+      md.Table({std::string(have_truth ? "true" : "dataset") + " \\ controller", "top", "back", "none"}, rows);
+    }
+    // Throws planned while the class was undecided: how well the class-free plan aimed.
+    std::vector<std::vector<std::string>> rows;
+    for (const char* spin : {"top", "back"}) {
+      std::vector<double> ez, et;
+      int n = 0, replanned = 0, wrong = 0;
+      for (const auto& e : evals) {
+        if (!e.decision.planned || !e.decision.first.spin_from_physics || std::string(ToString(e.spin)) != spin) continue;
+        ++n;
+        replanned += e.decision.last.replans > 0;
+        wrong += e.decision.last.plan_spin != e.spin;
+        if (e.primary.ok) {
+          ez.push_back(e.primary.z_hp_cm - e.z_hit);
+          et.push_back(e.primary.t_h_ms - e.t_hit_ms);
+        }
+      }
+      if (n == 0) continue;
+      rows.push_back({spin, std::to_string(n), Cell(AbsErrorStats(ez), 2), Cell(AbsErrorStats(et), 2),
+                      std::to_string(replanned), std::to_string(wrong)});
+    }
+    md.Heading(2, "Throws planned while the spin class was undecided");
+    if (rows.empty()) {
+      md.Paragraph("None: the point-11 classifier decided every planned throw.");
+    } else {
+      md.Paragraph("The plan aimed with the physics predictor (no class needed) and the physics estimate's tilt "
+                   "controller; later pre-bounce points re-classified and re-planned. Errors of the point-11 plan "
+                   "against the labels; `struck with another class` counts throws whose committed tilt controller is "
+                   "not the dataset's class.");
+      md.Table({"spin (dataset)", "undecided at point 11", "z_hp error (cm)", "T_h error (ms)", "re-planned",
+                "struck with another class"},
+               rows);
     }
   }
   // Plots.

@@ -135,7 +135,7 @@ Result<ThrowPoints> ReadThrowPoints(const std::string& path) {
 }
 
 Status WriteThrowPoints(const std::string& path, const ThrowPoints& points) {
-  auto w = CsvWriter::Open(path, {"throw", "point", "t_ms", "x_cm", "y_cm", "z_cm"}, 10);
+  auto w = CsvWriter::Open(path, {"throw", "point", "t_ms", "x_cm", "y_cm", "z_cm"}, 17);
   if (!w) return w.error();
   for (const auto& [id, pts] : points)
     for (size_t k = 0; k < pts.size(); ++k)

@@ -27,6 +27,14 @@ std::string ExtractionOptions::Validate() const {
   return {};
 }
 
+void UseExtractionOptions(const ExtractionOptions& extract, RuntimeParams* params) {
+  params->features = extract.features;
+  params->spin = extract.spin;
+  params->spin.model = extract.features.model;  // as ExtractDataset does
+  params->tracker = extract.segmentation;        // the segmentation rules, bounce height included
+  params->triangulation = extract.stereo;
+}
+
 Result<ExtractionOptions> LoadExtractionOptions(const std::string& path, ExtractionOptions o) {
   auto pf = OpenParamFile(path, kExtractFormat, {kExtractVersion});
   if (!pf) return pf.error();

@@ -115,11 +115,7 @@ Result<ParamFolder> LoadParamFolder(const std::string& dir, const std::set<Param
     if (out.Has(ParamFileKind::kRegressors) && std::abs(extract.labels.y_hp_cm - rt.regressors.y_hp_cm) > 1e-6)
       problems.push_back(p + ": labels.y_hp_cm: differs from regressors.yml y_hp_cm (not one hitting plane)");
   }
-  extract.spin.model = extract.features.model;  // as ExtractDataset does
-  rt.features = extract.features;
-  rt.spin = extract.spin;
-  rt.tracker = extract.segmentation;  // the segmentation rules, bounce height included
-  rt.triangulation = extract.stereo;
+  UseExtractionOptions(extract, &rt);
 
   // Cross-checks only when every file loaded (else they would repeat the load errors).
   if (problems.empty()) {

@@ -254,7 +254,8 @@ Result<LogRenderer> LogRenderer::Open(const std::string& out_dir, const Scenario
     im.codec = *c;
   }
   im.summary.codec = im.codec;
-  auto f = CsvWriter::Open(JoinPath(out_dir, "frames.csv"), {"frame", "t_ms", "t_right_ms", "throw", "index"});
+  // Timestamps as the logs write them (17 digits).
+  auto f = CsvWriter::Open(JoinPath(out_dir, "frames.csv"), {"frame", "t_ms", "t_right_ms", "throw", "index"}, 17);
   if (!f) return f.error();
   im.frames_csv.emplace(std::move(*f));
   auto t = CsvWriter::Open(JoinPath(out_dir, "render_truth.csv"),

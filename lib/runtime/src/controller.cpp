@@ -15,6 +15,14 @@ void Check(std::vector<std::string>* out, bool ok, const std::string& what) {
   if (!ok) out->push_back(what);
 }
 
+// The class the controller plans with while the classifier says none: the physics fit's
+// spin about the flight's cross axis (k_M w_x > 0: topspin for a ball flying toward -Y), or
+// regressors.yml's none_uses when that fit failed.
+SpinClass PhysicsSpinClass(const PhysicsPrediction& ph, const Regressors& regs) noexcept {
+  if (!ph.flight.ok || !std::isfinite(ph.flight.kw_per_s.x())) return regs.none_uses;
+  return ph.flight.kw_per_s.x() < 0 ? SpinClass::kBack : SpinClass::kTop;
+}
+
 }  // namespace
 
 const char* ToString(FrameStatus status) noexcept {
@@ -65,8 +73,7 @@ std::vector<std::string> RuntimeParams::Validate() const {
   const BallModel& b = r.physics.ball;
   Check(&out, Finite(b.k_drag_per_m) && b.k_drag_per_m >= 0 && b.k_drag_per_m < 10, "regressors.yml: physics.k_drag: expected 0..10 1/m");
   Check(&out, Finite(b.gravity_mps2) && b.gravity_mps2 > 0, "regressors.yml: physics.gravity: expected > 0");
-  for (const std::string& e : ValidateFuzzyParams(fuzzy)) out.push_back("fuzzy.yml: " + e);
-  for (const std::string& e : ValidateRobotParams(robot)) out.push_back("robot.yml: " + e);
+  for (const std::string& e : ValidateTiltAndArm()) out.push_back(e);
   if (std::string e = features.Validate(); !e.empty()) out.push_back("features: " + e);
   if (std::string e = spin.Validate(); !e.empty()) out.push_back("spin: " + e);
   if (std::string e = tracker.Validate(); !e.empty()) out.push_back("tracker: " + e);
@@ -90,6 +97,13 @@ std::vector<std::string> RuntimeParams::Validate() const {
             std::to_string(r.feature_point));
   Check(&out, spin.min_points <= r.feature_point,
         "spin: min_points: more than the feature point's " + std::to_string(r.feature_point) + " points");
+  return out;
+}
+
+std::vector<std::string> RuntimeParams::ValidateTiltAndArm() const {
+  std::vector<std::string> out;
+  for (const std::string& e : ValidateFuzzyParams(fuzzy)) out.push_back("fuzzy.yml: " + e);
+  for (const std::string& e : ValidateRobotParams(robot)) out.push_back("robot.yml: " + e);
   for (SpinClass c : {SpinClass::kTop, SpinClass::kBack}) {
     const FuzzyVariable& t = fuzzy.For(c).tilt_deg;
     if (t.min < robot.tilt_min_deg - 1e-9 || t.max > robot.tilt_max_deg + 1e-9) {
@@ -100,6 +114,57 @@ std::vector<std::string> RuntimeParams::Validate() const {
     }
   }
   return out;
+}
+
+const char* ToString(StrikePredictor predictor) noexcept {
+  switch (predictor) {
+    case StrikePredictor::kRefined: return "refined";
+    case StrikePredictor::kHybrid: return "hybrid";
+    case StrikePredictor::kPhysics: return "physics";
+    case StrikePredictor::kPaper: return "paper";
+  }
+  return "unknown";
+}
+
+bool StrikePredictorFromString(const std::string& text, StrikePredictor* predictor) noexcept {
+  for (StrikePredictor p :
+       {StrikePredictor::kRefined, StrikePredictor::kHybrid, StrikePredictor::kPhysics, StrikePredictor::kPaper})
+    if (text == ToString(p)) {
+      *predictor = p;
+      return true;
+    }
+  return false;
+}
+
+std::string UsePredictor(StrikePredictor predictor, RuntimeParams* params) {
+  Regressors& r = params->regressors;
+  params->refine = predictor == StrikePredictor::kRefined;
+  switch (predictor) {
+    case StrikePredictor::kRefined: break;  // regressors.yml's primary at point 11, then refined
+    case StrikePredictor::kHybrid:
+      if (!r.HasHybrid()) return "regressors.yml: models: no hybrid models for the hybrid predictor";
+      r.primary = PredictorKind::kHybrid;
+      break;
+    case StrikePredictor::kPhysics: r.primary = PredictorKind::kPhysics; break;
+    case StrikePredictor::kPaper: r.primary = PredictorKind::kPaper; break;
+  }
+  return {};
+}
+
+void PlanTiltAndSwing(const TiltController& tilt, const RobotParams& robot, const Prediction& prediction,
+                      double t_contact_ms, double spin_per_s, StrikeCommand* c) noexcept {
+  c->t_contact_ms = t_contact_ms;
+  c->tilt_z_cm = prediction.z_hp_cm;
+  c->tilt_spin_per_s = std::abs(spin_per_s);
+  const TiltResult t = tilt.Evaluate(c->plan_spin, c->tilt_z_cm, c->tilt_spin_per_s);
+  c->tilt_status = t.status;
+  if (t.status != TiltStatus::kOk) {
+    c->ok = false;
+    return;
+  }
+  c->tilt_deg = t.tilt_deg;
+  c->plan = PlanStrike(robot, prediction.x_hp_cm, prediction.z_hp_cm, t_contact_ms, c->tilt_deg);
+  c->ok = c->plan.status == KinematicsStatus::kOk;
 }
 
 Result<std::unique_ptr<Controller>> Controller::Create(const RuntimeParams& params) {
@@ -127,6 +192,24 @@ Controller::Controller(const RuntimeParams& params, const TiltController& tilt) 
     if (auto t = StereoTriangulator::Create(*params_.stereo, params_.triangulation)) triangulator_ = *t;
 }
 
+
+void Controller::Reset() noexcept {
+  segmenter_.Reset();
+  refiner_.Reset();
+  n_ = 0;
+  have_last_t_ = false;
+  last_t_ms_ = 0;
+  backwards_run_ = 0;
+  state_ = ThrowState::kIdle;
+  events_ = 0;
+  spin_final_ = false;
+  command_ = StrikeCommand{};
+  last_command_ = StrikeCommand{};
+  throws_ = 0;
+  last_throw_id_ = 0;
+  last_stereo_ = StereoPoint{};
+}
+
 void Controller::StartTrack() noexcept {
   n_ = 0;
   spin_final_ = false;
@@ -142,15 +225,63 @@ void Controller::Apply(const Segmenter::Step& step) noexcept {
   for (int k = 0; k < step.count; ++k) Append(step.points[k]);
 }
 
+void Controller::Commit() noexcept {
+  command_.committed = true;
+  state_ = ThrowState::kCommitted;
+  events_ |= kEventCommitted;
+}
+
+void Controller::Predict(SpinClass spin, bool from_physics, const FeatureVector& x, StrikeCommand* c) const noexcept {
+  const Regressors& regs = params_.regressors;
+  c->plan_spin = spin;
+  c->spin_from_physics = from_physics;
+  c->paper = PredictPaper(regs, spin, x);
+  c->hybrid = regs.HasHybrid() ? PredictHybrid(regs, spin, x) : Prediction{};
+  if (from_physics && c->physics.ok) {
+    c->primary = c->physics;  // needs no class
+  } else {
+    c->primary = regs.primary == PredictorKind::kPaper     ? c->paper
+                 : regs.primary == PredictorKind::kPhysics ? c->physics
+                                                           : c->hybrid;
+  }
+}
+
+void Controller::Reclassify(int n_pre) noexcept {
+  const int k = params_.regressors.feature_point;
+  if (n_pre == k && command_.spin_points == k) return;  // the plan's own verdict
+  const SpinResult spin = ClassifySpin(track_.data(), n_pre, params_.spin);
+  if (spin.status != FitStatus::kOk) return;
+  command_.spin_points = n_pre;
+  command_.spin_score = spin.score;
+  // Only a decided verdict changes the plan: `none` after a decision keeps it.
+  if (spin.spin == SpinClass::kNone) {
+    if (command_.spin_from_physics) command_.spin = SpinClass::kNone;
+    return;
+  }
+  command_.spin = spin.spin;
+  if (spin.spin == command_.plan_spin && !command_.spin_from_physics) return;
+  // Re-plan with the class: its point-11 models, its tilt controller.
+  Predict(spin.spin, false, plan_features_, &command_);
+  ++command_.replans;
+  events_ |= kEventReclassified;
+  const bool use_refined = params_.refine && command_.refined.ok && command_.points > k;
+  const Prediction& aim = use_refined ? command_.refined : command_.primary;
+  if (aim.ok)
+    PlanTiltAndSwing(tilt_, params_.robot, aim, command_.t11_ms + aim.t_h_ms, command_.spin_az_vy_per_s, &command_);
+  else
+    command_.ok = false;
+}
+
 void Controller::Append(const WorldPoint& p) noexcept {
   if (n_ < kMaxTrack) track_[static_cast<size_t>(n_)] = p;
   ++n_;
   const int k = params_.regressors.feature_point;
+  const double deadline_ms = params_.regressors.refine.deadline_ms;
   const bool refining = params_.refine && state_ != ThrowState::kCommitted;
   RefiningPredictor::Update u;
   if (refining && n_ <= kMaxTrack) u = refiner_.AddPoint(p);
   if (n_ == k && state_ == ThrowState::kTracking) {
-    command_ = Plan(track_.data(), n_);
+    command_ = Plan(track_.data(), n_, &plan_features_);
     if (refining && command_.primary.ok) refiner_.SetFeaturePointPrediction(command_.primary);
     if (refining) {
       u = refiner_.latest();
@@ -158,49 +289,43 @@ void Controller::Append(const WorldPoint& p) noexcept {
     }
     state_ = ThrowState::kPlanned;
     events_ |= kEventPlanned;
-    // A feature-point prediction inside the deadline commits at once (RefiningPredictor).
-    if (!params_.refine || refiner_.committed() ||
-        (command_.ok && command_.t_contact_ms - p.t_ms <= params_.regressors.refine.deadline_ms)) {
-      command_.committed = true;
-      state_ = ThrowState::kCommitted;
-      events_ |= kEventCommitted;
-    }
+    // A feature-point prediction inside the deadline commits at once (RefiningPredictor); a
+    // point-11 plan without refinement commits at once when its class is decided.
+    const bool decided = command_.spin != SpinClass::kNone;
+    if ((!params_.refine && decided) || refiner_.committed() ||
+        (command_.ok && command_.t_contact_ms - p.t_ms <= deadline_ms))
+      Commit();
     return;
   }
-  // The spin class of the whole pre-bounce flight, as extract-dataset and the closed loop
-  // classify (a weak spin may need more than the 11 points of the plan: ~10 % of the paper
-  // scenario's backspin serves read "none" at point 11): one fit, on the frame that shows
-  // the bounce, or on the commit frame if that comes first; the tilt planned below uses it.
-  if (state_ == ThrowState::kPlanned && !spin_final_ && n_ <= kMaxTrack) {
+  if (state_ != ThrowState::kPlanned) return;
+  // The spin class: while undecided, every pre-bounce point re-classifies; once the bounce
+  // shows (or at the commit) one fit over the whole pre-bounce flight, as extract-dataset
+  // and the closed loop classify, and the tilt planned below uses it.
+  const bool committing =
+      refining ? (u.ok && u.committed) : (command_.ok && command_.t_contact_ms - p.t_ms <= deadline_ms);
+  if (!spin_final_ && n_ <= kMaxTrack) {
     const int n_pre = PreBounceCount(track_.data(), n_, params_.tracker.bounce_max_z_cm);
-    if (n_pre < n_ || (refining && u.ok && u.committed)) {
+    if (n_pre < n_ || committing) {
       spin_final_ = true;
-      const SpinResult spin = n_pre != k ? ClassifySpin(track_.data(), n_pre, params_.spin) : SpinResult{};
-      if (spin.status == FitStatus::kOk) {
-        command_.spin = spin.spin;
-        command_.spin_score = spin.score;
-        command_.spin_points = n_pre;
-      }
+      Reclassify(n_pre);
+    } else if (command_.spin == SpinClass::kNone) {
+      Reclassify(n_);
     }
   }
-  if (state_ == ThrowState::kPlanned && refining && u.ok) {
+  if (refining && u.ok) {
     command_.refined = u.prediction;
     command_.points = n_;
-    command_.t_contact_ms = u.t_contact_ms;
     command_.t_latest_ms = u.t_latest_ms;
     // Re-plan the joints for the refined contact (same tilt law, new z_hp).
-    const Prediction& r = u.prediction;
-    const TiltResult tilt = tilt_.Evaluate(command_.spin, r.z_hp_cm, command_.spin_az_vy_per_s);
-    command_.tilt_status = tilt.status;
-    if (tilt.status == TiltStatus::kOk) command_.tilt_deg = tilt.tilt_deg;
-    command_.plan = PlanStrike(params_.robot, r.x_hp_cm, r.z_hp_cm, u.t_contact_ms, command_.tilt_deg);
-    command_.ok = tilt.status == TiltStatus::kOk && command_.plan.status == KinematicsStatus::kOk;
+    PlanTiltAndSwing(tilt_, params_.robot, u.prediction, u.t_contact_ms, command_.spin_az_vy_per_s, &command_);
     events_ |= kEventRefined;
-    if (u.committed) {
-      command_.committed = true;
-      state_ = ThrowState::kCommitted;
-      events_ |= kEventCommitted;
-    }
+    if (u.committed) Commit();
+  } else if (!params_.refine && (command_.spin != SpinClass::kNone || spin_final_ || committing)) {
+    // An undecided point-11 plan commits once the class is clear (re-planned above), the
+    // bounce shows, or the commit deadline comes.
+    command_.points = n_;
+    command_.t_latest_ms = p.t_ms;
+    Commit();
   }
 }
 
@@ -219,6 +344,37 @@ void Controller::Close() noexcept {
 void Controller::Finish() noexcept {
   events_ = 0;
   Apply(segmenter_.Finish());
+}
+
+ThrowDecision Controller::Decide(const WorldPoint* points, int count,
+                                 const std::function<void(const StrikeCommand&)>& after_point) {
+  Reset();
+  ThrowDecision d;
+  auto after = [&] {
+    if ((events_ & kEventPlanned) && !d.planned) {
+      d.planned = true;
+      d.first = command_;
+    }
+    if ((events_ & kEventThrowEnded) && d.planned) {
+      d.last = last_command_;
+      d.throw_id = last_throw_id_;
+      return true;
+    }
+    if (d.planned && after_point && (events_ & (kEventPlanned | kEventRefined | kEventReclassified | kEventCommitted)))
+      after_point(command_);
+    return false;
+  };
+  bool done = false;
+  for (int i = 0; i < count && !done; ++i) {
+    Update({points[i].t_ms, true, points[i].x_cm, points[i].y_cm, points[i].z_cm});
+    done = after();
+  }
+  if (!done) {
+    Finish();
+    after();
+  }
+  d.tracks = throws_;
+  return d;
 }
 
 FrameStatus Controller::Update(const Frame& f) noexcept {
@@ -263,6 +419,11 @@ FrameStatus Controller::UpdateStereo(const StereoFrame& s) noexcept {
 }
 
 StrikeCommand Controller::Plan(const WorldPoint* pts, int count) const noexcept {
+  FeatureVector x;
+  return Plan(pts, count, &x);
+}
+
+StrikeCommand Controller::Plan(const WorldPoint* pts, int count, FeatureVector* x) const noexcept {
   StrikeCommand c;
   const Regressors& regs = params_.regressors;
   const int k = regs.feature_point;
@@ -281,27 +442,22 @@ StrikeCommand Controller::Plan(const WorldPoint* pts, int count) const noexcept 
   c.spin_score = spin.score;
   c.spin_points = k;
   c.spin_az_vy_per_s = f.az_vy11;
-  // Predictors: the evaluate-dataset calls.
+  const bool decided = c.spin != SpinClass::kNone;
+  // Predictors: the physics estimate when something needs it (the primary, the hybrid's
+  // features, every predictor for replay, or an undecided class).
   const PlaneFeatures pf{f.x2, f.y2, f.z2, f.x11, f.y11, f.z11, f.vx11, f.vy11, f.vz11, f.az11, f.az_vy11};
+  const bool need_physics = params_.all_predictors || regs.HasHybrid() || regs.primary != PredictorKind::kPaper || !decided;
   PhysicsPrediction ph;
-  const bool need_physics = params_.all_predictors || regs.HasHybrid() || regs.primary != PredictorKind::kPaper;
   if (need_physics) {
     ph = PredictPhysics(regs, pts, k);
     c.physics = ph.prediction;
   }
-  const FeatureVector x = MakeFeatures(pf, regs.y_hp_cm, ph.prediction.ok ? &ph : nullptr);
-  c.paper = PredictPaper(regs, c.spin, x);
-  if (regs.HasHybrid()) c.hybrid = PredictHybrid(regs, c.spin, x);
-  c.primary = regs.primary == PredictorKind::kPaper ? c.paper : regs.primary == PredictorKind::kPhysics ? c.physics : c.hybrid;
+  *x = MakeFeatures(pf, regs.y_hp_cm, ph.prediction.ok ? &ph : nullptr);
+  // The class models and tilt controller: the classifier's class, or the physics estimate's.
+  Predict(decided ? c.spin : PhysicsSpinClass(ph, regs), !decided, *x, &c);
   c.refined = c.primary;
   if (!c.primary.ok) return c;
-  c.t_contact_ms = c.t11_ms + c.primary.t_h_ms;
-  const TiltResult tilt = tilt_.Evaluate(c.spin, c.primary.z_hp_cm, f.az_vy11);
-  c.tilt_status = tilt.status;
-  if (tilt.status != TiltStatus::kOk) return c;
-  c.tilt_deg = tilt.tilt_deg;
-  c.plan = PlanStrike(params_.robot, c.primary.x_hp_cm, c.primary.z_hp_cm, c.t_contact_ms, c.tilt_deg);
-  c.ok = c.plan.status == KinematicsStatus::kOk;
+  PlanTiltAndSwing(tilt_, params_.robot, c.primary, c.t11_ms + c.primary.t_h_ms, f.az_vy11, &c);
   return c;
 }
 

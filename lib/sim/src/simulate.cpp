@@ -123,9 +123,10 @@ Result<SimulationSummary> RunSimulation(const Scenario& scenario_in, const Simul
   if (!scenario.path.empty()) calib.provenance.inputs.emplace_back(scenario.path, HashFile(scenario.path));
 
   const std::string out = options.out_dir;
-  auto det_csv = CsvWriter::Open(JoinPath(out, "detections.csv"), {"frame", "t_ms", "lu", "lv", "lr", "ru", "rv", "rr"});
+  // Logs the controller replays: 17 digits, so a replay sees the closed loop's numbers exactly.
+  auto det_csv = CsvWriter::Open(JoinPath(out, "detections.csv"), {"frame", "t_ms", "lu", "lv", "lr", "ru", "rv", "rr"}, 17);
   if (!det_csv) return det_csv.error();
-  auto pos_csv = CsvWriter::Open(JoinPath(out, "positions.csv"), {"frame", "t_ms", "x_cm", "y_cm", "z_cm"});
+  auto pos_csv = CsvWriter::Open(JoinPath(out, "positions.csv"), {"frame", "t_ms", "x_cm", "y_cm", "z_cm"}, 17);
   if (!pos_csv) return pos_csv.error();
   auto frames_csv = CsvWriter::Open(JoinPath(out, "truth_frames.csv"),
                                     {"frame", "t_ms", "throw", "x_cm", "y_cm", "z_cm", "vx_cm_s", "vy_cm_s", "vz_cm_s",

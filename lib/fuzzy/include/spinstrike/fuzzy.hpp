@@ -164,7 +164,10 @@ double ExactCentroid(const FuzzyVariable& output, const std::array<double, kFuzz
 // input within 1e-6 of an input break point, where fuzzylite's comparisons may change
 // that membership by up to 1e-6 / the ramp's width.
 // Both need valid params (ValidateFuzzyParams). Derivation and measurements: docs/fuzzy.md.
-inline constexpr int kMaxCentroidResolution = 100000000;
+// The cap keeps one fuzzylite evaluation near a millisecond. Tuned sets whose inputs overlap
+// weakly can need more for the worst-case bound; on real inputs the difference at the cap
+// stays far below 0.01 deg (tests/fuzzy/fuzzy_cli_test.cpp measures it on a dataset).
+inline constexpr int kMaxCentroidResolution = 100000;
 struct CentroidSampling {
   int resolution = 0;           // N, cells over the tilt range (fuzzylite's Centroid resolution)
   double sampling_deg = 0.0;    // B(N), deg; inf when the bound says nothing

@@ -237,6 +237,7 @@ using ThrowPoints = std::map<int, std::vector<WorldPoint>>;  // throw id -> poin
 std::string DatasetPointsPath(const std::string& dataset_path);
 // Errors: missing file or column, non-finite values, points of a throw out of order.
 Result<ThrowPoints> ReadThrowPoints(const std::string& path);
+// Numbers with 17 significant digits: the points read back are the points written.
 Status WriteThrowPoints(const std::string& path, const ThrowPoints& points);
 
 }  // namespace spinstrike

@@ -179,6 +179,9 @@ inline constexpr int kExtractVersion = 1;
 // Reads a config over `defaults`; absent keys keep their defaults; unknown keys, wrong
 // types and out-of-range values are errors naming the file and key (all listed).
 Result<ExtractionOptions> LoadExtractionOptions(const std::string& path, ExtractionOptions defaults = {});
+// The controller's share of the extraction settings: features, the spin classifier (with
+// the features' drag model, as ExtractDataset uses it), segmentation, stereo gate.
+void UseExtractionOptions(const ExtractionOptions& extract, RuntimeParams* params);
 
 // ---------------------------------------------------------------------------------------
 // The parameter folder (`--params DIR`, INTERFACES.md)

@@ -5,14 +5,25 @@
 // the commit deadline. Umbrella header of the runtime: it includes the features,
 // predictors, fuzzy controller and kinematics the controller is built from.
 //
+// The one decision path: the Controller is the only code that turns measured points into a
+// strike command. evaluate-dataset and the closed loop (simulate --strike) run it over one
+// throw's points (Decide), replay over a whole log (Update), so they decide alike by
+// construction (docs/runtime.md).
+//
+// Doubt about the spin class is explicit. Where the point-11 classifier cannot tell topspin
+// from backspin (`none`: the measured flight is within the noise of the drag-only model),
+// the plan aims with the physics predictor, which needs no class, and the physics estimate
+// of the spin (the sign of the fitted k_M w_x) picks the class models and the tilt
+// controller (spin_from_physics). Every later pre-bounce point re-classifies; once the class
+// is clear the command is re-planned with it (kEventReclassified). A non-refining
+// controller commits an undecided plan only at the commit deadline. An undecided class never
+// falls back to the topspin table.
+//
 // Frames come as 3-D positions (Update(const Frame&)) or as a stereo pair of detections in
 // raw pixels (UpdateStereo(const StereoFrame&)), triangulated with stereo.yml's calibration by
-// spinstrike/triangulation.hpp, the same code extract-dataset uses.
-//
-// One code path: segmentation is extract-dataset's Segmenter (docs/dataset.md), the
-// features and spin class come from spinstrike/features.hpp (ComputeFeatures,
-// ClassifySpin), the predictions from spinstrike/predict.hpp (PredictPaper,
-// PredictPhysics, PredictHybrid, RefiningPredictor) exactly as evaluate-dataset calls them.
+// spinstrike/triangulation.hpp, the same code extract-dataset uses. Segmentation is
+// extract-dataset's Segmenter, the features and spin class spinstrike/features.hpp's, the
+// predictions spinstrike/predict.hpp's.
 //
 // Target spinstrike_runtime: Eigen only. Loading a parameter folder (LoadParamFolder) is
 // spinstrike_params (spinstrike/params.hpp).
@@ -23,6 +34,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -58,7 +70,20 @@ struct RuntimeParams {
   // Every violated constraint, each naming its file and key; empty when the set is usable:
   // each part valid, finite, and the parts agree (one hitting plane, one feature point).
   std::vector<std::string> Validate() const;
+  // The part of Validate that needs no regressors.yml: fuzzy.yml, robot.yml and their
+  // agreement (tilt universes inside the robot's tilt limits).
+  std::vector<std::string> ValidateTiltAndArm() const;
 };
+
+// Which prediction the controller strikes with: the refinement (the point-11 plan from
+// regressors.yml's primary predictor, refined with every later point until the commit
+// deadline) or one point-11 predictor, committed at the plan (no refinement).
+enum class StrikePredictor { kRefined, kHybrid, kPhysics, kPaper };
+const char* ToString(StrikePredictor predictor) noexcept;  // refined, hybrid, physics, paper
+bool StrikePredictorFromString(const std::string& text, StrikePredictor* predictor) noexcept;
+// Sets params->refine and params->regressors.primary for `predictor`; an empty string when
+// the regressors can serve it, else what is missing (e.g. no hybrid models).
+std::string UsePredictor(StrikePredictor predictor, RuntimeParams* params);
 
 // One camera frame. valid = false: the ball was not measured in this frame.
 struct Frame {
@@ -90,11 +115,12 @@ const char* ToString(FrameStatus status) noexcept;
 
 // Bits of Controller::events(): what happened during the last Update.
 enum ControllerEvent : unsigned {
-  kEventPlanned = 1u,     // a strike command was emitted (the feature point)
-  kEventRefined = 2u,     // the command was updated by a later point
-  kEventCommitted = 4u,   // the command is final (commit deadline reached)
-  kEventThrowEnded = 8u,  // a throw ended (gap or a new launch); see last_throw()
-  kEventTrackLost = 16u,  // the track ended before its feature point (no command)
+  kEventPlanned = 1u,        // a strike command was emitted (the feature point)
+  kEventRefined = 2u,        // the command was updated by a later point
+  kEventCommitted = 4u,      // the command is final (commit deadline reached)
+  kEventThrowEnded = 8u,     // a throw ended (gap or a new launch); see last_throw()
+  kEventTrackLost = 16u,     // the track ended before its feature point (no command)
+  kEventReclassified = 32u,  // the spin class became clear (or changed): the command was re-planned
 };
 
 enum class ThrowState { kIdle, kTracking, kPlanned, kCommitted };
@@ -105,20 +131,43 @@ struct StrikeCommand {
   bool ok = false;            // prediction and plan succeeded
   int points = 0;             // points of the throw when it was computed
   double t11_ms = 0;          // time of the feature point
-  SpinClass spin = SpinClass::kNone;
+  SpinClass spin = SpinClass::kNone;  // the classifier's verdict so far (none: undecided)
   double spin_az_vy_per_s = 0;  // spin strength a_z/v_y at the feature point (az_vy11)
   double spin_score = 0;      // the classifier's a_z / sd
-  int spin_points = 0;        // points it classified from: feature_point at the plan, then
-                              // every pre-bounce point (once the bounce shows, or at the commit)
-  Prediction primary;         // what the plan aims at (t_h from t11_ms)
+  int spin_points = 0;        // points it classified from: feature_point at the plan, then more
+                              // while undecided, every pre-bounce point once the bounce shows
+  // The class whose models and tilt controller the plan uses: `spin` once decided, else the
+  // physics estimate's (spin_from_physics: the sign of the fitted k_M w_x).
+  SpinClass plan_spin = SpinClass::kTop;
+  bool spin_from_physics = false;
+  Prediction primary;         // what the plan at the feature point aims at (t_h from t11_ms)
   Prediction paper, physics, hybrid;  // every predictor computed (ok = false if not)
   Prediction refined;         // the refinement's latest (= primary at the feature point)
   double t_contact_ms = 0;    // predicted contact time (t11_ms + primary/refined t_h)
   double t_latest_ms = 0;     // time of the latest point the command used
+  // The tilt and its inputs: tilt_deg is plan_spin's controller at (tilt_z_cm,
+  // tilt_spin_per_s), the numbers an exported FLL reproduces it from.
   TiltStatus tilt_status = TiltStatus::kOk;
+  double tilt_z_cm = 0, tilt_spin_per_s = 0;
   double tilt_deg = 0;        // fuzzy tilt (Joint-5 target)
   StrikePlan plan;            // Joint-0..5 targets and swing_start_ms (frame clock)
+  int replans = 0;            // re-plans after a re-classification
   bool committed = false;
+};
+
+// The last step of every plan: plan_spin's fuzzy tilt at (prediction.z_hp_cm, spin_per_s),
+// then PlanStrike for a contact at t_contact_ms (frame clock). Fills the command's tilt
+// fields, t_contact_ms, plan and ok. Real-time safe.
+void PlanTiltAndSwing(const TiltController& tilt, const RobotParams& robot, const Prediction& prediction,
+                      double t_contact_ms, double spin_per_s, StrikeCommand* command) noexcept;
+
+// What the controller decided for one throw (Controller::Decide): the command at the
+// feature point and the final one (committed, or the latest when the points ended first).
+struct ThrowDecision {
+  int throw_id = 0;           // the controller's throw number (Controller::last_throw_id)
+  bool planned = false;       // the throw reached its feature point
+  StrikeCommand first, last;
+  int tracks = 0;             // Decide: tracks of at least min_points the points made (1 for a clean throw)
 };
 
 // The controller. Invariant: constructed from validated parameters (Create checks); after
@@ -131,7 +180,8 @@ class Controller {
   static Result<std::unique_ptr<Controller>> Create(const RuntimeParams& params);
 
   // One frame. noexcept, allocation-free; bounded work: tracking costs a few hundred ns,
-  // the feature-point frame one planning step, each refined frame one physics fit.
+  // the feature-point frame one planning step, each refined frame one physics fit, each
+  // pre-bounce frame of an undecided throw one classifier fit.
   FrameStatus Update(const Frame& frame) noexcept;
   // One stereo frame: triangulated (spinstrike/triangulation.hpp; ~0.3 us, no allocation),
   // then Update(const Frame&) with the point, or with no measurement when a camera missed
@@ -141,6 +191,16 @@ class Controller {
   const StereoPoint& last_stereo() const noexcept { return last_stereo_; }
   // The end of the log: closes the current throw (events() says what ended).
   void Finish() noexcept;
+  // Forgets everything seen (a new log): the state of a freshly created controller.
+  void Reset() noexcept;
+
+  // One throw's measured points in time order (offline callers: evaluate-dataset, the
+  // closed loop): Reset, Update with every point, Finish. The decision of the first track
+  // that reached its feature point. `after_point`, when given, sees the command after every
+  // point of that track from the plan on (a trace). Allocation-free but for what the caller's
+  // function does.
+  ThrowDecision Decide(const WorldPoint* points, int count,
+                       const std::function<void(const StrikeCommand&)>& after_point = {});
 
   unsigned events() const noexcept { return events_; }
   ThrowState state() const noexcept { return state_; }
@@ -165,8 +225,16 @@ class Controller {
 
   static constexpr int kMaxTrack = kMaxEstimatorPoints;
 
+  // Plan, keeping the point-11 features (for a re-plan).
+  StrikeCommand Plan(const WorldPoint* points, int count, FeatureVector* x) const noexcept;
+  // The point-11 predictions with `spin`'s models (paper, hybrid, the primary; from_physics:
+  // the class is the physics estimate's and the physics prediction aims). Fills c's
+  // predictions, plan_spin and spin_from_physics.
+  void Predict(SpinClass spin, bool from_physics, const FeatureVector& x, StrikeCommand* c) const noexcept;
   void Apply(const Segmenter::Step& step) noexcept;  // the segmenter's verdict on a frame
   void Append(const WorldPoint& p) noexcept;
+  void Reclassify(int n_pre) noexcept;  // the classifier over the first n_pre points; re-plans
+  void Commit() noexcept;
   void StartTrack() noexcept;
   void Close() noexcept;
 
@@ -180,6 +248,8 @@ class Controller {
   bool spin_final_ = false;  // classified from the whole pre-bounce flight (bounce seen or committed)
   std::optional<StereoTriangulator> triangulator_;  // from params_.stereo, when given
   StereoPoint last_stereo_;
+  // The plan's point-11 features, kept for a re-plan when the class becomes clear.
+  FeatureVector plan_features_{};
 
   Segmenter segmenter_;                        // the extract-dataset segmentation
   std::array<WorldPoint, kMaxTrack> track_{};  // the first kMaxTrack points of the throw

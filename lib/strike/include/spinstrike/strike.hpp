@@ -1,16 +1,15 @@
 // spinstrike/strike.hpp — the strike judge: where the swinging racket meets the true ball,
 // the racket impact (mirror law with friction, PHYSICS.md), the return flight and its
-// verdict (ok, miss, net, long, wide); the ideal tilt of a throw; and the closed loop that
-// runs prediction -> fuzzy tilt -> PlanStrike -> judge on simulated throws.
+// verdict (ok, miss, net, long, wide); the ideal tilt of a throw. The closed loop that runs
+// the controller and this judge on simulated throws is spinstrike/closed_loop.hpp.
 //
 // Clocks: a FlightPath runs on its own clock in seconds (the simulator's log clock); a
 // StrikePlan's times are in ms on the predictors' clock, which counts from point 11. The
 // judge takes `plan_t0_ms`, the path-clock time (ms) of the plan clock's zero.
 // Units: cm, cm/s, ms, deg in names that say so; BallState is SI (spinstrike/physics.hpp).
 //
-// Targets: spinstrike_strike (judge and ideal tilt: physics + kinematics, Eigen and
-// header-only Boost.Math; no OpenCV, no Ceres) and spinstrike_strike_sim (the closed
-// loop on simulated throws; offline, links sim and params).
+// Target spinstrike_strike: physics + kinematics, Eigen and header-only Boost.Math; no
+// OpenCV, no Ceres.
 // docs/strike.md has the models, the verdict rules and the measured tables.
 #pragma once
 
@@ -161,17 +160,7 @@ FlightPath FlightAround(const BallModel& ball, const SurfaceModel& table, const 
                         const BallState& state, double t_s, double before_s = 0.06, double after_s = 0.15);
 
 // ---------------------------------------------------------------------------------------
-// Prediction seam. What the strike planner needs from the predictors, on the plan clock.
-
-struct ContactPrediction {
-  bool valid = false;
-  SpinClass spin = SpinClass::kTop;
-  double x_hp_cm = 0.0, z_hp_cm = 0.0;
-  double t_h_ms = 0.0;          // from point 11 (INTERFACES.md T_h)
-  double spin_per_s = 0.0;      // |a_z / v_y| as the controller takes it
-  double t_origin_ms = 0.0;     // log-clock time of point 11: the plan clock's zero
-  std::string why_invalid;      // e.g. "fewer than 11 points"
-};
+// strike.yml's error sizes of the closed loop's truth + error stand-in (spinstrike/closed_loop.hpp).
 
 // Sizes of the "truth + error" predictor's Gaussian errors. Defaults: the paper's test
 // standard deviations (Tables 3 and 4): z 3.29 / 3.70 cm, T_h 8.24 / 15.66 ms (top / back);
@@ -183,96 +172,6 @@ struct PredictionErrors {
   double t_sd_ms_top = 8.24, t_sd_ms_back = 15.66;
   double spin_sd_per_s = 0.10;
   double misclassify_prob = 0.0;  // chance the spin class is reported wrong
-};
-
-// ---------------------------------------------------------------------------------------
-// Offline: the closed loop (link spinstrike_strike_sim; strike.yml and the parameter folder
-// are spinstrike/params.hpp's).
-
-class Rng;              // spinstrike/sim.hpp
-struct SimulatedThrow;  // spinstrike/sim.hpp
-struct ParamFolder;     // spinstrike/params.hpp
-
-// The "truth + error" predictor: the simulator's true hitting-plane crossing and T_h plus
-// Gaussian errors of the given sizes, the spin class from the truth (flipped with
-// misclassify_prob) and the spin strength |a_z/v_y| of the true Magnus acceleration at
-// point 11, plus noise. Point 11 is the 11th observed (triangulated) point of the throw;
-// invalid when there are fewer than 11 or the ball never reaches the plane.
-ContactPrediction PredictTruthPlusError(const SimulatedThrow& ball, const std::vector<WorldPoint>& observed,
-                                        const BallModel& model, const PredictionErrors& errors, Rng& rng);
-
-// Time (ms, log clock) of the 11th observed point, NaN when there are fewer.
-double Point11TimeMs(const std::vector<WorldPoint>& observed);
-
-// One strikes.csv row (INTERFACES.md) and what led to it.
-struct StrikeRecord {
-  int throw_id = 0;
-  std::string spin;          // top / back / none (the truth)
-  double launch_deg = 0.0;
-  ContactPrediction prediction;
-  double tilt_deg = std::numeric_limits<double>::quiet_NaN();
-  std::string plan_status;   // "ok" or the kinematics/fuzzy status that stopped the plan
-  StrikeJudgement judgement;
-  double contact_err_cm = std::numeric_limits<double>::quiet_NaN();  // |predicted - true| (x, z) on the plane
-  double t_err_ms = std::numeric_limits<double>::quiet_NaN();        // predicted - true T_h
-};
-
-// Success per spin type and launch angle, like the paper's Table 5, with failure reasons.
-struct StrikeTable {
-  struct Cell {
-    int success = 0, failed = 0;
-    std::map<std::string, int> reasons;  // failure reason -> count
-  };
-  std::map<std::string, std::map<double, Cell>> by_spin_angle;  // spin -> launch_deg -> cell
-  std::map<std::string, Cell> by_spin;                          // totals
-  void Add(const StrikeRecord& record);
-  std::string Markdown() const;  // one table, rows per spin and angle plus totals
-  std::string BriefReport() const;  // "top 85.3 % (128/150), back ..."
-};
-
-// Prediction from one simulated throw and its observed points (the seam where the real
-// predictors plug in).
-using StrikePredictor =
-    std::function<ContactPrediction(const SimulatedThrow& ball, const std::vector<WorldPoint>& observed)>;
-
-// The real runtime predictors on the points the rig triangulated for a throw
-// (docs/strike.md "The prediction seam"): point-11 features and the spin class by
-// spinstrike_features exactly as extract-dataset computes them (classifier over the
-// pre-bounce points; a "none" verdict falls back to the sign of a_z), then the paper
-// (Eq. 6-8), physics or hybrid predictor at point 11, or the progressive refinement from
-// point 11 until it commits (regs.refine.deadline_ms before the predicted contact).
-// spin_per_s = |az_vy11|, t_origin_ms = the time of point 11.
-struct Regressors;  // spinstrike/predict.hpp
-enum class ObservedPredictor { kPaper, kPhysics, kHybrid, kRefined };
-const char* ToString(ObservedPredictor kind) noexcept;  // paper, physics, hybrid, refined
-bool ObservedPredictorFromString(const std::string& text, ObservedPredictor* kind) noexcept;
-ContactPrediction PredictFromObserved(const Regressors& regs, ObservedPredictor kind,
-                                      const std::vector<WorldPoint>& observed);
-
-// The closed loop on simulated throws: prediction -> fuzzy tilt -> PlanStrike -> judge.
-// Invariant: the controller was built from params.fuzzy (Create checks).
-class ClosedLoopStriker {
- public:
-  static Result<ClosedLoopStriker> Create(const ParamFolder& params, const StrikeModel& model,
-                                          StrikePredictor predictor);
-  // Strikes one throw and records it. Throws that are not top/back are recorded as
-  // misses with plan_status "no spin class".
-  const StrikeRecord& Strike(const SimulatedThrow& ball, const std::vector<WorldPoint>& observed);
-  const std::vector<StrikeRecord>& records() const { return records_; }
-  const StrikeTable& table() const { return table_; }
-  // strikes.csv: throw,spin,launch_deg,success,reason,contact_err_cm,t_err_ms,land_x_cm,
-  // land_y_cm then tilt_deg,x_hp,z_hp,t_h_ms,spin_per_s,plan_status (written atomically).
-  Status WriteCsv(const std::string& path) const;
-
- private:
-  ClosedLoopStriker(const ParamFolder& params, const StrikeModel& model, TiltController controller,
-                    StrikePredictor predictor);
-  StrikeModel model_;
-  RobotParams robot_;
-  TiltController controller_;
-  StrikePredictor predictor_;
-  std::vector<StrikeRecord> records_;
-  StrikeTable table_;
 };
 
 }  // namespace spinstrike

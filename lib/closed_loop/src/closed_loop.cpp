@@ -1,13 +1,14 @@
-// The closed loop on simulated throws and the truth + error predictor (spinstrike_strike_sim).
+// The closed loop on simulated throws: the runtime controller, the judge, strikes.csv; and
+// the truth + error stand-in (spinstrike_closed_loop).
+#include "spinstrike/closed_loop.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <sstream>
 
 #include "spinstrike/io.hpp"
-#include "spinstrike/params.hpp"
 #include "spinstrike/sim.hpp"
-#include "spinstrike/strike.hpp"
 
 namespace spinstrike {
 namespace {
@@ -105,18 +106,33 @@ std::string StrikeTable::BriefReport() const {
   return ss.str();
 }
 
-ClosedLoopStriker::ClosedLoopStriker(const ParamFolder& params, const StrikeModel& model, TiltController controller,
-                                     StrikePredictor predictor)
-    : model_(model), robot_(params.runtime.robot), controller_(std::move(controller)), predictor_(std::move(predictor)) {}
+ClosedLoopStriker::ClosedLoopStriker(const RuntimeParams& params, const StrikeModel& model, TiltController tilt)
+    : model_(model), params_(params), tilt_(std::move(tilt)) {}
+ClosedLoopStriker::ClosedLoopStriker(ClosedLoopStriker&&) noexcept = default;
+ClosedLoopStriker& ClosedLoopStriker::operator=(ClosedLoopStriker&&) noexcept = default;
+ClosedLoopStriker::~ClosedLoopStriker() = default;
 
-Result<ClosedLoopStriker> ClosedLoopStriker::Create(const ParamFolder& params, const StrikeModel& model,
-                                                    StrikePredictor predictor) {
-  auto controller = TiltController::Create(params.runtime.fuzzy);
+Result<ClosedLoopStriker> ClosedLoopStriker::Create(const RuntimeParams& params, const StrikeModel& model) {
+  if (auto problems = ValidateStrikeModel(model); !problems.empty()) return Error{"strike model: " + problems.front()};
+  auto controller = Controller::Create(params);
   if (!controller) return controller.error();
-  if (auto problems = ValidateStrikeModel(model); !problems.empty())
-    return Error{"strike model: " + problems.front()};
-  if (!predictor) return Error{"closed loop: no predictor given"};
-  return ClosedLoopStriker(params, model, *controller, std::move(predictor));
+  auto tilt = TiltController::Create(params.fuzzy);
+  if (!tilt) return tilt.error();
+  ClosedLoopStriker s(params, model, *tilt);
+  s.controller_ = std::move(*controller);
+  return s;
+}
+
+Result<ClosedLoopStriker> ClosedLoopStriker::CreateTruthPlusError(const RuntimeParams& params, const StrikeModel& model,
+                                                                  const PredictionErrors& errors, std::uint64_t seed) {
+  if (auto problems = ValidateStrikeModel(model); !problems.empty()) return Error{"strike model: " + problems.front()};
+  if (auto problems = params.ValidateTiltAndArm(); !problems.empty()) return Error{problems.front()};
+  auto tilt = TiltController::Create(params.fuzzy);
+  if (!tilt) return tilt.error();
+  ClosedLoopStriker s(params, model, *tilt);
+  s.rng_ = std::make_unique<Rng>(seed ^ 0x5DEECE66DULL);
+  s.errors_ = errors;
+  return s;
 }
 
 const StrikeRecord& ClosedLoopStriker::Strike(const SimulatedThrow& ball, const std::vector<WorldPoint>& observed) {
@@ -124,24 +140,41 @@ const StrikeRecord& ClosedLoopStriker::Strike(const SimulatedThrow& ball, const 
   r.throw_id = ball.index;
   r.spin = ToString(ball.spin);
   r.launch_deg = ball.launch_deg;
-  r.prediction = predictor_(ball, observed);
-  const ContactPrediction& p = r.prediction;
-  const FlightEvent* plane = ball.plane();
-  if (!p.valid) {
-    r.plan_status = "no prediction: " + p.why_invalid;
+  StrikeCommand& c = r.command;
+  if (controller_) {
+    // The robot's decision path on what the rig saw.
+    const ThrowDecision d = controller_->Decide(observed.data(), static_cast<int>(observed.size()));
+    r.planned = d.planned;
+    c = d.last;
+    if (!d.planned) r.plan_status = "no prediction: the track never reached its feature point";
   } else {
-    if (plane != nullptr) {
-      r.contact_err_cm = std::hypot(p.x_hp_cm - MToCm(plane->before.p_m.x()), p.z_hp_cm - MToCm(plane->before.p_m.z()));
-      r.t_err_ms = p.t_origin_ms + p.t_h_ms - SToMs(plane->t_s);
-    }
-    const TiltResult tilt = controller_.Evaluate(p.spin, p.z_hp_cm, p.spin_per_s);
-    if (tilt.status != TiltStatus::kOk) {
-      r.plan_status = std::string("fuzzy: ") + ToString(tilt.status);
+    const ContactPrediction p = PredictTruthPlusError(ball, observed, model_.ball, errors_, *rng_);
+    r.planned = p.valid;
+    if (!p.valid) {
+      r.plan_status = "no prediction: " + p.why_invalid;
     } else {
-      r.tilt_deg = tilt.tilt_deg;
-      const StrikePlan plan = PlanStrike(robot_, p.x_hp_cm, p.z_hp_cm, p.t_h_ms, tilt.tilt_deg);
-      r.plan_status = ToString(plan.status);
-      r.judgement = JudgeStrike(model_, robot_, plan, p.t_origin_ms, ball.path);
+      c.t11_ms = p.t_origin_ms;
+      c.spin = c.plan_spin = p.spin;
+      c.primary = c.refined = Prediction{true, p.x_hp_cm, p.z_hp_cm, p.t_h_ms};
+      PlanTiltAndSwing(tilt_, params_.robot, c.refined, p.t_origin_ms + p.t_h_ms, p.spin_per_s, &c);
+      c.committed = true;
+    }
+  }
+  const FlightEvent* plane = ball.plane();
+  if (r.planned) {
+    const Prediction& aim = c.refined;
+    if (plane != nullptr && aim.ok) {
+      r.contact_err_cm = std::hypot(aim.x_hp_cm - MToCm(plane->before.p_m.x()), aim.z_hp_cm - MToCm(plane->before.p_m.z()));
+      r.t_err_ms = c.t_contact_ms - SToMs(plane->t_s);
+    }
+    if (c.tilt_status != TiltStatus::kOk) {
+      r.plan_status = std::string("fuzzy: ") + ToString(c.tilt_status);
+    } else if (!aim.ok) {
+      r.plan_status = "no prediction: the predictor failed";
+    } else {
+      r.plan_status = ToString(c.plan.status);
+      // The plan is on the frame clock, which is the simulator's log clock.
+      if (c.ok) r.judgement = JudgeStrike(model_, params_.robot, c.plan, 0.0, ball.path);
     }
   }
   records_.push_back(r);
@@ -151,15 +184,21 @@ const StrikeRecord& ClosedLoopStriker::Strike(const SimulatedThrow& ball, const 
 
 Status ClosedLoopStriker::WriteCsv(const std::string& path) const {
   auto csv = CsvWriter::Open(path, {"throw", "spin", "launch_deg", "success", "reason", "contact_err_cm", "t_err_ms",
-                                    "land_x_cm", "land_y_cm", "tilt_deg", "x_hp", "z_hp", "t_h_ms", "spin_per_s",
-                                    "plan_status"});
+                                    "land_x_cm", "land_y_cm", "z_hp", "spin_per_s", "tilt_deg", "x_hp", "t_h_ms",
+                                    "spin_pred", "plan_spin", "spin_from_physics", "t11_ms", "t_contact_ms",
+                                    "swing_start_ms", "replans", "plan_status"},
+                             17);
   if (!csv) return csv.error();
   for (const StrikeRecord& r : records_) {
-    const ContactPrediction& p = r.prediction;
+    const StrikeCommand& c = r.command;
+    const bool aimed = r.planned && c.refined.ok;
+    const bool tilted = aimed && c.tilt_status == TiltStatus::kOk;
     csv->Row({r.throw_id, r.spin, r.launch_deg, r.judgement.success() ? 1 : 0, ToString(r.judgement.reason),
-              r.contact_err_cm, r.t_err_ms, r.judgement.land_x_cm, r.judgement.land_y_cm, r.tilt_deg,
-              p.valid ? p.x_hp_cm : kNaN, p.valid ? p.z_hp_cm : kNaN, p.valid ? p.t_h_ms : kNaN,
-              p.valid ? p.spin_per_s : kNaN, r.plan_status});
+              r.contact_err_cm, r.t_err_ms, r.judgement.land_x_cm, r.judgement.land_y_cm, tilted ? c.tilt_z_cm : kNaN,
+              tilted ? c.tilt_spin_per_s : kNaN, tilted ? c.tilt_deg : kNaN, aimed ? c.refined.x_hp_cm : kNaN,
+              aimed ? c.refined.t_h_ms : kNaN, r.planned ? ToString(c.spin) : "", r.planned ? ToString(c.plan_spin) : "",
+              r.planned ? (c.spin_from_physics ? 1 : 0) : 0, r.planned ? c.t11_ms : kNaN, aimed ? c.t_contact_ms : kNaN,
+              c.ok ? c.plan.swing_start_ms : kNaN, c.replans, r.plan_status});
   }
   return csv->Commit();
 }
