@@ -101,7 +101,7 @@ const Throw& Frames(int which) { return which == 0 ? TheThrow() : RenderedThrow(
 struct Baseline {
   cv::Mat hsv, mask;
   std::vector<std::vector<cv::Point>> contours;
-  bool Detect(const cv::Mat& bgr, const DetectorConfig& c, cv::Point2f& centre, float& radius) {
+  bool Detect(const cv::Mat& bgr, const DetectorOptions& c, cv::Point2f& centre, float& radius) {
     cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);
     cv::inRange(hsv, cv::Scalar(c.hue_min_deg / 2, c.sat_min, c.val_min),
                 cv::Scalar(c.hue_max_deg / 2, c.sat_max, c.val_max), mask);
@@ -121,7 +121,7 @@ struct Baseline {
 void BM_OpenCvBaseline(benchmark::State& state) {
   const Throw& th = Frames(static_cast<int>(state.range(0)));
   Baseline baseline;
-  DetectorConfig config;
+  DetectorOptions config;
   for (auto _ : state) {
     for (const cv::Mat& f : th.frames) {
       cv::Point2f c;
@@ -190,7 +190,7 @@ void PrintAccuracy(int which) {
   std::vector<bool> base_ok(n);
   {
     Baseline b;
-    DetectorConfig c;
+    DetectorOptions c;
     double err = 0, rad = 0;
     int found = 0;
     for (size_t i = 0; i < n; ++i) {
@@ -206,7 +206,7 @@ void PrintAccuracy(int which) {
   }
   for (CentreMethod m : {CentreMethod::kSoftMoments, CentreMethod::kMaskMoments, CentreMethod::kEnclosingCircle}) {
     for (int tracked = 1; tracked >= 0; --tracked) {
-      DetectorConfig c;
+      DetectorOptions c;
       c.centre_method = m;
       BallTracker tracker(c);
       double err = 0, err_max = 0, rad = 0, diff = 0;

@@ -4,6 +4,8 @@
 #   simulate -> stereo-calibrate -> extract-dataset -> fit-physics -> fit-regressors
 #   -> tune-fuzzy -> evaluate-dataset -> closed-loop strikes
 # Data go to out/ (or $SPINSTRIKE_OUT), reports to reports/ (or $SPINSTRIKE_REPORTS).
+# SPINSTRIKE_THROWS (training serves, default 600) and SPINSTRIKE_STRIKE_THROWS (closed-loop
+# serves per run, default 300) make a short run of the same stages (.ci/run uses one).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
@@ -12,6 +14,7 @@ BIN="${SPINSTRIKE_BUILD_DIR:-build}/apps/spinstrike/spinstrike"
 OUT="${SPINSTRIKE_OUT:-out}"
 REP="${SPINSTRIKE_REPORTS:-reports}"
 THROWS="${SPINSTRIKE_THROWS:-600}"
+STRIKE_THROWS="${SPINSTRIKE_STRIKE_THROWS:-300}"
 mkdir -p "$OUT/params" "$REP"
 step() { echo; echo "== $*"; }
 
@@ -68,14 +71,14 @@ step "simulate --strike: the closed loop on fresh throws (seed $STRIKE_SEED), th
 {
   echo "# Closed-loop strikes (Table 5 analogue)"
   echo
-  echo "300 fresh throws of the paper scenario (seed $STRIKE_SEED), four closed loops on the same throws:"
+  echo "$STRIKE_THROWS fresh throws of the paper scenario (seed $STRIKE_SEED), four closed loops on the same throws:"
   echo "paper-faithful prediction (\`--predictor paper\`, Eq. 6-8 refitted) and the best predictor"
   echo "(\`--predictor refined\`), each with the default sets (configs/fuzzy-default.yml) and with the sets"
   echo "tune-fuzzy fitted on that predictor's z_hp (\`$OUT/params-paper\`, \`$OUT/params\`)."
 } > "$REP/strikes.md"
 for run in "paper default params-default" "paper tuned params-paper" "refined default params-default" "refined tuned params"; do
   set -- $run
-  "$BIN" simulate --config configs/paper-scenario.yml --out "$OUT/strike-$1-$2" --throws 300 --seed "$STRIKE_SEED" \
+  "$BIN" simulate --config configs/paper-scenario.yml --out "$OUT/strike-$1-$2" --throws "$STRIKE_THROWS" --seed "$STRIKE_SEED" \
     --params "$OUT/$3" --strike --predictor "$1" --quiet
   { echo; echo "## $1 predictor, $2 sets"; sed -e '1,/^# /{/^# /d}' "$OUT/strike-$1-$2/strikes.md"; } >> "$REP/strikes.md"
 done

@@ -81,7 +81,7 @@ void RegisterExtractDataset(CLI::App& app, Runner& runner) {
         options = *loaded;
       }
       if (y_given) options.labels.y_hp_cm = args->y_hp;
-      if (std::string v = options.Validate(); !v.empty()) return Fail(cmd, Error{"--y-hp/--config: " + v});
+      if (Violations v = options.Validate(); !v.empty()) return Fail(cmd, ViolationError("--y-hp/--config", v));
       std::unique_ptr<SampleSource> source;
       std::string input;
       if (!args->positions.empty()) {
@@ -99,7 +99,7 @@ void RegisterExtractDataset(CLI::App& app, Runner& runner) {
           video.timestamps = args->timestamps;
           video.exposure_ms = args->exposure_ms;
           if (!args->detector.empty()) {
-            auto det_config = LoadDetectorConfig(args->detector);
+            auto det_config = LoadDetectorOptions(args->detector);
             if (!det_config) return Fail(cmd, det_config.error());
             video.detector = *det_config;
           }

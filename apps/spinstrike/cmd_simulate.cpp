@@ -123,7 +123,7 @@ void RegisterSimulate(CLI::App& app, Runner& runner) {
       const std::uint64_t seed = args->seed >= 0 ? static_cast<std::uint64_t>(args->seed) : scenario->seed;
 
       // Settings are checked before anything is written.
-      LogRenderSettings render;
+      LogRenderOptions render;
       render.mode = *RenderModeFromString(args->render);
       render.max_throws = args->render_throws;
       render.options.noise_sd = args->render_noise;
@@ -134,7 +134,7 @@ void RegisterSimulate(CLI::App& app, Runner& runner) {
       boards.noise_sd = args->render_noise;
       boards.seed = seed;
       if (boards.pairs > 0 || boards.world_board)
-        if (Status v = boards.Validate(); !v) return Fail("simulate", v.error());
+        if (Violations v = boards.Validate(); !v.empty()) return Fail("simulate", ViolationError("chessboard settings", v));
 
       std::vector<std::string> extra_files;
       if (boards.pairs > 0 || boards.world_board) {

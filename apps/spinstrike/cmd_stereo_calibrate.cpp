@@ -27,7 +27,7 @@ struct StereoCalibrateArgs {
 int Run(const StereoCalibrateArgs& a) {
   const char* kCmd = "stereo-calibrate";
   calib::Board board{a.cols, a.rows, a.square_cm};
-  if (auto s = board.Validate(); !s) return Fail(kCmd, s.error());
+  if (Violations v = board.Validate(); !v.empty()) return Fail(kCmd, ViolationError("board", v));
   auto detector = calib::DetectorFromString(a.detector);
   if (!detector) return Fail(kCmd, detector.error());
   auto model = calib::DistortionModelFromString(a.distortion);

@@ -116,9 +116,9 @@ void RegisterTuneFuzzy(CLI::App& app, Runner& runner) {
       if (!robot) return Fail(cmd, robot.error());
       auto start = LoadFuzzyParams(args->fuzzy);
       if (!start) return Fail(cmd, start.error());
-      StrikeConfig strike;
+      StrikeParams strike;
       if (!args->strike.empty()) {
-        auto s = LoadStrikeConfig(args->strike);
+        auto s = LoadStrikeParams(args->strike);
         if (!s) return Fail(cmd, s.error());
         strike = *s;
       }

@@ -115,13 +115,18 @@ TEST(Features, WindowAndOrderAreValidated) {
   FeatureOptions o;
   EXPECT_TRUE(o.Validate().empty());
   o.window = 12;
-  EXPECT_NE(o.Validate().find("window"), std::string::npos);
+  EXPECT_EQ(o.Validate().at(0).rfind("window:", 0), 0u);
   o.window = 4;
-  EXPECT_NE(o.Validate().find("window"), std::string::npos);
+  EXPECT_EQ(o.Validate().at(0).rfind("window:", 0), 0u);
   o = FeatureOptions{};
   o.method = AccelerationFit::kPolynomial;
   o.order = 6;
-  EXPECT_NE(o.Validate().find("order"), std::string::npos);
+  o.model.gravity_m_s2 = -1;
+  // Every violation, not the first: the order and the gravity.
+  const Violations v = o.Validate();
+  ASSERT_EQ(v.size(), 2u) << ViolationError("features", v).message;
+  EXPECT_EQ(v[0].rfind("order:", 0), 0u);
+  EXPECT_EQ(v[1].rfind("gravity_m_s2:", 0), 0u);
   AccelerationFit m;
   EXPECT_TRUE(FromString("polynomial", &m));
   EXPECT_FALSE(FromString("spline", &m));

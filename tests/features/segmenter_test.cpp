@@ -113,16 +113,14 @@ TEST(Segmenter, ATrackIsClosedAtMaxPoints) {
 }
 
 TEST(Segmenter, OptionsAreValidated) {
-  EXPECT_EQ(SegmentOptions{}.Validate(), "");
+  EXPECT_TRUE(SegmentOptions{}.Validate().empty());
   SegmentOptions o;
   o.gate_cm = 0;
-  EXPECT_EQ(o.Validate().rfind("gate_cm:", 0), 0u) << o.Validate();
+  EXPECT_EQ(o.Validate(), Violations{"gate_cm: expected > 0"});
   o = {};
   o.min_points = 2;
-  EXPECT_EQ(o.Validate().rfind("min_points:", 0), 0u) << o.Validate();
-  o = {};
-  o.max_points = 4;
-  EXPECT_EQ(o.Validate().rfind("max_points:", 0), 0u) << o.Validate();
+  o.max_points = 1;
+  EXPECT_EQ(o.Validate(), (Violations{"min_points: expected >= 3", "max_points: expected >= min_points"}));
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 // Random VALID fuzzy parameters for the exporter's property tests, and the inputs worth
 // probing them at. Deterministic for a seed; every returned FuzzyParams passes
-// ValidateFuzzyParams (candidates it rejects are redrawn).
+// FuzzyParams::Validate (candidates it rejects are redrawn).
 //
 // Shapes covered: random universes; five ordered sets whose break points come from
 // uneven (Dirichlet) gaps, so some sets are a few hundredths of the universe wide; cores
@@ -40,7 +40,7 @@ class RandomFuzzyParams {
                 paper ? PaperRuleTable(spin)[static_cast<size_t>(i)][static_cast<size_t>(j)]
                       : std::uniform_int_distribution<int>(0, kFuzzySets - 1)(rng_);
       }
-      if (ValidateFuzzyParams(p).empty() && InputRampsWiderThan(p, 1e-5)) return p;
+      if (p.Validate().empty() && InputRampsWiderThan(p, 1e-5)) return p;
     }
   }
 

@@ -61,7 +61,7 @@ TEST(ParamFolder, EveryKnownFileIsReadWhenPresentAndStrikeDefaultsOtherwise) {
   EXPECT_DOUBLE_EQ(set->strike.model.racket_radius_cm, 7.0);
   auto plain = LoadParamFolder(ParamDir("nostrike"), kController);
   ASSERT_TRUE(plain.ok()) << plain.error().message;
-  EXPECT_DOUBLE_EQ(plain->strike.model.racket_radius_cm, StrikeConfig{}.model.racket_radius_cm);
+  EXPECT_DOUBLE_EQ(plain->strike.model.racket_radius_cm, StrikeParams{}.model.racket_radius_cm);
   fs::remove_all(dir);
 }
 

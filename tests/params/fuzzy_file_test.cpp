@@ -47,7 +47,7 @@ std::string LoadError(const std::string& path) {
 TEST(FuzzyFile, DefaultFileLoadsAndValidates) {
   auto p = LoadFuzzyParams(test::kDefaultFuzzy);
   ASSERT_TRUE(p.ok()) << p.error().message;
-  EXPECT_TRUE(ValidateFuzzyParams(*p).empty());
+  EXPECT_TRUE(p->Validate().empty());
 }
 
 TEST(FuzzyFile, MissingFileIsAnError) {

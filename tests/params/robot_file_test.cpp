@@ -40,7 +40,7 @@ TEST(RobotFile, ShippedFileLoadsWithThePapersValues) {
   EXPECT_EQ(r->swing_radius_max_cm, 50.0);
   EXPECT_EQ(r->swing_start_behind_deg, 30.0);
   EXPECT_EQ(r->swing_total_deg, 120.0);
-  EXPECT_TRUE(ValidateRobotParams(*r).empty());
+  EXPECT_TRUE(r->Validate().empty());
 }
 
 TEST(RobotFile, UnknownVersionIsRejected) {

@@ -29,10 +29,10 @@ std::string WriteText(const std::string& path, const std::string& text) {
 
 const std::string kStrikeYml = test::kSource + "/configs/strike.yml";
 
-TEST(StrikeConfig, TheShippedFileHoldsTheBuiltInDefaults) {
-  auto c = LoadStrikeConfig(kStrikeYml);
+TEST(StrikeParams, TheShippedFileHoldsTheBuiltInDefaults) {
+  auto c = LoadStrikeParams(kStrikeYml);
   ASSERT_TRUE(c.ok()) << c.error().message;
-  const StrikeConfig d;
+  const StrikeParams d;
   EXPECT_EQ(c->model.racket_radius_cm, d.model.racket_radius_cm);
   EXPECT_EQ(c->model.racket.restitution, d.model.racket.restitution);
   EXPECT_EQ(c->model.racket.friction, d.model.racket.friction);
@@ -43,37 +43,37 @@ TEST(StrikeConfig, TheShippedFileHoldsTheBuiltInDefaults) {
   EXPECT_EQ(c->errors.t_sd_ms_back, d.errors.t_sd_ms_back);
 }
 
-TEST(StrikeConfig, ANanOrAnOutOfRangeValueIsAnErrorNamingFileAndKey) {
+TEST(StrikeParams, ANanOrAnOutOfRangeValueIsAnErrorNamingFileAndKey) {
   std::string text = *ReadFile(kStrikeYml);
   text.replace(text.find("friction: 0.40"), 14, "friction: .nan");
   const std::string bad = test::WriteText(test::TempPath("nan-strike.yml"), text);
-  auto c = LoadStrikeConfig(bad);
+  auto c = LoadStrikeParams(bad);
   ASSERT_FALSE(c.ok());
   EXPECT_NE(c.error().message.find(bad), std::string::npos) << c.error().message;
   EXPECT_NE(c.error().message.find("racket.friction"), std::string::npos) << c.error().message;
 
   text = *ReadFile(kStrikeYml);
   text.replace(text.find("radius_cm: 7.5"), 14, "radius_cm: -1.");
-  auto r = LoadStrikeConfig(test::WriteText(test::TempPath("neg-strike.yml"), text));
+  auto r = LoadStrikeParams(test::WriteText(test::TempPath("neg-strike.yml"), text));
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().message.find("racket.radius_cm"), std::string::npos) << r.error().message;
 
   text = *ReadFile(kStrikeYml);
   text.replace(text.find("\"window_centre\""), 15, "\"window_middle\"");
-  auto a = LoadStrikeConfig(test::WriteText(test::TempPath("aim-strike.yml"), text));
+  auto a = LoadStrikeParams(test::WriteText(test::TempPath("aim-strike.yml"), text));
   ASSERT_FALSE(a.ok());
   EXPECT_NE(a.error().message.find("ideal_tilt.aim"), std::string::npos) << a.error().message;
   EXPECT_NE(a.error().message.find("window_middle"), std::string::npos) << a.error().message;
 
   text = *ReadFile(kStrikeYml);
   text.replace(text.find("window_step_deg: 1"), 18, "window_step_deg: 0");
-  auto w = LoadStrikeConfig(test::WriteText(test::TempPath("step-strike.yml"), text));
+  auto w = LoadStrikeParams(test::WriteText(test::TempPath("step-strike.yml"), text));
   ASSERT_FALSE(w.ok());
   EXPECT_NE(w.error().message.find("ideal_tilt.window_step_deg"), std::string::npos) << w.error().message;
 
   text = *ReadFile(kStrikeYml);
   text.replace(text.find("racket:"), 7, "rackett:");
-  auto u = LoadStrikeConfig(test::WriteText(test::TempPath("typo-strike.yml"), text));
+  auto u = LoadStrikeParams(test::WriteText(test::TempPath("typo-strike.yml"), text));
   ASSERT_FALSE(u.ok());
   EXPECT_NE(u.error().message.find("rackett"), std::string::npos) << u.error().message;
 }

@@ -210,7 +210,8 @@ TEST(EstimateFlight, AlongFlightAndVerticalPriorsShrinkOnlyTheirComponents) {
   EXPECT_LT(dx, 0.05);
   EstimatorOptions bad;
   bad.kw_prior_along_sd_per_s = -1;
-  EXPECT_NE(bad.Validate().find("kw_prior_along_sd_per_s"), std::string::npos);
+  ASSERT_EQ(bad.Validate().size(), 1u);
+  EXPECT_EQ(bad.Validate()[0].rfind("kw_prior_along_sd_per_s", 0), 0u);
 }
 
 TEST(EstimateFlight, RejectsTooFewOrUnorderedPoints) {

@@ -201,8 +201,8 @@ TEST(CameraRenderer, BadSettingsAreRejectedNamingTheFlag) {
   EXPECT_NE(r.error().message.find("--render-noise"), std::string::npos) << r.error().message;
   o = s.options;
   o.exposure_ms = 30;
-  EXPECT_FALSE(o.Validate().ok());
-  EXPECT_NE(o.Validate().error().message.find("cameras.exposure_ms"), std::string::npos);
+  ASSERT_EQ(o.Validate().size(), 1u);
+  EXPECT_EQ(o.Validate()[0].rfind("cameras.exposure_ms", 0), 0u);
   EXPECT_FALSE(RenderModeFromString("movie").ok());
 }
 

@@ -42,7 +42,7 @@ TEST(TuneFuzzy, TuningReducesTheHeldOutTiltErrorOnSimulatedThrows) {
   TuneOptions opt;
   auto sum = TuneFuzzy(test::DefaultFuzzy(), *samples, model, robot, opt);
   ASSERT_TRUE(sum.ok()) << sum.error().message;
-  EXPECT_TRUE(ValidateFuzzyParams(sum->tuned).empty());
+  EXPECT_TRUE(sum->tuned.Validate().empty());
   for (const ClassFigures* f : {&sum->top, &sum->back}) {
     EXPECT_GT(f->held_out, 5);
     EXPECT_LT(f->mae_held_after_deg, 0.6 * f->mae_held_before_deg) << sum->FullReport();

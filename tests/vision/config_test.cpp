@@ -21,10 +21,10 @@ std::string Write(const std::string& name, const std::string& body) {
   return path;
 }
 
-TEST(DetectorConfig, ShippedConfigLoadsAndEqualsTheDefaults) {
-  auto c = LoadDetectorConfig(std::string(SPINSTRIKE_SOURCE_DIR) + "/configs/detector.yml");
+TEST(DetectorOptions, ShippedConfigLoadsAndEqualsTheDefaults) {
+  auto c = LoadDetectorOptions(std::string(SPINSTRIKE_SOURCE_DIR) + "/configs/detector.yml");
   ASSERT_TRUE(c.ok()) << c.error().message;
-  const DetectorConfig d;
+  const DetectorOptions d;
   EXPECT_EQ(c->hue_min_deg, d.hue_min_deg);
   EXPECT_EQ(c->hue_max_deg, d.hue_max_deg);
   EXPECT_EQ(c->sat_min, d.sat_min);
@@ -37,8 +37,8 @@ TEST(DetectorConfig, ShippedConfigLoadsAndEqualsTheDefaults) {
   EXPECT_EQ(c->max_missed_frames, d.max_missed_frames);
 }
 
-TEST(DetectorConfig, RoundTripsThroughSave) {
-  DetectorConfig c;
+TEST(DetectorOptions, RoundTripsThroughSave) {
+  DetectorOptions c;
   c.hue_min_deg = 350;
   c.hue_max_deg = 20;
   c.centre_method = CentreMethod::kEnclosingCircle;
@@ -46,7 +46,7 @@ TEST(DetectorConfig, RoundTripsThroughSave) {
   c.full_frame_fallback = false;
   const std::string path = TempPath("saved.yml");
   ASSERT_TRUE(SaveDetectorConfig(path, c).ok());
-  auto back = LoadDetectorConfig(path);
+  auto back = LoadDetectorOptions(path);
   ASSERT_TRUE(back.ok()) << back.error().message;
   EXPECT_EQ(back->hue_min_deg, 350);
   EXPECT_EQ(back->hue_max_deg, 20);
@@ -55,56 +55,57 @@ TEST(DetectorConfig, RoundTripsThroughSave) {
   EXPECT_FALSE(back->full_frame_fallback);
 }
 
-TEST(DetectorConfig, UnknownKeyIsNamedWithItsFile) {
+TEST(DetectorOptions, UnknownKeyIsNamedWithItsFile) {
   const std::string path = Write("typo.yml", "hsv:\n  hue_mni_deg: 10\n");
-  auto c = LoadDetectorConfig(path);
+  auto c = LoadDetectorOptions(path);
   ASSERT_FALSE(c.ok());
   EXPECT_EQ(c.error().message.rfind(path + ": hsv.hue_mni_deg: unknown key", 0), 0u) << c.error().message;
   const std::string top = Write("top.yml", "colour: orange\n");
-  EXPECT_NE(LoadDetectorConfig(top).error().message.find(top + ": colour: unknown key"), std::string::npos);
+  EXPECT_NE(LoadDetectorOptions(top).error().message.find(top + ": colour: unknown key"), std::string::npos);
 }
 
-TEST(DetectorConfig, MinRadiusAboveMaxIsAnError) {
+TEST(DetectorOptions, MinRadiusAboveMaxIsAnError) {
   const std::string path = Write("radius.yml", "size:\n  min_radius_px: 30\n  max_radius_px: 10\n");
-  auto c = LoadDetectorConfig(path);
+  auto c = LoadDetectorOptions(path);
   ASSERT_FALSE(c.ok());
   EXPECT_EQ(c.error().message, path + ": size.min_radius_px: greater than size.max_radius_px");
 }
 
-TEST(DetectorConfig, HueOutOfRangeAndOtherViolationsAreAllListed) {
+TEST(DetectorOptions, HueOutOfRangeAndOtherViolationsAreAllListed) {
   const std::string path =
       Write("hue.yml", "hsv:\n  hue_max_deg: 400\n  sat_min: 300\nshape:\n  min_fill: 1.5\ncentre_method: guess\n");
-  auto c = LoadDetectorConfig(path);
+  auto c = LoadDetectorOptions(path);
   ASSERT_FALSE(c.ok());
   const std::string& m = c.error().message;
   EXPECT_NE(m.find(path + ": "), std::string::npos) << m;
   EXPECT_NE(m.find("centre_method: unknown method 'guess'"), std::string::npos) << m;
   // Ranges are checked once the types are right.
   const std::string ranges = Write("ranges.yml", "hsv:\n  hue_max_deg: 400\n  sat_min: 300\nshape:\n  min_fill: 1.5\n");
-  const std::string m2 = LoadDetectorConfig(ranges).error().message;
+  const std::string m2 = LoadDetectorOptions(ranges).error().message;
   EXPECT_NE(m2.find("hsv.hue_max_deg: expected a value in [0, 360], got 400"), std::string::npos) << m2;
   EXPECT_NE(m2.find("hsv.sat_min: expected a value in [0, 255], got 300"), std::string::npos) << m2;
   EXPECT_NE(m2.find("shape.min_fill: expected a value in [0, 1], got 1.5"), std::string::npos) << m2;
 }
 
-TEST(DetectorConfig, WrongTypesAndWrongFormatAreErrors) {
+TEST(DetectorOptions, WrongTypesAndWrongFormatAreErrors) {
   const std::string path = Write("types.yml", "size:\n  min_radius_px: small\n");
-  EXPECT_NE(LoadDetectorConfig(path).error().message.find(path + ": size.min_radius_px: expected a number"),
+  EXPECT_NE(LoadDetectorOptions(path).error().message.find(path + ": size.min_radius_px: expected a number"),
             std::string::npos);
   const std::string other = TempPath("other.yml");
   ASSERT_TRUE(WriteFileAtomically(other, "%YAML:1.0\n---\nformat: spinstrike-fuzzy\nversion: 1\n").ok());
-  EXPECT_EQ(LoadDetectorConfig(other).error().message,
+  EXPECT_EQ(LoadDetectorOptions(other).error().message,
             other + ": key 'format': expected 'spinstrike-detector', got 'spinstrike-fuzzy'");
-  EXPECT_EQ(LoadDetectorConfig(TempPath("missing.yml")).error().message, TempPath("missing.yml") + ": file not found");
+  EXPECT_EQ(LoadDetectorOptions(TempPath("missing.yml")).error().message, TempPath("missing.yml") + ": file not found");
 }
 
-TEST(DetectorConfig, ValidateNamesTheViolatedConstraint) {
-  DetectorConfig c;
-  EXPECT_TRUE(c.Validate().ok());
+TEST(DetectorOptions, ValidateNamesTheViolatedConstraint) {
+  DetectorOptions c;
+  EXPECT_TRUE(c.Validate().empty());
   c.val_min = 200;
   c.val_max = 100;
-  ASSERT_FALSE(c.Validate().ok());
-  EXPECT_NE(c.Validate().error().message.find("hsv.val_min: greater than hsv.val_max"), std::string::npos);
+  ASSERT_FALSE(c.Validate().empty());
+  EXPECT_NE(ViolationError("detector", c.Validate()).message.find("hsv.val_min: greater than hsv.val_max"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -20,7 +20,7 @@ struct Errors {
 // direction) on a 640x512 table frame with the given noise; errors against the truth.
 Errors Measure(CentreMethod method, int n, double r_lo, double r_hi, double blur_max, double noise_sd,
                std::uint64_t seed, double shading = 0.0) {
-  DetectorConfig config;
+  DetectorOptions config;
   config.centre_method = method;
   BallDetector detector(config);
   const cv::Mat background = synthetic::TableBackground({640, 512}, seed);
@@ -124,7 +124,7 @@ TEST(BallDetector, RejectsNonCircularOrangeBlobs) {
 }
 
 TEST(BallDetector, RejectsBallsOutsideTheRadiusRange) {
-  DetectorConfig config;
+  DetectorOptions config;
   config.min_radius_px = 4.0;
   config.max_radius_px = 20.0;
   BallDetector detector(config);
@@ -185,7 +185,7 @@ TEST(BallDetector, ReturnsAStatusForEmptyOrNonBgrImages) {
 }
 
 TEST(BallDetector, BuiltFromAnInvalidConfigReportsItPerFrame) {
-  DetectorConfig config;
+  DetectorOptions config;
   config.min_radius_px = 30;
   config.max_radius_px = 10;
   BallDetector detector(config);

@@ -35,7 +35,7 @@ Figures Measure(CentreMethod method, int cam, int throws, std::uint64_t seed, bo
   const CameraRenderer& renderer = cam == 0 ? *s.left : *s.right;
   const double r_cm = MToCm(s.scenario.ball.radius_m), e_ms = s.options.exposure_ms;
   const int n_sub = s.options.motion_samples;
-  DetectorConfig config;
+  DetectorOptions config;
   config.centre_method = method;
   Figures f;
   Rng rng(seed);

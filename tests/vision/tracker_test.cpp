@@ -54,7 +54,7 @@ TEST(BallTracker, FollowsAMovingBouncingBallThroughItsWindow) {
 }
 
 TEST(BallTracker, LosesTheBallWhenItLeavesAndRecoversWhenItReEnters) {
-  DetectorConfig config;
+  DetectorOptions config;
   config.max_missed_frames = 2;
   BallTracker tracker(config);
   const cv::Mat background = synthetic::TableBackground({640, 512}, 33);

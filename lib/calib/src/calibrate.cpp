@@ -20,13 +20,14 @@ using internal::Pose;
 using internal::RigParams;
 using internal::RigSigmas;
 
-Status CalibrationOptions::Validate() const {
-  if (!(robust_scale_px > 0.0)) return Error{"calibration: robust scale must be positive (px)"};
-  if (!(outlier_k > 0.0)) return Error{"calibration: outlier k must be positive"};
-  if (min_views < 3) return Error{"calibration: at least 3 views are needed (min views)"};
-  if (max_iterations < 1) return Error{"calibration: max iterations must be >= 1"};
-  if (threads < 0) return Error{"calibration: threads must be >= 0"};
-  return {};
+Violations CalibrationOptions::Validate() const {
+  Violations v;
+  if (!(robust_scale_px > 0.0)) v.push_back("robust_scale_px: expected > 0 px");
+  if (!(outlier_k > 0.0)) v.push_back("outlier_k: expected > 0");
+  if (min_views < 3) v.push_back("min_views: expected >= 3 views");
+  if (max_iterations < 1) v.push_back("max_iterations: expected >= 1");
+  if (threads < 0) v.push_back("threads: expected >= 0");
+  return v;
 }
 
 namespace {
@@ -214,8 +215,8 @@ Spread SpreadOf(const std::vector<double>& values, bool jackknife) {
 
 Result<CalibrationSummary> CalibrateStereo(const std::vector<StereoView>& input_views, const Board& board,
                                            cv::Size image_size, const CalibrationOptions& options) {
-  if (auto s = board.Validate(); !s) return s.error();
-  if (auto s = options.Validate(); !s) return s.error();
+  if (Violations v = board.Validate(); !v.empty()) return ViolationError("board", v);
+  if (Violations v = options.Validate(); !v.empty()) return ViolationError("calibration", v);
   const auto start = std::chrono::steady_clock::now();
   const std::vector<cv::Point3f> object = board.ObjectPoints();
   const size_t n_corners = object.size();

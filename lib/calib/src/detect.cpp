@@ -15,14 +15,15 @@
 
 namespace spinstrike::calib {
 
-Status DetectionOptions::Validate() const {
+Violations DetectionOptions::Validate() const {
+  Violations v;
   if (!(window_factor > 0.0 && window_factor < 0.5))
-    return Error{"detection: window factor must be in (0, 0.5) of the corner spacing"};
+    v.push_back("window_factor: expected (0, 0.5) of the corner spacing");
   if (min_half_window < 1 || max_half_window < min_half_window)
-    return Error{"detection: expected 1 <= min half-window <= max half-window"};
-  if (max_search_side_px < 160) return Error{"detection: max search side must be at least 160 px"};
-  if (threads < 0) return Error{"detection: threads must be >= 0"};
-  return {};
+    v.push_back("min_half_window/max_half_window: expected 1 <= min <= max");
+  if (max_search_side_px < 160) v.push_back("max_search_side_px: expected >= 160 px");
+  if (threads < 0) v.push_back("threads: expected >= 0");
+  return v;
 }
 
 int DetectionSet::pairs_found() const {
@@ -116,8 +117,8 @@ BoardDetection DetectBoard(const cv::Mat& gray, const Board& board, const Detect
 
 Result<DetectionSet> DetectBoards(const std::vector<ImagePair>& pairs, const Board& board,
                                   const DetectionOptions& options, const std::function<void(int, int)>& progress) {
-  if (auto s = board.Validate(); !s) return s.error();
-  if (auto s = options.Validate(); !s) return s.error();
+  if (Violations v = board.Validate(); !v.empty()) return ViolationError("board", v);
+  if (Violations v = options.Validate(); !v.empty()) return ViolationError("detection", v);
   if (pairs.empty()) return Error{"no image pairs given"};
   const int total = static_cast<int>(pairs.size() * 2);
   std::vector<BoardDetection> dets(static_cast<size_t>(total));

@@ -42,11 +42,12 @@ Result<RobustLoss> RobustLossFromString(const std::string& s) {
 }
 int DistortionCount(DistortionModel m) { return m == DistortionModel::kFive ? 5 : 8; }
 
-Status Board::Validate() const {
-  if (cols < 3 || rows < 3) return Error{"board: expected at least 3x3 inner corners, got " +
-                                         std::to_string(cols) + "x" + std::to_string(rows)};
-  if (!(square_cm > 0.0) || !std::isfinite(square_cm)) return Error{"board: square size must be positive"};
-  return {};
+Violations Board::Validate() const {
+  Violations v;
+  if (cols < 3 || rows < 3)
+    v.push_back("inner corners: expected at least 3x3, got " + std::to_string(cols) + "x" + std::to_string(rows));
+  if (!(square_cm > 0.0) || !std::isfinite(square_cm)) v.push_back("square size: expected > 0 cm");
+  return v;
 }
 
 std::vector<cv::Point3f> Board::ObjectPoints() const {

@@ -113,7 +113,7 @@ ClosedLoopStriker& ClosedLoopStriker::operator=(ClosedLoopStriker&&) noexcept = 
 ClosedLoopStriker::~ClosedLoopStriker() = default;
 
 Result<ClosedLoopStriker> ClosedLoopStriker::Create(const RuntimeParams& params, const StrikeModel& model) {
-  if (auto problems = ValidateStrikeModel(model); !problems.empty()) return Error{"strike model: " + problems.front()};
+  if (Violations v = model.Validate(); !v.empty()) return ViolationError("strike model", v);
   auto controller = Controller::Create(params);
   if (!controller) return controller.error();
   auto tilt = TiltController::Create(params.fuzzy);
@@ -125,8 +125,8 @@ Result<ClosedLoopStriker> ClosedLoopStriker::Create(const RuntimeParams& params,
 
 Result<ClosedLoopStriker> ClosedLoopStriker::CreateTruthPlusError(const RuntimeParams& params, const StrikeModel& model,
                                                                   const PredictionErrors& errors, std::uint64_t seed) {
-  if (auto problems = ValidateStrikeModel(model); !problems.empty()) return Error{"strike model: " + problems.front()};
-  if (auto problems = params.ValidateTiltAndArm(); !problems.empty()) return Error{problems.front()};
+  if (Violations v = model.Validate(); !v.empty()) return ViolationError("strike model", v);
+  if (Violations v = params.ValidateTiltAndArm(); !v.empty()) return ViolationError("parameters", v);
   auto tilt = TiltController::Create(params.fuzzy);
   if (!tilt) return tilt.error();
   ClosedLoopStriker s(params, model, *tilt);

@@ -103,7 +103,7 @@ Result<ExtractionResult> ExtractDataset(SampleSource& source, const ExtractionOp
                                         const std::function<void(long long)>& progress) {
   ExtractionOptions o = options_in;
   o.spin.model = o.features.model;
-  if (std::string v = o.Validate(); !v.empty()) return Error{"extraction options: " + v};
+  if (Violations v = o.Validate(); !v.empty()) return ViolationError("extraction options", v);
   ExtractionResult result;
   ExtractionSummary& sum = result.summary;
   Dataset& ds = result.dataset;

@@ -79,13 +79,13 @@ struct VideoState {
   cv::Mat left_image, right_image;
   double period_ms = 0.0, half_exposure_ms = 0.0;
   std::function<void(long long)> progress;
-  VideoState(const DetectorConfig& c) : left_tracker(c), right_tracker(c) {}
+  VideoState(const DetectorOptions& c) : left_tracker(c), right_tracker(c) {}
 };
 
 }  // namespace
 
 Result<DetectionProvider> OpenStereoVideo(const StereoVideoOptions& o) {
-  if (Status v = o.detector.Validate(); !v) return Error{"detector config: " + v.error().message};
+  if (Violations v = o.detector.Validate(); !v.empty()) return ViolationError("detector options", v);
   if (!(o.exposure_ms >= 0.0 && o.exposure_ms < 1000.0)) return Error{"--exposure-ms: expected 0..1000 ms"};
   auto left = FrameReader::Open(o.left);
   if (!left) return left.error();

@@ -345,18 +345,19 @@ bool FromString(const std::string& text, AccelerationFit* fit) {
   return true;
 }
 
-std::string FeatureOptions::Validate() const {
-  if (point < 2 || point > kMaxFitPoints) return "point: expected 2.." + std::to_string(kMaxFitPoints);
-  if (window > point) return "window: expected <= point (" + std::to_string(point) + "): only points 1..point may be used";
+Violations FeatureOptions::Validate() const {
+  Violations v;
+  if (point < 2 || point > kMaxFitPoints) v.push_back("point: expected 2.." + std::to_string(kMaxFitPoints));
+  if (window > point) v.push_back("window: expected <= point (" + std::to_string(point) + "): only points 1..point may be used");
   if (method == AccelerationFit::kPolynomial) {
-    if (order < 2 || order > 5) return "order: expected 2..5";
-    if (window < order + 2) return "window: expected >= order + 2 (" + std::to_string(order + 2) + ")";
+    if (order < 2 || order > 5) v.push_back("order: expected 2..5");
+    if (window < order + 2) v.push_back("window: expected >= order + 2 (" + std::to_string(order + 2) + ")");
   } else if (window < 5) {
-    return "window: expected >= 5 for the drag_model fit";
+    v.push_back("window: expected >= 5 for the drag_model fit");
   }
-  if (!(model.k_drag_per_m >= 0.0) || !std::isfinite(model.k_drag_per_m)) return "k_drag_per_m: expected >= 0";
-  if (!(model.gravity_m_s2 > 0.0) || !std::isfinite(model.gravity_m_s2)) return "gravity_m_s2: expected > 0";
-  return {};
+  if (!(model.k_drag_per_m >= 0.0) || !std::isfinite(model.k_drag_per_m)) v.push_back("k_drag_per_m: expected >= 0");
+  if (!(model.gravity_m_s2 > 0.0) || !std::isfinite(model.gravity_m_s2)) v.push_back("gravity_m_s2: expected > 0");
+  return v;
 }
 
 FitStatus ComputeFeatures(const WorldPoint* pts, int count, const FeatureOptions& o, PointFeatures* out,
@@ -402,12 +403,13 @@ FitStatus ComputeFeatures(const WorldPoint* pts, int count, const FeatureOptions
 // ---------------------------------------------------------------------------------------
 
 
-std::string SpinOptions::Validate() const {
-  if (!(threshold_sigmas > 0.0) || !std::isfinite(threshold_sigmas)) return "threshold_sigmas: expected > 0";
-  if (!(min_abs_cm_s2 >= 0.0) || !std::isfinite(min_abs_cm_s2)) return "min_abs_cm_s2: expected >= 0";
-  if (min_points < 5 || min_points > kMaxFitPoints) return "min_points: expected 5.." + std::to_string(kMaxFitPoints);
-  if (!(model.k_drag_per_m >= 0.0) || !std::isfinite(model.k_drag_per_m)) return "k_drag_per_m: expected >= 0";
-  return {};
+Violations SpinOptions::Validate() const {
+  Violations v;
+  if (!(threshold_sigmas > 0.0) || !std::isfinite(threshold_sigmas)) v.push_back("threshold_sigmas: expected > 0");
+  if (!(min_abs_cm_s2 >= 0.0) || !std::isfinite(min_abs_cm_s2)) v.push_back("min_abs_cm_s2: expected >= 0");
+  if (min_points < 5 || min_points > kMaxFitPoints) v.push_back("min_points: expected 5.." + std::to_string(kMaxFitPoints));
+  if (!(model.k_drag_per_m >= 0.0) || !std::isfinite(model.k_drag_per_m)) v.push_back("k_drag_per_m: expected >= 0");
+  return v;
 }
 
 SpinResult ClassifySpin(const WorldPoint* pts, int count, const SpinOptions& o) noexcept {
@@ -442,18 +444,19 @@ SpinResult ClassifySpin(const DragFit& fit, const SpinOptions& o) noexcept {
 
 namespace spinstrike {
 
-std::string SegmentOptions::Validate() const {
-  auto positive = [](double v) { return v > 0 && std::isfinite(v); };
-  if (!positive(max_gap_ms)) return "max_gap_ms: expected > 0";
-  if (!positive(gate_cm)) return "gate_cm: expected > 0";
-  if (!(gate_cm_per_s >= 0) || !std::isfinite(gate_cm_per_s)) return "gate_cm_per_s: expected >= 0";
-  if (!positive(max_speed_cm_s)) return "max_speed_cm_s: expected > 0";
-  if (!positive(new_launch_dy_cm)) return "new_launch_dy_cm: expected > 0";
-  if (min_points < 3) return "min_points: expected >= 3";
-  if (max_points < min_points) return "max_points: expected >= min_points";
-  if (!positive(ball_radius_cm)) return "ball_radius_cm: expected > 0";
-  if (!positive(bounce_max_z_cm)) return "bounce_max_z_cm: expected > 0";
-  return {};
+Violations SegmentOptions::Validate() const {
+  Violations v;
+  auto positive = [](double x) { return x > 0 && std::isfinite(x); };
+  if (!positive(max_gap_ms)) v.push_back("max_gap_ms: expected > 0");
+  if (!positive(gate_cm)) v.push_back("gate_cm: expected > 0");
+  if (!(gate_cm_per_s >= 0) || !std::isfinite(gate_cm_per_s)) v.push_back("gate_cm_per_s: expected >= 0");
+  if (!positive(max_speed_cm_s)) v.push_back("max_speed_cm_s: expected > 0");
+  if (!positive(new_launch_dy_cm)) v.push_back("new_launch_dy_cm: expected > 0");
+  if (min_points < 3) v.push_back("min_points: expected >= 3");
+  if (max_points < min_points) v.push_back("max_points: expected >= min_points");
+  if (!positive(ball_radius_cm)) v.push_back("ball_radius_cm: expected > 0");
+  if (!positive(bounce_max_z_cm)) v.push_back("bounce_max_z_cm: expected > 0");
+  return v;
 }
 
 int PreBounceCount(const WorldPoint* pts, int n, double bounce_max_z_cm) noexcept {

@@ -59,10 +59,11 @@ std::string Num(double v, const char* fmt = "%.3g") {
 
 }  // namespace
 
-std::string LinearFitOptions::Validate() const {
-  if (!(huber_delta > 0.0)) return "huber_delta must be > 0";
-  if (!(max_condition > 1.0)) return "max_condition must be > 1";
-  return {};
+Violations LinearFitOptions::Validate() const {
+  Violations v;
+  if (!(huber_delta > 0.0)) v.push_back("huber_delta must be > 0");
+  if (!(max_condition > 1.0)) v.push_back("max_condition must be > 1");
+  return v;
 }
 
 std::string LinearFitSummary::BriefReport() const {
@@ -73,7 +74,7 @@ std::string LinearFitSummary::BriefReport() const {
 
 Result<LinearFitSummary> FitLinear(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
                                    const std::vector<std::string>& names, const LinearFitOptions& options) {
-  if (std::string why = options.Validate(); !why.empty()) return Error{"linear fit options: " + why};
+  if (Violations v = options.Validate(); !v.empty()) return ViolationError("linear fit options", v);
   const int n = static_cast<int>(X.rows());
   const int k = static_cast<int>(X.cols());
   const int p = k + 1;

@@ -308,12 +308,13 @@ Result<std::vector<LoggedFlight>> ReadFlights(const std::string& positions_csv, 
   return flights;
 }
 
-std::string PhysicsFitOptions::Validate() const {
-  if (!(huber_cm > 0)) return "huber_cm must be > 0";
-  if (!(max_flight_ms > 100)) return "max_flight_ms must be > 100";
-  if (!(step_ms > 0 && step_ms <= 5)) return "step_ms must be in (0, 5]";
-  if (max_iterations < 1) return "max_iterations must be >= 1";
-  return {};
+Violations PhysicsFitOptions::Validate() const {
+  Violations v;
+  if (!(huber_cm > 0)) v.push_back("huber_cm must be > 0");
+  if (!(max_flight_ms > 100)) v.push_back("max_flight_ms must be > 100");
+  if (!(step_ms > 0 && step_ms <= 5)) v.push_back("step_ms must be in (0, 5]");
+  if (max_iterations < 1) v.push_back("max_iterations must be >= 1");
+  return v;
 }
 
 std::vector<SpinAxisStats> SpinAxisStatistics(const std::vector<FlightSpin>& spins) {
@@ -370,7 +371,7 @@ std::string PhysicsFitSummary::FullReport() const {
 }
 
 Result<PhysicsFitSummary> FitPhysics(const std::vector<LoggedFlight>& flights, const PhysicsFitOptions& o) {
-  if (std::string why = o.Validate(); !why.empty()) return Error{"options: " + why};
+  if (Violations v = o.Validate(); !v.empty()) return ViolationError("options", v);
   PhysicsFitSummary summary;
   double globals[4] = {o.initial.ball.k_drag_per_m, o.initial.ball.k_magnus_per_rad, o.initial.table.restitution,
                        o.initial.table.friction};
@@ -517,7 +518,7 @@ Result<PhysicsFitSummary> FitPhysics(const std::vector<LoggedFlight>& flights, c
 Result<std::vector<SpinAxisNoise>> EstimateSpinAxisNoise(const std::vector<LoggedFlight>& flights,
                                                          const PhysicsFitSummary& fit, const PhysicsFitOptions& o,
                                                          int replicates, std::uint64_t seed) {
-  if (std::string why = o.Validate(); !why.empty()) return Error{"options: " + why};
+  if (Violations v = o.Validate(); !v.empty()) return ViolationError("options", v);
   if (replicates < 1) return Error{"--axis-noise: the spin-axis bootstrap needs at least one replicate"};
   const PhysicsParams& ph = fit.result.physics;
   struct Rebuilt {

@@ -59,20 +59,21 @@ std::vector<double> Errors(const LinearModel& m, const std::vector<const Sample*
 
 }  // namespace
 
-std::string RegressorFitOptions::Validate() const {
-  if (!(test_fraction >= 0.0 && test_fraction < 0.9)) return "test fraction must be in [0, 0.9)";
-  if (folds != 0 && (folds < 2 || folds > 50)) return "folds must be 0 (no CV) or 2..50";
-  if (min_class_throws < 8) return "min throws per class must be >= 8";
-  if (!(huber_z_cm > 0 && huber_t_ms > 0 && huber_x_cm > 0)) return "Huber scales must be > 0";
-  if (std::string why = estimator.Validate(); !why.empty()) return "estimator: " + why;
-  if (std::string why = refine.Validate(); !why.empty()) return "refine: " + why;
+Violations RegressorFitOptions::Validate() const {
+  Violations v;
+  if (!(test_fraction >= 0.0 && test_fraction < 0.9)) v.push_back("test fraction must be in [0, 0.9)");
+  if (folds != 0 && (folds < 2 || folds > 50)) v.push_back("folds must be 0 (no CV) or 2..50");
+  if (min_class_throws < 8) v.push_back("min throws per class must be >= 8");
+  if (!(huber_z_cm > 0 && huber_t_ms > 0 && huber_x_cm > 0)) v.push_back("Huber scales must be > 0");
+  Append(&v, "estimator.", estimator.Validate());
+  Append(&v, "refine.", refine.Validate());
   for (Feature f : paper_features)
-    if (IsPhysicsFeature(f)) return std::string("feature '") + ToString(f) + "' is not a dataset column";
-  return {};
+    if (IsPhysicsFeature(f)) v.push_back(std::string("feature '") + ToString(f) + "' is not a dataset column");
+  return v;
 }
 
 Result<RegressorsFile> FitRegressors(const Dataset& ds, const ThrowPoints* points, const RegressorFitOptions& o) {
-  if (std::string why = o.Validate(); !why.empty()) return Error{"options: " + why};
+  if (Violations v = o.Validate(); !v.empty()) return ViolationError("options", v);
   if (o.hybrid && points == nullptr) return Error{ds.path + ": the hybrid fit needs the throw-points file"};
   RegressorsFile file;
   Regressors& regs = file.regs;

@@ -179,7 +179,7 @@ double ExactCentroid(const FuzzyVariable& output, const std::array<double, kFuzz
 }
 
 Result<TiltController> TiltController::Create(const FuzzyParams& params) {
-  const auto problems = ValidateFuzzyParams(params);
+  const auto problems = params.Validate();
   if (!problems.empty()) {
     std::string msg = "invalid fuzzy parameters: ";
     for (size_t i = 0; i < problems.size(); ++i) msg += (i ? "; " : "") + problems[i];

@@ -1,4 +1,4 @@
-// ValidateFuzzyParams: the invariants TiltController relies on (see fuzzy.hpp).
+// FuzzyParams::Validate: the invariants TiltController relies on (see fuzzy.hpp).
 #include <cmath>
 #include <cstdio>
 
@@ -87,7 +87,8 @@ void CheckRules(const RuleTable& rules, const std::string& key, std::vector<std:
 
 }  // namespace
 
-std::vector<std::string> ValidateFuzzyParams(const FuzzyParams& params) {
+Violations FuzzyParams::Validate() const {
+  const FuzzyParams& params = *this;
   std::vector<std::string> out;
   CheckVariable(params.z_hp_cm, "z_hp_cm", kZLabels, true, false, out);
   for (const auto& [ctl, name] : {std::pair{&params.top, "topspin"}, std::pair{&params.back, "backspin"}}) {

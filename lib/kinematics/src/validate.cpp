@@ -1,11 +1,12 @@
-// ValidateRobotParams: the invariants PlanStrike relies on (see kinematics.hpp).
+// RobotParams::Validate: the invariants PlanStrike relies on (see kinematics.hpp).
 #include <cmath>
 
 #include "spinstrike/kinematics.hpp"
 
 namespace spinstrike {
 
-std::vector<std::string> ValidateRobotParams(const RobotParams& r) {
+Violations RobotParams::Validate() const {
+  const RobotParams& r = *this;
   std::vector<std::string> out;
   const std::pair<const char*, double> values[] = {
       {"hitting_plane_y_cm", r.hitting_plane_y_cm}, {"rail.x_min_cm", r.rail_x_min_cm},

@@ -5,26 +5,18 @@
 
 namespace spinstrike {
 
-std::string ExtractionOptions::Validate() const {
-  const SegmentationOptions& s = segmentation;
-  auto positive = [](double v) { return v > 0 && std::isfinite(v); };
-  if (!positive(s.max_gap_ms)) return "segmentation.max_gap_ms: expected > 0";
-  if (!positive(s.gate_cm)) return "segmentation.gate_cm: expected > 0";
-  if (!(s.gate_cm_per_s >= 0) || !std::isfinite(s.gate_cm_per_s)) return "segmentation.gate_cm_per_s: expected >= 0";
-  if (!positive(s.max_speed_cm_s)) return "segmentation.max_speed_cm_s: expected > 0";
-  if (!positive(s.new_launch_dy_cm)) return "segmentation.new_launch_dy_cm: expected > 0";
-  if (s.min_points < 3) return "segmentation.min_points: expected >= 3";
-  if (s.max_points < features.point + 10 || s.max_points > 1000000)
-    return "segmentation.max_points: expected point + 10 .. 1000000";
-  if (!positive(s.bounce_max_z_cm)) return "segmentation.bounce_max_z_cm: expected > 0";
-  if (!positive(s.ball_radius_cm)) return "segmentation.ball_radius_cm: expected > 0";
-  if (!std::isfinite(labels.y_hp_cm)) return "y_hp_cm: expected a finite number";
-  if (labels.points_each_side < 2 || labels.points_each_side > 20) return "labels.points_each_side: expected 2..20";
-  if (std::string v = features.Validate(); !v.empty()) return "features." + v;
-  if (std::string v = spin.Validate(); !v.empty()) return "spin." + v;
-  if (std::string v = stereo.Validate(); !v.empty()) return "stereo." + v;
-  if (plot_throws < 0 || plot_throws > 20) return "report.plot_throws: expected 0..20";
-  return {};
+Violations ExtractionOptions::Validate() const {
+  Violations v;
+  Append(&v, "segmentation.", segmentation.Validate());
+  if (segmentation.max_points < features.point + 10 || segmentation.max_points > 1000000)
+    v.push_back("segmentation.max_points: expected point + 10 .. 1000000");
+  if (!std::isfinite(labels.y_hp_cm)) v.push_back("y_hp_cm: expected a finite number");
+  if (labels.points_each_side < 2 || labels.points_each_side > 20) v.push_back("labels.points_each_side: expected 2..20");
+  Append(&v, "features.", features.Validate());
+  Append(&v, "spin.", spin.Validate());
+  Append(&v, "stereo.", stereo.Validate());
+  if (plot_throws < 0 || plot_throws > 20) v.push_back("report.plot_throws: expected 0..20");
+  return v;
 }
 
 void UseExtractionOptions(const ExtractionOptions& extract, RuntimeParams* params) {
@@ -69,7 +61,7 @@ Result<ExtractionOptions> LoadExtractionOptions(const std::string& path, Extract
         r.Number(f, "epipolar_threshold_px", "stereo.epipolar_threshold_px", o.stereo.epipolar_threshold_px);
   }
   if (cv::FileNode f = root["segmentation"]; !f.empty()) {
-    SegmentationOptions& s = o.segmentation;
+    SegmentOptions& s = o.segmentation;
     r.RejectUnknownKeys(f, "segmentation",
                         {"max_gap_ms", "gate_cm", "gate_cm_per_s", "max_speed_cm_s", "new_launch_dy_cm", "min_points",
                          "max_points", "bounce_max_z_cm"});
@@ -92,7 +84,7 @@ Result<ExtractionOptions> LoadExtractionOptions(const std::string& path, Extract
   }
   o.spin.model = o.features.model;
   if (r.ok()) {
-    if (std::string v = o.Validate(); !v.empty()) {
+    for (const std::string& v : o.Validate()) {
       const size_t colon = v.find(':');
       r.Fail(v.substr(0, colon), v.substr(colon + 2));
     }

@@ -33,15 +33,6 @@ std::string KnownList() {
   return list;
 }
 
-// The checks of RuntimeParams::Validate that need no regressors.yml (a folder without
-// predictors, e.g. for the truth + error stand-in of the closed loop).
-std::vector<std::string> ValidateWithoutRegressors(const RuntimeParams& p) {
-  std::vector<std::string> out;
-  for (const std::string& e : ValidateFuzzyParams(p.fuzzy)) out.push_back("fuzzy.yml: " + e);
-  for (const std::string& e : ValidateRobotParams(p.robot)) out.push_back("robot.yml: " + e);
-  return out;
-}
-
 }  // namespace
 
 Result<ParamFolder> LoadParamFolder(const std::string& dir, const std::set<ParamFileKind>& required) {
@@ -103,7 +94,7 @@ Result<ParamFolder> LoadParamFolder(const std::string& dir, const std::set<Param
     }
   }
   if (out.Has(ParamFileKind::kStrike)) {
-    if (auto s = LoadStrikeConfig(path(ParamFileKind::kStrike))) out.strike = *s;
+    if (auto s = LoadStrikeParams(path(ParamFileKind::kStrike))) out.strike = *s;
     else problems.push_back(s.error().message);
   }
   // The extraction settings the dataset (and so the regressors) came from.
@@ -121,7 +112,7 @@ Result<ParamFolder> LoadParamFolder(const std::string& dir, const std::set<Param
   if (problems.empty()) {
     // Includes stereo.yml's geometry (a triangulator is made from it) and image size.
     const std::vector<std::string> cross =
-        out.Has(ParamFileKind::kRegressors) ? rt.Validate() : ValidateWithoutRegressors(rt);
+        out.Has(ParamFileKind::kRegressors) ? rt.Validate() : rt.ValidateTiltAndArm();
     for (const std::string& p : cross) problems.push_back(JoinPath(dir, p));
   }
   if (!problems.empty()) {

@@ -144,7 +144,7 @@ Result<FuzzyParams> LoadFuzzyParams(const std::string& path) {
   ReadController(reader, root, "topspin", SpinClass::kTop, p.top);
   ReadController(reader, root, "backspin", SpinClass::kBack, p.back);
   if (!reader.ok()) return reader.ToError();
-  const auto problems = ValidateFuzzyParams(p);
+  const auto problems = p.Validate();
   for (const auto& problem : problems) reader.Fail(problem.substr(0, problem.find(": ")), problem.substr(problem.find(": ") + 2));
   if (!reader.ok()) return reader.ToError();
   return p;
@@ -152,7 +152,7 @@ Result<FuzzyParams> LoadFuzzyParams(const std::string& path) {
 
 Status SaveFuzzyParams(const std::string& path, const FuzzyParams& params, const std::string& command,
                        const std::vector<std::string>& input_paths) {
-  const auto problems = ValidateFuzzyParams(params);
+  const auto problems = params.Validate();
   if (!problems.empty()) return Error{path + ": refusing to write invalid fuzzy parameters: " + problems.front()};
   const Provenance provenance = MakeProvenance(command, input_paths);
   return WriteParamFile(path, kFuzzyFormat, kFuzzyVersion, [&](cv::FileStorage& fs) {

@@ -224,7 +224,7 @@ Result<RegressorsFile> LoadRegressors(const std::string& path) {
                                                        r.estimator.kw_prior_vertical_sd_per_s);
     r.estimator.max_iterations = rd.Integer(e, "max_iterations", "estimator.max_iterations", r.estimator.max_iterations);
     r.estimator.step_ms = rd.Number(e, "step_ms", "estimator.step_ms", r.estimator.step_ms);
-    if (std::string why = r.estimator.Validate(); !why.empty()) rd.Fail("estimator", why);
+    for (const std::string& why : r.estimator.Validate()) rd.Fail("estimator", why);
   }
   if (const cv::FileNode e = root["refine"]; !e.empty() && !e.isNone()) {
     rd.RejectUnknownKeys(e, "refine", {"deadline_ms", "min_post_bounce_points", "bounce_guard_ms"});
@@ -232,7 +232,7 @@ Result<RegressorsFile> LoadRegressors(const std::string& path) {
     r.refine.min_post_bounce_points =
         rd.Integer(e, "min_post_bounce_points", "refine.min_post_bounce_points", r.refine.min_post_bounce_points);
     r.refine.bounce_guard_ms = rd.Number(e, "bounce_guard_ms", "refine.bounce_guard_ms", r.refine.bounce_guard_ms);
-    if (std::string why = r.refine.Validate(); !why.empty()) rd.Fail("refine", why);
+    for (const std::string& why : r.refine.Validate()) rd.Fail("refine", why);
   }
   if (const cv::FileNode s = root["settings"]; !s.empty() && !s.isNone()) {
     rd.RejectUnknownKeys(s, "settings", {"test_fraction", "seed", "folds", "robust"});

@@ -75,7 +75,7 @@ Result<RobotParams> LoadRobotParams(const std::string& path) {
     r.swing_latency_ms = rd.Number(n, "latency_ms", "swing.latency_ms", 0.0, true);
   }
   if (!rd.ok()) return rd.ToError();
-  for (const auto& problem : ValidateRobotParams(r))
+  for (const auto& problem : r.Validate())
     rd.Fail(problem.substr(0, problem.find(": ")), problem.substr(problem.find(": ") + 2));
   if (!rd.ok()) return rd.ToError();
   return r;

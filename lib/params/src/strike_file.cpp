@@ -32,7 +32,7 @@ void Pair(NodeReader& rd, const cv::FileNode& n, const std::string& key, const s
 
 }  // namespace
 
-Result<StrikeConfig> LoadStrikeConfig(const std::string& path) {
+Result<StrikeParams> LoadStrikeParams(const std::string& path) {
   auto file = OpenParamFile(path, kStrikeFormat, {kStrikeVersion});
   if (!file) return file.error();
   const cv::FileNode root = file->fs.root();
@@ -40,7 +40,7 @@ Result<StrikeConfig> LoadStrikeConfig(const std::string& path) {
   rd.RejectUnknownKeys(root, "",
                        {"format", "version", "description", "provenance", "racket", "contact", "return",
                         "ideal_tilt", "prediction_errors"});
-  StrikeConfig c;
+  StrikeParams c;
   StrikeModel& m = c.model;
   if (const cv::FileNode n = Section(rd, root, "racket", {"radius_cm", "restitution", "friction"}); !n.empty()) {
     m.racket_radius_cm = rd.Number(n, "radius_cm", "racket.radius_cm", m.racket_radius_cm);
@@ -80,7 +80,7 @@ Result<StrikeConfig> LoadStrikeConfig(const std::string& path) {
     e.misclassify_prob = rd.Number(n, "misclassify_prob", "prediction_errors.misclassify_prob", e.misclassify_prob);
   }
   if (!rd.ok()) return rd.ToError();
-  std::vector<std::string> problems = ValidateStrikeModel(m);
+  std::vector<std::string> problems = m.Validate();
   const PredictionErrors& e = c.errors;
   for (const auto& [v, key] : {std::pair{e.x_sd_cm_top, "prediction_errors.x_sd_cm"}, {e.x_sd_cm_back, "prediction_errors.x_sd_cm"},
                                {e.z_sd_cm_top, "prediction_errors.z_sd_cm"}, {e.z_sd_cm_back, "prediction_errors.z_sd_cm"},

@@ -56,21 +56,22 @@ bool Evaluate(const PhysicsParams& ph, const Vec9& theta, int n, double t0_ms, c
 
 }  // namespace
 
-std::string EstimatorOptions::Validate() const {
-  if (!(position_sd_cm > 0.0)) return "position_sd_cm must be > 0";
-  if (!(kw_prior_sd_per_s > 0.0)) return "kw_prior_sd_per_s must be > 0";
-  if (!(kw_prior_along_sd_per_s >= 0.0)) return "kw_prior_along_sd_per_s must be >= 0";
-  if (!(kw_prior_vertical_sd_per_s >= 0.0)) return "kw_prior_vertical_sd_per_s must be >= 0";
-  if (!kw_prior_per_s.allFinite()) return "kw_prior_per_s must be finite";
-  if (max_iterations < 1 || max_iterations > 100) return "max_iterations must be in 1..100";
-  if (!(step_ms > 0.0 && step_ms <= 20.0)) return "step_ms must be in (0, 20]";
-  return {};
+Violations EstimatorOptions::Validate() const {
+  Violations v;
+  if (!(position_sd_cm > 0.0)) v.push_back("position_sd_cm must be > 0");
+  if (!(kw_prior_sd_per_s > 0.0)) v.push_back("kw_prior_sd_per_s must be > 0");
+  if (!(kw_prior_along_sd_per_s >= 0.0)) v.push_back("kw_prior_along_sd_per_s must be >= 0");
+  if (!(kw_prior_vertical_sd_per_s >= 0.0)) v.push_back("kw_prior_vertical_sd_per_s must be >= 0");
+  if (!kw_prior_per_s.allFinite()) v.push_back("kw_prior_per_s must be finite");
+  if (max_iterations < 1 || max_iterations > 100) v.push_back("max_iterations must be in 1..100");
+  if (!(step_ms > 0.0 && step_ms <= 20.0)) v.push_back("step_ms must be in (0, 20]");
+  return v;
 }
 
 FlightEstimate EstimateFlight(const PhysicsParams& physics, const WorldPoint* points, int n,
                               const EstimatorOptions& o) noexcept {
   FlightEstimate est;
-  if (n < 3 || n > kMaxEstimatorPoints || !o.Validate().empty()) return est;
+  if (n < 3 || n > kMaxEstimatorPoints || !o.Validate().empty()) return est;  // valid options allocate nothing
   const PhysicsParams ph = ModelPhysics(physics);
   Workspace ws;
   const double t0 = points[0].t_ms;

@@ -5,11 +5,12 @@
 
 namespace spinstrike {
 
-std::string RefineOptions::Validate() const {
-  if (!(deadline_ms >= 0.0 && deadline_ms <= 2000.0)) return "deadline_ms must be in [0, 2000]";
-  if (min_post_bounce_points < 2 || min_post_bounce_points > 50) return "min_post_bounce_points must be in 2..50";
-  if (!(bounce_guard_ms >= 0.0 && bounce_guard_ms <= 100.0)) return "bounce_guard_ms must be in [0, 100]";
-  return {};
+Violations RefineOptions::Validate() const {
+  Violations v;
+  if (!(deadline_ms >= 0.0 && deadline_ms <= 2000.0)) v.push_back("deadline_ms must be in [0, 2000]");
+  if (min_post_bounce_points < 2 || min_post_bounce_points > 50) v.push_back("min_post_bounce_points must be in 2..50");
+  if (!(bounce_guard_ms >= 0.0 && bounce_guard_ms <= 100.0)) v.push_back("bounce_guard_ms must be in [0, 100]");
+  return v;
 }
 
 PhysicsPrediction PredictPhysics(const Regressors& regs, const WorldPoint* points, int n) noexcept {

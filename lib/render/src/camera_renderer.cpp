@@ -202,8 +202,8 @@ class Scene {
 
 }  // namespace
 
-Status RenderOptions::Validate() const {
-  std::vector<std::string> problems;
+Violations RenderOptions::Validate() const {
+  Violations problems;
   if (!(noise_sd >= 0 && noise_sd <= 50)) problems.push_back("--render-noise: expected 0..50 grey levels");
   if (ball_supersample < 1 || ball_supersample > 16) problems.push_back("--render-supersample: expected 1..16");
   if (motion_samples < 1 || motion_samples > 64) problems.push_back("--render-motion-samples: expected 1..64");
@@ -214,15 +214,12 @@ Status RenderOptions::Validate() const {
                        " ms)");
   if (!(ambient >= 0 && ambient <= 1)) problems.push_back("ambient: expected 0..1");
   if (!light_dir_world.allFinite() || light_dir_world.norm() < 1e-9) problems.push_back("light_dir_world: expected a direction");
-  if (problems.empty()) return Status::Ok();
-  std::string msg = "render settings: " + problems[0];
-  for (size_t i = 1; i < problems.size(); ++i) msg += "; " + problems[i];
-  return Error{msg};
+  return problems;
 }
 
 Result<CameraRenderer> CameraRenderer::Create(const PinholeCamera& camera, const TableGeometry& geometry,
                                               const RenderOptions& options) {
-  if (Status v = options.Validate(); !v) return v.error();
+  if (Violations v = options.Validate(); !v.empty()) return ViolationError("render settings", v);
   if (camera.width <= 1 || camera.height <= 1) return Error{"render: camera image size must be at least 2x2"};
   CameraRenderer r;
   r.camera_ = camera;

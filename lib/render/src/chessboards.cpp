@@ -93,22 +93,18 @@ std::vector<Eigen::Vector3d> ChessboardSpec::Corners() const {
   return c;
 }
 
-Status ChessboardSpec::Validate() const {
-  std::vector<std::string> p;
+Violations ChessboardSpec::Validate() const {
+  Violations p;
   if (cols < 2 || cols > 50) p.push_back("--board-cols: expected 2..50 inner corners");
   if (rows < 2 || rows > 50) p.push_back("--board-rows: expected 2..50 inner corners");
   if (cols == rows) p.push_back("--board-cols/--board-rows: a square board is ambiguous; use different counts");
   if (!(square_cm > 0.2 && square_cm <= 50)) p.push_back("--square-cm: expected 0.2..50 cm");
   if (!(border_cm < 0 || border_cm <= 50)) p.push_back("border_cm: expected <= 50 cm");
-  if (p.empty()) return Status::Ok();
-  std::string msg = "chessboard settings: " + p[0];
-  for (size_t i = 1; i < p.size(); ++i) msg += "; " + p[i];
-  return Error{msg};
+  return p;
 }
 
-Status ChessboardOptions::Validate() const {
-  if (Status b = board.Validate(); !b) return b;
-  std::vector<std::string> p;
+Violations ChessboardOptions::Validate() const {
+  Violations p = board.Validate();
   if (pairs < 0 || pairs > 999) p.push_back("--chessboards: expected 0..999 pairs");
   if (!(max_tilt_deg >= 0 && max_tilt_deg <= 60)) p.push_back("max_tilt_deg: expected 0..60");
   if (!(max_roll_deg >= 0 && max_roll_deg <= 45)) p.push_back("max_roll_deg: expected 0..45");
@@ -118,10 +114,7 @@ Status ChessboardOptions::Validate() const {
   if (!(noise_sd >= 0 && noise_sd <= 50)) p.push_back("--render-noise: expected 0..50 grey levels");
   if (!(world_square_cm < 0 || (world_square_cm > 0.2 && world_square_cm <= 50)))
     p.push_back("--world-square-cm: expected 0.2..50 cm");
-  if (p.empty()) return Status::Ok();
-  std::string msg = "chessboard settings: " + p[0];
-  for (size_t i = 1; i < p.size(); ++i) msg += "; " + p[i];
-  return Error{msg};
+  return p;
 }
 
 std::string ChessboardSetSummary::BriefReport() const {
@@ -206,7 +199,7 @@ ChessboardPair RenderChessboardPair(const CameraRenderer& left, const CameraRend
 
 Result<ChessboardSetSummary> WriteChessboardSet(const std::string& out_dir, const Scenario& scenario,
                                                 const ChessboardOptions& o, const Provenance& provenance) {
-  if (Status v = o.Validate(); !v) return v.error();
+  if (Violations v = o.Validate(); !v.empty()) return ViolationError("chessboard settings", v);
   const StereoRig rig = MakeRig(scenario.rig);
   RenderOptions ro;
   ro.frame_period_ms = 1e9;  // only the static scene is used

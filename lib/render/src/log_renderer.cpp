@@ -122,10 +122,12 @@ Result<RenderMode> RenderModeFromString(const std::string& text) {
   return Error{"render mode '" + text + "': expected none, images or video"};
 }
 
-Status LogRenderSettings::Validate() const {
-  if (max_throws < -1) return Error{"render settings: --render-throws: expected -1 (all) or a count >= 0"};
-  if (idle_frames < 0 || idle_frames > 1000) return Error{"render settings: idle_frames: expected 0..1000"};
-  return options.Validate();
+Violations LogRenderOptions::Validate() const {
+  Violations v;
+  if (max_throws < -1) v.push_back("--render-throws: expected -1 (all) or a count >= 0");
+  if (idle_frames < 0 || idle_frames > 1000) v.push_back("idle_frames: expected 0..1000");
+  Append(&v, "", options.Validate());
+  return v;
 }
 
 std::string LogRenderSummary::BriefReport() const {
@@ -141,7 +143,7 @@ std::string LogRenderSummary::BriefReport() const {
 }
 
 struct LogRenderer::Impl {
-  LogRenderSettings settings;
+  LogRenderOptions settings;
   std::string out;
   StereoRig rig;
   double radius_cm = 2.0;
@@ -215,15 +217,16 @@ LogRenderer& LogRenderer::operator=(LogRenderer&&) noexcept = default;
 LogRenderer::~LogRenderer() = default;
 
 Result<LogRenderer> LogRenderer::Open(const std::string& out_dir, const Scenario& scenario,
-                                      const LogRenderSettings& settings) {
-  LogRenderSettings s = settings;
+                                      const LogRenderOptions& settings) {
+  LogRenderOptions s = settings;
   s.options.exposure_ms = scenario.rig.exposure_ms;
   s.options.frame_period_ms = 1000.0 / scenario.rig.fps;
-  if (Status v = s.Validate(); !v) {
+  if (Violations v = s.Validate(); !v.empty()) {
     // The exposure comes from the scenario: name its file.
-    if (v.error().message.find("cameras.exposure_ms") != std::string::npos && !scenario.path.empty())
-      return Error{scenario.path + ": " + v.error().message};
-    return v.error();
+    const Error e = ViolationError("render settings", v);
+    if (e.message.find("cameras.exposure_ms") != std::string::npos && !scenario.path.empty())
+      return Error{scenario.path + ": " + e.message};
+    return e;
   }
   LogRenderer r;
   Impl& im = *r.impl_;

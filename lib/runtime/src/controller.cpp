@@ -49,7 +49,7 @@ const char* ToString(ThrowState state) noexcept {
   return "unknown";
 }
 
-std::vector<std::string> RuntimeParams::Validate() const {
+Violations RuntimeParams::Validate() const {
   std::vector<std::string> out;
   const Regressors& r = regressors;
   Check(&out, Finite(r.y_hp_cm), "regressors.yml: y_hp_cm: not finite");
@@ -68,22 +68,22 @@ std::vector<std::string> RuntimeParams::Validate() const {
   Check(&out, r.has_class[static_cast<size_t>(r.ModelClass(SpinClass::kNone))],
         "regressors.yml: none_uses: names a class without models");
   if (r.primary == PredictorKind::kHybrid) Check(&out, r.HasHybrid(), "regressors.yml: primary: hybrid but no hybrid models");
-  if (std::string e = r.estimator.Validate(); !e.empty()) out.push_back("regressors.yml: estimator." + e);
-  if (std::string e = r.refine.Validate(); !e.empty()) out.push_back("regressors.yml: refine." + e);
+  Append(&out, "regressors.yml: estimator.", r.estimator.Validate());
+  Append(&out, "regressors.yml: refine.", r.refine.Validate());
   const BallModel& b = r.physics.ball;
   Check(&out, Finite(b.k_drag_per_m) && b.k_drag_per_m >= 0 && b.k_drag_per_m < 10, "regressors.yml: physics.k_drag: expected 0..10 1/m");
   Check(&out, Finite(b.gravity_mps2) && b.gravity_mps2 > 0, "regressors.yml: physics.gravity: expected > 0");
   for (const std::string& e : ValidateTiltAndArm()) out.push_back(e);
-  if (std::string e = features.Validate(); !e.empty()) out.push_back("features: " + e);
-  if (std::string e = spin.Validate(); !e.empty()) out.push_back("spin: " + e);
-  if (std::string e = tracker.Validate(); !e.empty()) out.push_back("tracker: " + e);
+  Append(&out, "features: ", features.Validate());
+  Append(&out, "spin: ", spin.Validate());
+  Append(&out, "tracker: ", tracker.Validate());
   if (stereo) {
     auto t = StereoTriangulator::Create(*stereo, triangulation);
     if (!t) out.push_back("stereo.yml: " + t.error().message);
     else if (!(stereo->image_width > 0 && stereo->image_height > 0))
       out.push_back("stereo.yml: image_width/image_height: expected > 0");
-  } else if (std::string e = triangulation.Validate(); !e.empty()) {
-    out.push_back("triangulation: " + e);
+  } else {
+    Append(&out, "triangulation: ", triangulation.Validate());
   }
   // The files must belong together.
   if (!(std::abs(robot.hitting_plane_y_cm - r.y_hp_cm) <= 1e-6)) {
@@ -100,10 +100,10 @@ std::vector<std::string> RuntimeParams::Validate() const {
   return out;
 }
 
-std::vector<std::string> RuntimeParams::ValidateTiltAndArm() const {
+Violations RuntimeParams::ValidateTiltAndArm() const {
   std::vector<std::string> out;
-  for (const std::string& e : ValidateFuzzyParams(fuzzy)) out.push_back("fuzzy.yml: " + e);
-  for (const std::string& e : ValidateRobotParams(robot)) out.push_back("robot.yml: " + e);
+  for (const std::string& e : fuzzy.Validate()) out.push_back("fuzzy.yml: " + e);
+  for (const std::string& e : robot.Validate()) out.push_back("robot.yml: " + e);
   for (SpinClass c : {SpinClass::kTop, SpinClass::kBack}) {
     const FuzzyVariable& t = fuzzy.For(c).tilt_deg;
     if (t.min < robot.tilt_min_deg - 1e-9 || t.max > robot.tilt_max_deg + 1e-9) {

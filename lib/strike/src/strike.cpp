@@ -61,7 +61,8 @@ bool StrikeReasonFromString(const std::string& text, StrikeReason* reason) noexc
   return false;
 }
 
-std::vector<std::string> ValidateStrikeModel(const StrikeModel& m) {
+Violations StrikeModel::Validate() const {
+  const StrikeModel& m = *this;
   std::vector<std::string> out;
   auto positive = [&out](double v, const char* key) {
     if (!(std::isfinite(v) && v > 0.0)) out.push_back(std::string(key) + ": expected a finite number > 0");

@@ -6,12 +6,13 @@
 
 namespace spinstrike {
 
-std::string TriangulationOptions::Validate() const {
-  if (!(pixel_sd_px > 0) || !std::isfinite(pixel_sd_px)) return "pixel_sd_px: expected > 0";
-  if (!(epipolar_sigmas > 0) || !std::isfinite(epipolar_sigmas)) return "epipolar_sigmas: expected > 0";
+Violations TriangulationOptions::Validate() const {
+  Violations v;
+  if (!(pixel_sd_px > 0) || !std::isfinite(pixel_sd_px)) v.push_back("pixel_sd_px: expected > 0");
+  if (!(epipolar_sigmas > 0) || !std::isfinite(epipolar_sigmas)) v.push_back("epipolar_sigmas: expected > 0");
   if (!(epipolar_threshold_px >= 0) || !std::isfinite(epipolar_threshold_px))
-    return "epipolar_threshold_px: expected >= 0 (0: from the noise)";
-  return {};
+    v.push_back("epipolar_threshold_px: expected >= 0 (0: from the noise)");
+  return v;
 }
 
 const char* ToString(StereoStatus status) {
@@ -156,7 +157,7 @@ void CorrectToEpipolar(const Eigen::Matrix3d& F, Eigen::Vector2d& x1, Eigen::Vec
 }
 
 Result<StereoTriangulator> StereoTriangulator::Create(const StereoGeometry& g, const TriangulationOptions& o) {
-  if (std::string v = o.Validate(); !v.empty()) return Error{"triangulation options: " + v};
+  if (Violations v = o.Validate(); !v.empty()) return ViolationError("triangulation options", v);
   if (!g.R.allFinite()) return Error{"stereo calibration: R: expected a finite 3x3 matrix"};
   if (!g.T.allFinite()) return Error{"stereo calibration: T: expected 3 finite values"};
   if (!g.R_world.allFinite()) return Error{"stereo calibration: R_world: expected a finite 3x3 matrix"};

@@ -310,7 +310,8 @@ bool TuneLossFromString(const std::string& text, TuneLoss* loss) noexcept {
   return false;
 }
 
-std::vector<std::string> ValidateTuneOptions(const TuneOptions& o) {
+Violations TuneOptions::Validate() const {
+  const TuneOptions& o = *this;
   std::vector<std::string> out;
   if (!(o.holdout_fraction > 0.0 && o.holdout_fraction < 1.0)) out.push_back("--holdout: expected a fraction in (0, 1)");
   if (!(o.huber_deg > 0.0)) out.push_back("--huber-deg: expected > 0");
@@ -323,8 +324,8 @@ std::vector<std::string> ValidateTuneOptions(const TuneOptions& o) {
 
 Result<TuneSummary> TuneFuzzy(const FuzzyParams& start, std::vector<TuningSample>& samples, const StrikeModel& model,
                               const RobotParams& robot, const TuneOptions& opt) {
-  if (auto v = ValidateTuneOptions(opt); !v.empty()) return Error{v.front()};
-  if (auto v = ValidateFuzzyParams(start); !v.empty()) return Error{"start fuzzy sets: " + v.front()};
+  if (Violations v = opt.Validate(); !v.empty()) return ViolationError("tune options", v);
+  if (Violations v = start.Validate(); !v.empty()) return ViolationError("start fuzzy sets", v);
   // Held-out split per class, deterministic from the seed.
   for (SpinClass c : {SpinClass::kTop, SpinClass::kBack}) {
     std::vector<std::pair<std::uint64_t, TuningSample*>> keyed;

@@ -40,8 +40,8 @@ const char* ToString(DetectStatus s) {
 
 namespace {
 
-// Records the violations of DetectorConfig's constraints into `r`.
-void CheckConfig(const DetectorConfig& c, NodeReader& r) {
+// Records the violations of DetectorOptions's constraints into `r`.
+void CheckConfig(const DetectorOptions& c, NodeReader& r) {
   auto range = [&r](double v, double lo, double hi, const char* key) {
     if (!(v >= lo && v <= hi)) {
       char msg[128];
@@ -72,14 +72,13 @@ void CheckConfig(const DetectorConfig& c, NodeReader& r) {
 
 }  // namespace
 
-Status DetectorConfig::Validate() const {
-  NodeReader r("detector config");
+Violations DetectorOptions::Validate() const {
+  NodeReader r("detector options");
   CheckConfig(*this, r);
-  if (!r.ok()) return r.ToError();
-  return Status::Ok();
+  return r.problems();
 }
 
-int DetectorConfig::SearchStep() const {
+int DetectorOptions::SearchStep() const {
   if (search_step_px > 0) return search_step_px;
   // A disc of radius r holds a sample of a grid of step s when r >= s / sqrt(2); one pixel
   // of the edge may fail the threshold, hence r - 1.
@@ -87,12 +86,12 @@ int DetectorConfig::SearchStep() const {
   return std::clamp(step, 1, 8);
 }
 
-Result<DetectorConfig> LoadDetectorConfig(const std::string& path) {
+Result<DetectorOptions> LoadDetectorOptions(const std::string& path) {
   auto pf = OpenParamFile(path, kDetectorFormat, {kDetectorVersion});
   if (!pf) return pf.error();
   const cv::FileNode root = pf->fs.root();
   NodeReader r(path);
-  DetectorConfig c;
+  DetectorOptions c;
   r.RejectUnknownKeys(root, "", {"format", "version", "description", "provenance", "hsv", "size", "shape",
                                   "centre_method", "roi", "search", "tracker"});
   const cv::FileNode hsv = root["hsv"];
@@ -135,8 +134,8 @@ Result<DetectorConfig> LoadDetectorConfig(const std::string& path) {
   return c;
 }
 
-Status SaveDetectorConfig(const std::string& path, const DetectorConfig& c) {
-  if (Status s = c.Validate(); !s) return Error{path + ": " + s.error().message};
+Status SaveDetectorConfig(const std::string& path, const DetectorOptions& c) {
+  if (Violations v = c.Validate(); !v.empty()) return ViolationError(path, v);
   return WriteParamFile(path, kDetectorFormat, kDetectorVersion, [&c](cv::FileStorage& fs) {
     fs << "hsv" << "{" << "hue_min_deg" << c.hue_min_deg << "hue_max_deg" << c.hue_max_deg << "sat_min" << c.sat_min
        << "sat_max" << c.sat_max << "val_min" << c.val_min << "val_max" << c.val_max << "}";

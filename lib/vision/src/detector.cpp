@@ -95,8 +95,8 @@ inline double SegmentDistance(double x, double y, double cx, double cy, const St
 
 }  // namespace
 
-BallDetector::BallDetector(const DetectorConfig& config) : config_(config) {
-  config_ok_ = config_.Validate().ok();
+BallDetector::BallDetector(const DetectorOptions& config) : config_(config) {
+  config_ok_ = config_.Validate().empty();
   for (int h = 0; h < 180; ++h) {
     const double deg = 2.0 * h;
     hue_ok_[static_cast<size_t>(h)] = config_.hue_min_deg <= config_.hue_max_deg

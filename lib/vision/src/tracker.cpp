@@ -4,7 +4,7 @@
 
 namespace spinstrike {
 
-BallTracker::BallTracker(const DetectorConfig& config) : detector_(config) {}
+BallTracker::BallTracker(const DetectorOptions& config) : detector_(config) {}
 
 void BallTracker::Reset() noexcept {
   count_ = 0;

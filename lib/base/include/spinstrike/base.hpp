@@ -8,6 +8,7 @@
 #include <string>
 #include <utility>
 #include <variant>
+#include <vector>
 
 namespace spinstrike {
 
@@ -51,6 +52,22 @@ class [[nodiscard]] Status {
  private:
   std::optional<Error> error_;
 };
+
+// Every violated constraint of a value, one "key: what" each; empty when the value is
+// valid. The one shape of every Validate() in spinstrike: all problems, not the first.
+using Violations = std::vector<std::string>;
+
+// Appends `more` to *out, each prefixed ("refine." + "deadline_ms: ...").
+inline void Append(Violations* out, const std::string& prefix, const Violations& more) {
+  for (const std::string& m : more) out->push_back(prefix + m);
+}
+
+// One Error line naming `what` and every violation: "what: a: ...; b: ...".
+inline Error ViolationError(const std::string& what, const Violations& violations) {
+  std::string msg = what + ": ";
+  for (size_t i = 0; i < violations.size(); ++i) msg += (i ? "; " : "") + violations[i];
+  return Error{msg};
+}
 
 // Spin class of a served ball, as the dataset's `spin` column writes it. A ball flying
 // toward -Y has topspin when w_x > 0 (w x v points down), backspin when w_x < 0.

@@ -42,7 +42,7 @@ int DistortionCount(DistortionModel m);  // 5 or 8
 struct Board {
   int cols = 9, rows = 6;
   double square_cm = 1.0;
-  Status Validate() const;
+  Violations Validate() const;  // every violated constraint ("key: what"); empty when valid
   // Corner k = row * cols + col at (col * square_cm, row * square_cm, 0).
   std::vector<cv::Point3f> ObjectPoints() const;
 };
@@ -81,7 +81,7 @@ struct DetectionOptions {
   // bounds the time per image (a frame without a board returns in a few ms).
   int max_search_side_px = 1280;
   int threads = 0;  // 0: hardware concurrency
-  Status Validate() const;
+  Violations Validate() const;  // every violated constraint ("key: what"); empty when valid
 };
 
 // One image's board: corners in the detector's order (row-major, first corner the
@@ -138,7 +138,7 @@ struct CalibrationOptions {
   bool covariance = true;
   int max_iterations = 200;
   int threads = 0;  // refits run in parallel (each solve single-threaded, deterministic); 0: all cores
-  Status Validate() const;
+  Violations Validate() const;  // every violated constraint ("key: what"); empty when valid
 };
 
 // Residual statistics of one view after the final fit (OpenCV's RMS convention).

@@ -82,7 +82,7 @@ Result<std::unique_ptr<SampleSource>> OpenDetectionsLog(const std::string& path,
 struct StereoVideoOptions {
   std::string left, right;   // video files or image folders
   std::string timestamps;    // CSV frame,t_ms, one row per frame pair; empty: the video's fps
-  DetectorConfig detector;
+  DetectorOptions detector;
   // Timestamps are exposure starts; a blurred ball's centre is where it was at mid-exposure,
   // so sample times are t_ms + exposure_ms / 2 (0 for a timestamp already at mid-exposure).
   double exposure_ms = 0.0;

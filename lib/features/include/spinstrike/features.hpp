@@ -95,8 +95,8 @@ struct FeatureOptions {
   int order = 2;    // polynomial order (kPolynomial only), 2..5
   AccelerationFit method = AccelerationFit::kDragModel;
   DragModel model;
-  // Empty when valid; otherwise names the violated constraint ("window: ...").
-  std::string Validate() const;
+  // Every violated constraint ("window: ..."); empty when valid.
+  Violations Validate() const;
 };
 
 struct PointFeatures {
@@ -133,7 +133,7 @@ struct SpinOptions {
   double threshold_sigmas = 4.0;
   double min_abs_cm_s2 = 60.0;
   int min_points = 8;
-  std::string Validate() const;
+  Violations Validate() const;
 };
 
 struct SpinResult {
@@ -171,7 +171,7 @@ struct SegmentOptions {
   int max_points = 4096;         // a longer track is closed
   double ball_radius_cm = 2;
   double bounce_max_z_cm = 10;   // a z minimum (vz - to +) below this height is a table bounce
-  std::string Validate() const;  // empty when valid, else "key: what"
+  Violations Validate() const;  // every violated constraint ("key: what"); empty when valid
 };
 
 // The points of a track before its table bounce: the index of the first z minimum (z falls

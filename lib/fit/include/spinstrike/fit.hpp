@@ -27,7 +27,7 @@ struct LinearFitOptions {
   bool robust = false;          // Huber loss via Ceres, started from the least-squares fit
   double huber_delta = 1.0;     // residual scale of the Huber loss, units of the target
   double max_condition = 1e7;   // condition number of the column-scaled design
-  std::string Validate() const;
+  Violations Validate() const;
 };
 
 struct LinearFitSummary {
@@ -84,7 +84,7 @@ struct PhysicsFitOptions {
   double max_flight_ms = 1200;  // points later than this after a flight's start are ignored
   double step_ms = 2.0;         // RK4 step of the model
   int max_iterations = 100;
-  std::string Validate() const;
+  Violations Validate() const;
 };
 
 // One used flight's fitted spin and where its axis points. The nominal axis is e_z x h
@@ -172,7 +172,7 @@ struct RegressorFitOptions {
   std::string physics_source = "defaults (PHYSICS.md)";
   EstimatorOptions estimator;
   RefineOptions refine;
-  std::string Validate() const;
+  Violations Validate() const;
 };
 
 // Fits the paper models (and the hybrid ones) per spin class. `points` may be null when

@@ -47,7 +47,7 @@ const std::array<const char*, kFuzzySets>& OutputLabels(SpinClass spin) noexcept
 // A trapezoid membership function: 0 outside [a, d], rising linearly on [a, b], 1 on
 // [b, c], falling on [c, d]. A triangle has b == c; a left shoulder a == b at the
 // universe minimum, a right shoulder c == d at the maximum.
-// Invariant (checked by ValidateFuzzyParams): a <= b <= c <= d and a < d.
+// Invariant (checked by FuzzyParams::Validate): a <= b <= c <= d and a < d.
 struct MembershipSet {
   double a = 0.0, b = 0.0, c = 0.0, d = 0.0;
   double Membership(double x) const noexcept;
@@ -78,16 +78,15 @@ struct FuzzyParams {
   SpinController back;    // Table 2: W sets descending in s, output sets B_S..B_B
   const SpinController& For(SpinClass spin) const noexcept { return spin == SpinClass::kBack ? back : top; }
   SpinController& For(SpinClass spin) noexcept { return spin == SpinClass::kBack ? back : top; }
+  // Every violated constraint, each naming its key (e.g. "z_hp_cm.sets.Z_ML: b > c"):
+  // finite values; min < max; each set a <= b <= c <= d, a < d, inside its universe; sets
+  // ordered monotonically by label (every break point non-decreasing, or for the spin and
+  // tilt variables alternatively all non-increasing; z_hp ascending only); neighbours
+  // overlapping so every value in the universe has a positive membership; input variables
+  // with a shoulder at each end of the universe (full membership up to the edge); rule
+  // entries in 0..4. Empty when valid.
+  Violations Validate() const;
 };
-
-// Every violated constraint, each naming its key (e.g. "z_hp_cm.sets.Z_ML: b > c"):
-// finite values; min < max; each set a <= b <= c <= d, a < d, inside its universe; sets
-// ordered monotonically by label (every break point non-decreasing, or for the spin and
-// tilt variables alternatively all non-increasing; z_hp ascending only); neighbours
-// overlapping so every value in the universe has a positive membership; input variables
-// with a shoulder at each end of the universe (full membership up to the edge); rule
-// entries in 0..4. Empty when valid.
-std::vector<std::string> ValidateFuzzyParams(const FuzzyParams& params);
 
 // The paper's Table 1 / Table 2 as printed (row z_hp Z_L..Z_H, column W_S..W_B).
 RuleTable PaperRuleTable(SpinClass spin) noexcept;
@@ -105,7 +104,7 @@ struct TiltResult {
   std::array<double, kFuzzySets> strength{};
 };
 
-// The controller. Invariant: its parameters passed ValidateFuzzyParams (Create checks).
+// The controller. Invariant: its parameters passed FuzzyParams::Validate (Create checks).
 // Evaluate is real-time safe: noexcept, no allocation, no locks, bounded work.
 class TiltController {
  public:
@@ -163,7 +162,7 @@ double ExactCentroid(const FuzzyVariable& output, const std::array<double, kFuzz
 // (sigma small); then evaluate after fl::fuzzylite::setMachEps(1e-12). Not covered: an
 // input within 1e-6 of an input break point, where fuzzylite's comparisons may change
 // that membership by up to 1e-6 / the ramp's width.
-// Both need valid params (ValidateFuzzyParams). Derivation and measurements: docs/fuzzy.md.
+// Both need valid params (FuzzyParams::Validate). Derivation and measurements: docs/fuzzy.md.
 // The cap keeps one fuzzylite evaluation near a millisecond. Tuned sets whose inputs overlap
 // weakly can need more for the worst-case bound; on real inputs the difference at the cap
 // stays far below 0.01 deg (tests/fuzzy/fuzzy_cli_test.cpp measures it on a dataset).

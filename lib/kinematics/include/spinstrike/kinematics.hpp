@@ -53,10 +53,9 @@ struct RobotParams {
   double swing_latency_ms = 0.0;  // earliest swing start after the time origin
   // Joint-5.
   double tilt_min_deg = -45.0, tilt_max_deg = 45.0;
+  // Every violated constraint, each naming its robot.yml key. Empty when valid.
+  Violations Validate() const;
 };
-
-// Every violated constraint, each naming its robot.yml key. Empty when valid.
-std::vector<std::string> ValidateRobotParams(const RobotParams& robot);
 
 enum class KinematicsStatus {
   kOk = 0,
@@ -91,7 +90,7 @@ KinematicsStatus ArmInverse(const RobotParams& robot, const ArmPoint& target, Ar
 class SwingProfile {
  public:
   SwingProfile() = default;
-  // Requires total_deg, max_speed_deg_s, max_accel_deg_s2 > 0 (ValidateRobotParams).
+  // Requires total_deg, max_speed_deg_s, max_accel_deg_s2 > 0 (RobotParams::Validate).
   static SwingProfile Make(double total_deg, double max_speed_deg_s, double max_accel_deg_s2) noexcept;
   double total_deg() const noexcept { return total_deg_; }
   double peak_speed_deg_s() const noexcept { return peak_deg_s_; }

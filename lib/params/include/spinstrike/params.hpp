@@ -141,21 +141,17 @@ Result<RobotParams> LoadRobotParams(const std::string& path);
 
 inline constexpr const char* kStrikeFormat = "spinstrike-strike";
 inline constexpr int kStrikeVersion = 1;
-struct StrikeConfig {
+struct StrikeParams {
   StrikeModel model;
   IdealTiltOptions ideal;
   PredictionErrors errors;
 };
-Result<StrikeConfig> LoadStrikeConfig(const std::string& path);
+Result<StrikeParams> LoadStrikeParams(const std::string& path);
 
 // ---------------------------------------------------------------------------------------
 // extract.yml (configs/extract-dataset.yml, format spinstrike-extract, version 1;
 // docs/dataset.md): the settings a dataset was extracted with, which the runtime controller
 // must share (segmentation, point-11 features, spin classifier, stereo gate).
-
-// The segmentation rules of spinstrike/features.hpp (bounce_max_z_cm included: the runtime
-// controller uses it too).
-struct SegmentationOptions : SegmentOptions {};
 
 struct LabelOptions {
   double y_hp_cm = table::kDefaultHittingPlaneYCm;
@@ -163,14 +159,14 @@ struct LabelOptions {
 };
 
 struct ExtractionOptions {
-  SegmentationOptions segmentation;
+  SegmentOptions segmentation;      // spinstrike/features.hpp's rules (the runtime controller's too)
   FeatureOptions features;          // .model is shared with spin (k_D, g)
   SpinOptions spin;
   TriangulationOptions stereo;
   LabelOptions labels;
   int plot_throws = 3;              // throws per spin class kept for the report's Fig. 2 plot
-  // Empty when valid; otherwise "key: what" for the first violation.
-  std::string Validate() const;
+  // Every violated constraint ("key: what"); empty when valid.
+  Violations Validate() const;
 };
 
 inline constexpr const char* kExtractFormat = "spinstrike-extract";
@@ -205,7 +201,7 @@ struct ParamFolder {
   RuntimeParams runtime;
   std::optional<StereoCalibration> stereo;      // stereo.yml as read
   std::optional<RegressorsFile> regressors;     // regressors.yml as read (provenance, split)
-  StrikeConfig strike;                 // strike.yml, else the defaults (= configs/strike.yml)
+  StrikeParams strike;                 // strike.yml, else the defaults (= configs/strike.yml)
   std::vector<std::string> files;      // the paths read, for provenance
   bool Has(ParamFileKind kind) const { return present.count(kind) != 0; }
 };

@@ -154,8 +154,8 @@ struct EstimatorOptions {
   bool fit_spin = true;            // false: kw is fixed at kw_prior
   int max_iterations = 8;
   double step_ms = 4.0;            // RK4 step of the model
-  // Empty when valid, else the first violated constraint.
-  std::string Validate() const;
+  // Every violated constraint; empty when valid.
+  Violations Validate() const;
 };
 
 inline constexpr int kMaxEstimatorPoints = 128;
@@ -185,7 +185,7 @@ struct RefineOptions {
   double deadline_ms = 100.0;      // commit when predicted contact is this close
   int min_post_bounce_points = 3;  // post-bounce points before the post-bounce fit is used
   double bounce_guard_ms = 8.0;    // points this close to the predicted bounce are skipped
-  std::string Validate() const;
+  Violations Validate() const;
 };
 
 // Everything a predictor needs (regressors.yml, docs/predict.md).

@@ -43,7 +43,7 @@ struct RenderOptions {
   Eigen::Vector3d light_dir_world = Eigen::Vector3d(0.0, -0.6, 1.0);
   double ambient = 0.5;
   cv::Vec3d ball_bgr = cv::Vec3d(20, 115, 250);  // fully lit ball colour (orange)
-  Status Validate() const;
+  Violations Validate() const;  // every violated constraint ("key: what"); empty when valid
 };
 
 // A chessboard target. Board frame (OpenCV's object points): origin at the first inner
@@ -58,7 +58,7 @@ struct ChessboardSpec {
   double height_cm() const { return (rows + 1) * square_cm + 2 * border(); }
   // Inner corners in the board frame (cm), row-major as cv::findChessboardCorners orders them.
   std::vector<Eigen::Vector3d> Corners() const;
-  Status Validate() const;
+  Violations Validate() const;  // every violated constraint ("key: what"); empty when valid
 };
 
 struct ChessboardOptions {
@@ -73,7 +73,7 @@ struct ChessboardOptions {
   bool world_board = false;       // also render the board flat on the table (docs/render.md)
   double world_square_cm = -1;    // its square size; < 0: board.square_cm (--world-square-cm)
   std::uint64_t seed = 1;
-  Status Validate() const;
+  Violations Validate() const;  // every violated constraint ("key: what"); empty when valid
 };
 
 // ---------------------------------------------------------------------------------------
@@ -138,13 +138,13 @@ const char* ToString(RenderMode mode);  // none, images, video
 // "none", "images" or "video"; an Error names the value otherwise.
 Result<RenderMode> RenderModeFromString(const std::string& text);
 
-struct LogRenderSettings {
+struct LogRenderOptions {
   RenderMode mode = RenderMode::kNone;
   int max_throws = -1;       // render only the first N throws' frames (-1: all)
   int idle_frames = 3;       // idle frames rendered before and after each rendered throw
   RenderOptions options;
   std::uint64_t seed = 1;
-  Status Validate() const;
+  Violations Validate() const;  // every violated constraint ("key: what"); empty when valid
 };
 
 struct LogRenderSummary {
@@ -166,7 +166,7 @@ struct LogRenderSummary {
 // Files appear complete (atomic renames) only after Finish().
 class LogRenderer {
  public:
-  static Result<LogRenderer> Open(const std::string& out_dir, const Scenario& scenario, const LogRenderSettings& s);
+  static Result<LogRenderer> Open(const std::string& out_dir, const Scenario& scenario, const LogRenderOptions& s);
   LogRenderer(LogRenderer&&) noexcept;
   LogRenderer& operator=(LogRenderer&&) noexcept;
   ~LogRenderer();

@@ -50,10 +50,6 @@
 
 namespace spinstrike {
 
-// Track gating: extract-dataset's segmentation rules and code (SegmentOptions and
-// Segmenter in spinstrike/features.hpp; same defaults as the dataset's SegmentationOptions).
-using TrackerOptions = SegmentOptions;
-
 // Everything the controller needs, already loaded (LoadParamFolder) or built in code.
 struct RuntimeParams {
   Regressors regressors;    // regressors.yml
@@ -61,7 +57,7 @@ struct RuntimeParams {
   RobotParams robot;        // robot.yml
   FeatureOptions features;  // point-11 features (extract-dataset's options)
   SpinOptions spin;         // spin classifier over the first feature_point points
-  TrackerOptions tracker;
+  SegmentOptions tracker;   // track gating: extract-dataset's segmentation (spinstrike/features.hpp)
   // stereo.yml (LoadParamFolder: when present): needed only for UpdateStereo(const StereoFrame&).
   std::optional<StereoGeometry> stereo;
   TriangulationOptions triangulation;  // extract-dataset's stereo options
@@ -69,10 +65,10 @@ struct RuntimeParams {
   bool all_predictors = false;  // also compute the predictors the primary does not need (replay)
   // Every violated constraint, each naming its file and key; empty when the set is usable:
   // each part valid, finite, and the parts agree (one hitting plane, one feature point).
-  std::vector<std::string> Validate() const;
+  Violations Validate() const;
   // The part of Validate that needs no regressors.yml: fuzzy.yml, robot.yml and their
   // agreement (tilt universes inside the robot's tilt limits).
-  std::vector<std::string> ValidateTiltAndArm() const;
+  Violations ValidateTiltAndArm() const;
 };
 
 // Which prediction the controller strikes with: the refinement (the point-11 plan from

@@ -40,10 +40,9 @@ struct StrikeModel {
   double contact_scan_ms = 0.25;        // bracketing step of the contact search
   double return_max_ms = 3000.0;        // longest return flight integrated
   double return_step_ms = 0.5;          // RK4 step of the return flight
+  // Every violated constraint, each naming its strike.yml key. Empty when valid.
+  Violations Validate() const;
 };
-
-// Every violated constraint, each naming its strike.yml key. Empty when valid.
-std::vector<std::string> ValidateStrikeModel(const StrikeModel& model);
 
 // The verdict of one strike (INTERFACES.md strikes.csv `reason`).
 enum class StrikeReason { kOk = 0, kMiss, kNet, kLong, kWide };

@@ -43,8 +43,8 @@ struct TriangulationOptions {
   double ThresholdPx() const {
     return epipolar_threshold_px > 0 ? epipolar_threshold_px : epipolar_sigmas * pixel_sd_px;
   }
-  // Empty when valid; otherwise the violated constraint ("pixel_sd_px: expected > 0").
-  std::string Validate() const;
+  // Every violated constraint ("pixel_sd_px: expected > 0"); empty when valid.
+  Violations Validate() const;
 };
 
 enum class StereoStatus {

@@ -119,9 +119,9 @@ struct TuneOptions {
   double prior_weight = 0.05;     // deg per unit logit change, pulls toward the start
   int max_iterations = 100;
   double output_margin_deg = 3.0; // output universes widened to cover the ideal tilts +- this
+  // Every violated constraint, naming the option. Empty when valid.
+  Violations Validate() const;
 };
-// Every violated constraint, naming the option. Empty when valid.
-std::vector<std::string> ValidateTuneOptions(const TuneOptions& options);
 
 // Before/after figures of one spin class on the held-out throws.
 struct ClassFigures {

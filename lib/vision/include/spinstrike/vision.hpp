@@ -38,7 +38,7 @@ enum class CentreMethod {
 const char* ToString(CentreMethod m);  // "soft_moments", "mask_moments", "enclosing_circle"
 std::optional<CentreMethod> CentreMethodFromString(const std::string& text);
 
-struct DetectorConfig {
+struct DetectorOptions {
   // HSV box. Hue in degrees [0, 360]; hue_min_deg > hue_max_deg wraps through 0 (reds).
   // Saturation and value on OpenCV's 8-bit scale [0, 255].
   double hue_min_deg = 0.0, hue_max_deg = 50.0;
@@ -68,7 +68,7 @@ struct DetectorConfig {
   int max_missed_frames = 3;
 
   // Every violated constraint, listed, naming the key ("size.min_radius_px: ...").
-  Status Validate() const;
+  Violations Validate() const;
   // The sampling step the full-frame search uses.
   int SearchStep() const;
 };
@@ -79,8 +79,8 @@ inline constexpr int kDetectorVersion = 1;
 // Reads and validates a detector config; every problem (unknown key, wrong type, a value
 // out of range, min > max) is listed in one Error naming the file and the key. Missing
 // keys keep the defaults above.
-Result<DetectorConfig> LoadDetectorConfig(const std::string& path);
-Status SaveDetectorConfig(const std::string& path, const DetectorConfig& config);
+Result<DetectorOptions> LoadDetectorOptions(const std::string& path);
+Status SaveDetectorConfig(const std::string& path, const DetectorOptions& config);
 
 // ---------------------------------------------------------------------------------------
 // Detection
@@ -126,7 +126,7 @@ struct StadiumFit;  // blob shape: a disc swept along a segment (detector.cpp)
 // The detector. Guards its reusable buffers; see the threading note at the top.
 class BallDetector {
  public:
-  explicit BallDetector(const DetectorConfig& config = {});
+  explicit BallDetector(const DetectorOptions& config = {});
 
   // Finds the ball in a BGR 8-bit frame. With a prediction it searches the window around
   // it first, then (full_frame_fallback) the whole frame; without one, the whole frame.
@@ -137,7 +137,7 @@ class BallDetector {
   // Only the full-frame search (sampled pass + full-resolution refinement).
   Detection DetectFullFrame(const cv::Mat& bgr) noexcept;
 
-  const DetectorConfig& config() const { return config_; }
+  const DetectorOptions& config() const { return config_; }
 
  private:
   // A connected blob of a thresholded mask, in the mask's pixel coordinates.
@@ -170,7 +170,7 @@ class BallDetector {
   cv::Rect WindowAround(double u, double v, double half, const cv::Size& image) const;
   void EnsureCapacity(size_t pixels);
 
-  DetectorConfig config_;
+  DetectorOptions config_;
   bool config_ok_ = true;
   std::array<bool, 180> hue_ok_{};  // OpenCV hue (0..179, degrees / 2) inside the box
   int max_window_ = 0;              // longest side of a full-resolution window
@@ -194,7 +194,7 @@ class BallDetector {
 // shared between threads.
 class BallTracker {
  public:
-  explicit BallTracker(const DetectorConfig& config = {});
+  explicit BallTracker(const DetectorOptions& config = {});
   // Frame taken at t_ms (any monotonic clock in ms; frames may be skipped). Real-time safe.
   Detection Track(const cv::Mat& bgr, double t_ms) noexcept;
   // The prediction for a frame at t_ms, if the ball is tracked.
