@@ -15,10 +15,9 @@ inline StereoGeometry SimpleStereoGeometry() {
   g.K2 = g.K1;
   const Eigen::Vector3d c1(-50, -200, 150), z = (Eigen::Vector3d(0, 160, 0) - c1).normalized();
   const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized(), y = z.cross(x);
-  g.R_world.col(0) = x, g.R_world.col(1) = y, g.R_world.col(2) = z;  // left camera -> world
-  g.t_world_cm = c1;
-  g.R.setIdentity();
-  g.T = Eigen::Vector3d(-100, 0, 0);  // right camera 100 cm along the left camera's x
+  g.world_from_left.linear().col(0) = x, g.world_from_left.linear().col(1) = y, g.world_from_left.linear().col(2) = z;
+  g.world_from_left.translation() = c1;
+  g.right_from_left.translation() = Eigen::Vector3d(-100, 0, 0);  // right camera 100 cm along the left camera's x
   g.image_width = 1280;
   g.image_height = 1024;
   return g;
@@ -27,8 +26,8 @@ inline StereoGeometry SimpleStereoGeometry() {
 // The pixel of world point w (cm) in the left (right = false) or right camera of g (no
 // distortion: g.D1, g.D2 empty).
 inline Eigen::Vector2d ProjectSimple(const StereoGeometry& g, const Eigen::Vector3d& w, bool right) {
-  Eigen::Vector3d p = g.R_world.transpose() * (w - g.t_world_cm);
-  if (right) p = g.R * p + g.T;
+  Eigen::Vector3d p = g.world_from_left.inverse() * w;
+  if (right) p = g.right_from_left * p;
   const Eigen::Vector3d q = (right ? g.K2 : g.K1) * (p / p.z());
   return {q.x(), q.y()};
 }

@@ -179,7 +179,7 @@ TEST(Controller, StereoPixelFramesAreTriangulatedAndPlannedLikeTheirPoints) {
   EXPECT_EQ((*no_stereo)->points(), 0);
 
   // A geometry that cannot triangulate is a Create error naming stereo.yml.
-  params.stereo->T.setZero();
+  params.stereo->right_from_left.translation().setZero();
   auto bad = Controller::Create(params);
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.error().message.find("stereo.yml: stereo calibration"), std::string::npos) << bad.error().message;

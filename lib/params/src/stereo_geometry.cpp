@@ -68,10 +68,10 @@ Result<StereoGeometry> ToStereoGeometry(const StereoCalibration& c) {
   g.K2 = ToMatrix3(K2);
   g.D1 = *d1;
   g.D2 = *d2;
-  g.R = ToMatrix3(R);
-  g.T = ToVector3(T);
-  g.R_world = ToMatrix3(Rw);
-  g.t_world_cm = ToVector3(tw);
+  g.right_from_left.linear() = ToMatrix3(R);
+  g.right_from_left.translation() = ToVector3(T);
+  g.world_from_left.linear() = ToMatrix3(Rw);
+  g.world_from_left.translation() = ToVector3(tw);
   g.image_width = c.image_width;
   g.image_height = c.image_height;
   return g;

@@ -158,10 +158,12 @@ void CorrectToEpipolar(const Eigen::Matrix3d& F, Eigen::Vector2d& x1, Eigen::Vec
 
 Result<StereoTriangulator> StereoTriangulator::Create(const StereoGeometry& g, const TriangulationOptions& o) {
   if (Violations v = o.Validate(); !v.empty()) return ViolationError("triangulation options", v);
-  if (!g.R.allFinite()) return Error{"stereo calibration: R: expected a finite 3x3 matrix"};
-  if (!g.T.allFinite()) return Error{"stereo calibration: T: expected 3 finite values"};
-  if (!g.R_world.allFinite()) return Error{"stereo calibration: R_world: expected a finite 3x3 matrix"};
-  if (!g.t_world_cm.allFinite()) return Error{"stereo calibration: t_world_cm: expected 3 finite values"};
+  if (!g.right_from_left.linear().allFinite()) return Error{"stereo calibration: R: expected a finite 3x3 matrix"};
+  if (!g.right_from_left.translation().allFinite()) return Error{"stereo calibration: T: expected 3 finite values"};
+  if (!g.world_from_left.linear().allFinite())
+    return Error{"stereo calibration: R_world: expected a finite 3x3 matrix"};
+  if (!g.world_from_left.translation().allFinite())
+    return Error{"stereo calibration: t_world_cm: expected 3 finite values"};
   auto left = LensModel::Create(g.K1, g.D1, "K1", "D1");
   if (!left) return left.error();
   auto right = LensModel::Create(g.K2, g.D2, "K2", "D2");
@@ -169,10 +171,10 @@ Result<StereoTriangulator> StereoTriangulator::Create(const StereoGeometry& g, c
   StereoTriangulator t;
   t.left_ = *left;
   t.right_ = *right;
-  t.R_ = g.R;
-  t.T_ = g.T;
-  t.R_world_ = g.R_world;
-  t.t_world_ = g.t_world_cm;
+  t.R_ = g.right_from_left.linear();
+  t.T_ = g.right_from_left.translation();
+  t.R_world_ = g.world_from_left.linear();
+  t.t_world_ = g.world_from_left.translation();
   // F for undistorted pixels, from K, R, T (not the file's F, so the two cannot disagree).
   Matrix3d tx;
   tx << 0, -t.T_[2], t.T_[1], t.T_[2], 0, -t.T_[0], -t.T_[1], t.T_[0], 0;

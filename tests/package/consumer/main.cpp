@@ -113,11 +113,11 @@ int main(int argc, char** argv) {
   StereoGeometry g;
   g.K1 << 1000, 0, 640, 0, 1000, 512, 0, 0, 1;
   g.K2 = g.K1;
-  g.T = {-100, 0, 0};
+  g.right_from_left.translation() = Eigen::Vector3d(-100, 0, 0);
   g.image_width = 1280, g.image_height = 1024;
   auto tri = StereoTriangulator::Create(g, TriangulationOptions{});
   const Eigen::Vector3d w(10, -20, 300);  // left camera = world frame here
-  const Eigen::Vector3d wr = w + g.T;
+  const Eigen::Vector3d wr = g.right_from_left * w;
   const StereoPoint sp = tri ? tri->Triangulate(640 + 1000 * w.x() / w.z(), 512 + 1000 * w.y() / w.z(),
                                                 640 + 1000 * wr.x() / wr.z(), 512 + 1000 * wr.y() / wr.z())
                              : StereoPoint{};

@@ -27,6 +27,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <limits>
 #include <string>
@@ -90,16 +91,15 @@ struct LensModel {
 // when the correction is small against the distance to the epipoles. Real-time safe.
 void CorrectToEpipolar(const Eigen::Matrix3d& F, Eigen::Vector2d& x1, Eigen::Vector2d& x2) noexcept;
 
-// A stereo calibration (stereo.yml, INTERFACES.md) in plain Eigen types: the left camera
-// frame is the reference; R, T map left-camera points into the right camera (OpenCV
-// stereoCalibrate); R_world, t_world_cm map left-camera points (cm) into the world frame.
+// A stereo calibration (stereo.yml, INTERFACES.md) in plain Eigen types, transforms named
+// for their frames (x_right = right_from_left * x_left), translations in cm:
+// right_from_left is stereo.yml's R, T (OpenCV stereoCalibrate), world_from_left its
+// R_world, t_world_cm.
 struct StereoGeometry {
   Eigen::Matrix3d K1 = Eigen::Matrix3d::Identity(), K2 = Eigen::Matrix3d::Identity();
   std::vector<double> D1, D2;  // OpenCV distortion coefficients (empty: none)
-  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d T = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d R_world = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d t_world_cm = Eigen::Vector3d::Zero();
+  Eigen::Isometry3d right_from_left = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d world_from_left = Eigen::Isometry3d::Identity();
   int image_width = 0, image_height = 0;
 };
 
