@@ -1,4 +1,4 @@
-add_library(spinstrike_sim src/scenario.cpp src/launcher.cpp src/rig.cpp src/simulate.cpp src/random.cpp)
+add_library(spinstrike_sim src/scenario.cpp src/launcher.cpp src/rig.cpp src/simulate.cpp src/truth.cpp src/random.cpp)
 add_library(spinstrike::sim ALIAS spinstrike_sim)
 target_include_directories(spinstrike_sim PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

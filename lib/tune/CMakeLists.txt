@@ -6,4 +6,4 @@ add_library(spinstrike::tune ALIAS spinstrike_tune)
 target_include_directories(spinstrike_tune PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(spinstrike_tune PUBLIC spinstrike_strike spinstrike_params spinstrike_io
-  PRIVATE Ceres::ceres spinstrike_report spinstrike_warnings)
+  PRIVATE Ceres::ceres spinstrike_sim spinstrike_report spinstrike_warnings)

@@ -128,17 +128,9 @@ Result<SimulationSummary> RunSimulation(const Scenario& scenario_in, const Simul
   if (!det_csv) return det_csv.error();
   auto pos_csv = CsvWriter::Open(JoinPath(out, "positions.csv"), {"frame", "t_ms", "x_cm", "y_cm", "z_cm"}, 17);
   if (!pos_csv) return pos_csv.error();
-  auto frames_csv = CsvWriter::Open(JoinPath(out, "truth_frames.csv"),
-                                    {"frame", "t_ms", "throw", "x_cm", "y_cm", "z_cm", "vx_cm_s", "vy_cm_s", "vz_cm_s",
-                                     "lu", "lv", "lr", "ru", "rv", "rr", "after_bounce"});
+  auto frames_csv = CsvWriter::Open(JoinPath(out, "truth_frames.csv"), TruthFrameColumns());
   if (!frames_csv) return frames_csv.error();
-  auto truth_csv = CsvWriter::Open(
-      JoinPath(out, "truth.csv"),
-      {"throw", "spin", "launch_deg", "speed_cm_s", "azimuth_deg", "spin_rev_s", "t_launch_ms", "x0_cm", "y0_cm",
-       "z0_cm", "vx0_cm_s", "vy0_cm_s", "vz0_cm_s", "wx0_rad_s", "wy0_rad_s", "wz0_rad_s", "t_bounce_ms",
-       "bounce_x_cm", "bounce_y_cm", "bounce_rolling", "x_hit", "z_hit", "t_hit_abs_ms", "vx_hit_cm_s",
-       "vy_hit_cm_s", "vz_hit_cm_s", "wx_hit_rad_s", "wy_hit_rad_s", "wz_hit_rad_s", "first_frame", "last_frame",
-       "visible_frames"});
+  auto truth_csv = CsvWriter::Open(JoinPath(out, "truth.csv"), TruthColumns());
   if (!truth_csv) return truth_csv.error();
 
   Rng launch_rng(scenario.seed);

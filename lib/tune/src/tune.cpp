@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "spinstrike/tune.hpp"
+#include "spinstrike/sim.hpp"
 
 namespace spinstrike {
 namespace {
@@ -146,39 +147,21 @@ BallState PlaneState::ToBallState() const {
 }
 
 Result<std::vector<PlaneState>> ReadTruthPlaneStates(const std::string& path, double y_hp_cm) {
-  const std::vector<std::string> cols = {"throw",       "spin",        "x_hit",       "z_hit",
-                                         "t_hit_abs_ms", "vx_hit_cm_s", "vy_hit_cm_s", "vz_hit_cm_s",
-                                         "wx_hit_rad_s", "wy_hit_rad_s", "wz_hit_rad_s"};
-  auto csv = CsvReader::Open(path, cols);
-  if (!csv) return csv.error();
+  auto truth = ReadTruthCsv(path);  // the format's one reader (spinstrike/sim.hpp)
+  if (!truth) return truth.error();
   std::vector<PlaneState> out;
-  while (true) {
-    auto more = csv->Next();
-    if (!more) return more.error();
-    if (!*more) break;
-    double v[11];
-    for (size_t i = 2; i < cols.size(); ++i) {
-      auto x = csv->FiniteNumber(csv->Column(cols[i]));
-      if (!x) return x.error();
-      v[i] = *x;
-    }
-    auto id = csv->FiniteNumber(csv->Column("throw"));
-    if (!id) return id.error();
+  out.reserve(truth->size());
+  for (const TruthThrow& t : *truth) {
     PlaneState s;
-    s.throw_id = static_cast<int>(*id);
-    s.spin = csv->Text(csv->Column("spin"));
-    s.p_cm = {v[2], y_hp_cm, v[3]};
-    s.t_hit_abs_ms = v[4];
-    s.v_cm_s = {v[5], v[6], v[7]};
-    s.w_rad_s = {v[8], v[9], v[10]};
-    if (csv->Has("launch_deg")) {
-      auto l = csv->Number(csv->Column("launch_deg"));
-      if (!l) return l.error();
-      s.launch_deg = *l;
-    }
+    s.throw_id = t.throw_id;
+    s.spin = ToString(t.spin);
+    s.p_cm = {t.x_hit, y_hp_cm, t.z_hit};
+    s.t_hit_abs_ms = t.t_hit_abs_ms;
+    s.v_cm_s = t.v_hit_cm_s;
+    s.w_rad_s = t.w_hit_rad_s;
+    s.launch_deg = t.launch_deg;
     out.push_back(s);
   }
-  if (out.empty()) return Error{path + ": no throws"};
   return out;
 }
 

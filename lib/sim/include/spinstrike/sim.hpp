@@ -240,4 +240,60 @@ struct SimulationSummary {
 // and summary.md. All files are written atomically.
 Result<SimulationSummary> RunSimulation(const Scenario& scenario, const SimulationOptions& options);
 
+// ---------------------------------------------------------------------------------------
+// The truth files (RunSimulation writes them; this is their one reader)
+
+// truth.csv, one row per kept throw: the launch, the first table bounce and the exact
+// hitting-plane crossing (the scenario's hitting_plane_y_cm). Columns in file order.
+const std::vector<std::string>& TruthColumns();
+// truth_frames.csv, one row per frame a kept throw is in flight (the true state at the
+// left camera's exposure start, its pixels, whether the first bounce has happened).
+const std::vector<std::string>& TruthFrameColumns();
+
+// One row of truth.csv. Units: cm, cm/s, rad/s, ms on the log clock, deg, rev/s.
+struct TruthThrow {
+  int throw_id = 0;                 // 1-based among kept throws
+  SpinClass spin = SpinClass::kTop;
+  double launch_deg = 0, speed_cm_s = 0, azimuth_deg = 0, spin_rev_s = 0, t_launch_ms = 0;
+  Eigen::Vector3d p0_cm = Eigen::Vector3d::Zero(), v0_cm_s = Eigen::Vector3d::Zero();
+  Eigen::Vector3d w0_rad_s = Eigen::Vector3d::Zero();  // at launch; decays by the ball's spin_decay_per_s
+  double t_bounce_ms = 0, bounce_x_cm = 0, bounce_y_cm = 0;
+  bool bounce_rolling = false;
+  double x_hit = 0, z_hit = 0, t_hit_abs_ms = 0;  // the crossing of the hitting plane
+  Eigen::Vector3d v_hit_cm_s = Eigen::Vector3d::Zero(), w_hit_rad_s = Eigen::Vector3d::Zero();
+  long long first_frame = 0, last_frame = 0;  // the frames of the log it is in (inclusive)
+  int visible_frames = 0;
+};
+
+// One row of truth_frames.csv (the pixel columns are not read).
+struct TruthFrame {
+  long long frame = 0;
+  double t_ms = 0;
+  int throw_id = 0;
+  Eigen::Vector3d p_cm = Eigen::Vector3d::Zero(), v_cm_s = Eigen::Vector3d::Zero();
+  bool after_bounce = false;
+};
+
+// Errors name the file, line and column: a missing file or column, text or a non-finite
+// number in a field, an unknown spin, first_frame > last_frame, a duplicate throw id.
+Result<std::vector<TruthThrow>> ReadTruthCsv(const std::string& path);
+// Errors as ReadTruthCsv's (after_bounce must be 0 or 1).
+Result<std::vector<TruthFrame>> ReadTruthFramesCsv(const std::string& path);
+
+// A simulation's truth: truth.csv and, when read, truth_frames.csv beside it.
+struct SimTruth {
+  std::string truth_path, frames_path;  // frames_path empty when the frames were not read
+  std::vector<TruthThrow> throws;       // by first_frame (the order simulate writes them)
+  std::vector<TruthFrame> frames;       // in file order (by frame)
+  // The throw whose first_frame..last_frame contain `frame`, or nullptr.
+  const TruthThrow* ThrowAtFrame(long long frame) const;
+  // The frames of one throw, in frame order (empty when the frames were not read).
+  std::vector<const TruthFrame*> FramesOf(int throw_id) const;
+};
+
+// `path` is a simulate output folder or its truth.csv; with_frames reads truth_frames.csv
+// from the same folder. Errors: the readers', frames of a throw truth.csv does not have,
+// throws whose frame ranges overlap.
+Result<SimTruth> ReadSimTruth(const std::string& path, bool with_frames = true);
+
 }  // namespace spinstrike

@@ -44,9 +44,9 @@ struct PlaneState {
   BallState ToBallState() const;  // SI
 };
 
-// truth.csv of `spinstrike simulate` (columns throw, spin, x_hit, z_hit, t_hit_abs_ms,
-// vx/vy/vz_hit_cm_s, wx/wy/wz_hit_rad_s; y is the hitting plane y_hp_cm). Errors name the
-// file, line and column (missing columns, non-finite values).
+// truth.csv of `spinstrike simulate`, read by its one reader (ReadTruthCsv,
+// spinstrike/sim.hpp): x_hit, z_hit, t_hit_abs_ms, v/w_hit per throw; y is the hitting
+// plane y_hp_cm. Errors name the file, line and column (missing columns, non-finite values).
 Result<std::vector<PlaneState>> ReadTruthPlaneStates(const std::string& path, double y_hp_cm);
 
 // Real data: the dataset's own extra columns vx_hit_cm_s, vy_hit_cm_s, vz_hit_cm_s,
