@@ -67,6 +67,30 @@ TEST(EvaluateDatasetCli, RunsThePapersEquationsFromTheShippedConfig) {
   EXPECT_NE(r.out.find("all throws unseen"), std::string::npos);
 }
 
+TEST(EvaluateDatasetCli, WithTheSimulatorsTruthWritesTruthMdAndPrintsItsSummary) {
+  const std::string pred = Temp("truth_pred.csv"), rep = Temp("truth_report"), sim = Temp("sim");
+  RunResult r = Spinstrike("evaluate-dataset --dataset " + Dataset() + " --regressors " + SPINSTRIKE_SOURCE_DIR +
+                           "/configs/paper-regressors.yml --predictions " + pred + " --report " + rep + " --truth " + sim +
+                           " --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find(" dataset throws joined to " + sim + "/truth.csv"), std::string::npos) << r.out;
+  // The fixture's labels are the exact crossing.
+  EXPECT_NE(r.out.find("labels - exact crossing: mean |error| x 0.000 cm, z 0.000 cm"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("x_hp floor at point 11"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(rep + "/truth.md"), std::string::npos) << r.out;
+  const std::string md = *ReadFile(rep + "/truth.md");
+  EXPECT_NE(md.find("| exact (check) |"), std::string::npos) << md;
+  EXPECT_NE(md.find("configs/paper-scenario.yml"), std::string::npos);  // the shipped scenario by default
+  // A truth folder that is not there: one line naming it, no predictions.
+  const std::string never = Temp("never_truth.csv");
+  r = Spinstrike("evaluate-dataset --dataset " + Dataset() + " --regressors " + SPINSTRIKE_SOURCE_DIR +
+                 "/configs/paper-regressors.yml --predictions " + never + " --truth " + Temp("nosim"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find(Temp("nosim")), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
+  EXPECT_FALSE(fs::exists(never));
+}
+
 TEST(FitRegressorsCli, BadInputsExitOneWithALineNamingFileAndField) {
   // NaN feature in the dataset.
   std::string text = *ReadFile(Dataset());

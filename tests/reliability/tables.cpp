@@ -408,6 +408,56 @@ Table EvaluateDataset() {
                {"{C}/d.csv", "az_vy11", "extract config"}});
   r.push_back({"extract_config_missing", "evaluate-dataset --dataset {F}/dataset.csv --regressors {F}/regressors.yml "
                "--predictions {OUT} --extract-config {C}/nothere.yml", {}, {"{C}/nothere.yml"}});
+  // --truth: the simulator's truth files, the join on frame1 and the scenario's model. Every
+  // check runs before the predictions are written.
+  const std::string with_truth = "evaluate-dataset --dataset {F}/dataset.csv " + opts + " --truth ";
+  const Make frames = [] { return Fx("sim/truth_frames.csv"); };
+  auto truth_dir = [&](const std::string& name, Make truth_csv, Make frames_csv, std::vector<std::string> expect) {
+    Case c{name, with_truth + "{C}/t", {}, expect, 1};
+    if (truth_csv) c.files.push_back({"t/truth.csv", truth_csv});
+    if (frames_csv) c.files.push_back({"t/truth_frames.csv", frames_csv});
+    r.push_back(c);
+  };
+  r.push_back({"truth_missing", with_truth + "{C}/nothere", {}, {"{C}/nothere"}});
+  truth_dir("truth_missing_column", Csv("sim/truth.csv", [](const std::string& s) { return DropColumn(s, "z_hit"); }), frames,
+            {"{C}/t/truth.csv:1", "z_hit"});
+  truth_dir("truth_nan", Csv("sim/truth.csv", [](const std::string& s) { return SetField(s, 3, "z_hit", "nan"); }), frames,
+            {"{C}/t/truth.csv:3", "z_hit"});
+  truth_dir("truth_text", Csv("sim/truth.csv", [](const std::string& s) { return SetField(s, 2, "first_frame", "soon"); }),
+            frames, {"{C}/t/truth.csv:2", "first_frame"});
+  truth_dir("truth_unknown_spin", Csv("sim/truth.csv", [](const std::string& s) { return SetField(s, 2, "spin", "side"); }),
+            frames, {"{C}/t/truth.csv:2", "spin"});
+  truth_dir("truth_truncated", Csv("sim/truth.csv", [](const std::string& s) { return Truncate(s); }), frames,
+            {"{C}/t/truth.csv:"});
+  truth_dir("truth_frames_missing", [] { return Fx("sim/truth.csv"); }, nullptr, {"{C}/t/truth_frames.csv"});
+  truth_dir("truth_frames_missing_column", [] { return Fx("sim/truth.csv"); },
+            Csv("sim/truth_frames.csv", [](const std::string& s) { return DropColumn(s, "vx_cm_s"); }),
+            {"{C}/t/truth_frames.csv:1", "vx_cm_s"});
+  truth_dir("truth_frames_nan", [] { return Fx("sim/truth.csv"); },
+            Csv("sim/truth_frames.csv", [](const std::string& s) { return SetField(s, 3, "y_cm", "nan"); }),
+            {"{C}/t/truth_frames.csv:3", "y_cm"});
+  truth_dir("truth_frames_other_throw", [] { return Fx("sim/truth.csv"); },
+            Csv("sim/truth_frames.csv", [](const std::string& s) { return SetField(s, 2, "throw", "39"); }),
+            {"{C}/t/truth_frames.csv", "throw 39"});
+  auto joined = [&](const std::string& name, Make ds, std::vector<std::string> expect) {
+    r.push_back({name, "evaluate-dataset --dataset {C}/d.csv " + opts + " --truth {F}/sim",
+                 {{"d.csv", ds}, {"d_points.csv", [] { return Fx("dataset_points.csv"); }}}, expect, 1});
+  };
+  joined("dataset_frame1_in_no_truth_throw",
+         Csv("dataset.csv", [](const std::string& s) { return SetField(s, 3, "frame1", "99999999"); }),
+         {"{C}/d.csv:3", "frame1", "99999999", "{F}/sim/truth.csv"});
+  joined("dataset_frame1_nan", Csv("dataset.csv", [](const std::string& s) { return SetField(s, 2, "frame1", "nan"); }),
+         {"{C}/d.csv:2", "frame1"});
+  joined("dataset_without_frame1", Csv("dataset.csv", [](const std::string& s) { return DropColumn(s, "frame1"); }),
+         {"{C}/d.csv", "frame1"});
+  r.push_back({"truth_csv_accepted", with_truth + "{F}/sim/truth.csv", {}, {}, 0});  // the file instead of its folder
+  r.push_back({"scenario_other_format", with_truth + "{F}/sim --scenario {C}/s.yml", {{"s.yml", [] { return Src("configs/robot.yml"); }}},
+               {"{C}/s.yml", "format"}});
+  r.push_back({"scenario_other_plane", with_truth + "{F}/sim --scenario {C}/s.yml",
+               {{"s.yml", Yml("configs/paper-scenario.yml", [](const std::string& s) { return SetYaml(s, "hitting_plane_y_cm", "-30"); })}},
+               {"{C}/s.yml", "hitting_plane_y_cm"}});
+  r.push_back({"scenario_without_truth", "evaluate-dataset --dataset {F}/dataset.csv " + opts + " --scenario {S}/configs/paper-scenario.yml",
+               {}, {"--truth"}, 2});
   r.push_back(Unwritable("out_unwritable", "evaluate-dataset --dataset {F}/dataset.csv --regressors {F}/regressors.yml --predictions " +
                                                std::string(kUnwritableFile) + ".csv"));
   return t;

@@ -3,7 +3,9 @@
 // dataset's labels), replay (a whole log frame by frame, as the robot sees it), the
 // predictions CSV both write (one writer, one format), and the evaluation report. Offline:
 // the dataset's log readers, PLplot reports; no optimiser. Formats: INTERFACES.md,
-// docs/predict.md; the decision itself is spinstrike/runtime.hpp's.
+// docs/predict.md; the decision itself is spinstrike/runtime.hpp's. With the simulator's
+// truth (spinstrike/sim.hpp) it compares a simulated dataset and its predictions with the
+// exact crossings, using the simulator's own flight model.
 #pragma once
 
 #include <functional>
@@ -16,6 +18,7 @@
 #include "spinstrike/io.hpp"
 #include "spinstrike/params.hpp"
 #include "spinstrike/runtime.hpp"
+#include "spinstrike/sim.hpp"
 
 namespace spinstrike {
 
@@ -100,5 +103,102 @@ struct ReplaySummary {
 // one ThrowDecision per ended throw that reached its feature point. Errors: the source's.
 Result<ReplaySummary> Replay(SampleSource& source, Controller& controller, std::vector<ThrowDecision>* rows,
                              const std::function<void(long long)>& progress = {});
+
+// ---------------------------------------------------------------------------------------
+// evaluate-dataset --truth: a simulated dataset against the simulator's truth
+
+// Settings of the truth analysis; Validate() names the violated constraint ("" if valid).
+struct TruthOptions {
+  double gross_miss_cm = 10.0;     // |z_hp - true z_hit| above this is a gross miss
+  double near_end_line_cm = 15.0;  // a true bounce y below this counts as near the end line
+  std::string Validate() const;
+};
+
+// The measured labels of one true spin class (or "all") against the exact crossing:
+// mean and max |error| of x_hit, z_hit (cm) and t11_ms + t_hit_ms - t_hit_abs_ms (ms), and
+// the signed mean z error (a calibrated world frame's height offset shows there).
+struct LabelTruthRow {
+  std::string spin;
+  int n = 0;
+  double x_mae_cm = 0, x_max_cm = 0, z_mae_cm = 0, z_max_cm = 0, z_mean_cm = 0, t_mae_ms = 0, t_max_ms = 0;
+};
+
+// One predictor's errors against the exact crossing (mean |error|, sd of the signed error),
+// one true spin class. `predictor`: paper, physics, hybrid, refined (ThrowEvaluation's
+// by_predictor) or plan (the controller's point-11 aim, decision.first.primary).
+struct PredictorTruthRow {
+  std::string spin, predictor;
+  ErrorStats z_cm, t_ms, x_cm;
+};
+
+// Point-11 z_hp misses of the exact crossing by more than TruthOptions::gross_miss_cm, per
+// true class and predictor over every throw, with the true bounce y; `near_end_line`
+// counts the class's serves that bounced within near_end_line_cm of the end line (y = 0).
+struct GrossMiss {
+  int throw_id = 0;
+  double z_err_cm = 0, bounce_y_cm = 0;
+};
+struct GrossMissRow {
+  std::string spin, predictor;
+  int throws = 0, near_end_line = 0;
+  std::vector<GrossMiss> misses;
+};
+
+// The floor of a point-11 x predictor, per true class: the TRUE state at point 11
+// (truth_frames.csv; the spin is truth.csv's launch spin decayed by the scenario's
+// spin_decay_per_s) propagated to the plane with the simulator's model (FlightPath with
+// the scenario's ball, table, step and plane), mean |x - x_hit| in cm:
+//   exact: everything true (checks the integrator: ~0);
+//   no_gyro: w_y set to 0 (spin along the flight unknown);
+//   no_heading: only the spin component along the launch's horizontal heading removed
+//     (the rest of w_y follows from the heading the flight shows): the floor;
+//   no_side: w_y and w_z set to 0 (the lateral Magnus curve unknown as well).
+// Per predictor: its mean |x error| and the mean |its error - the no_gyro error| (what
+// is left without the unobservable part). heading_shift_*: how far the spin along the
+// heading moves points 2..11 (true state at point 1, at the measured points' times), mm.
+struct XDecompositionRow {
+  std::string spin;
+  int n = 0;
+  double exact_cm = 0, no_gyro_cm = 0, no_heading_cm = 0, no_side_cm = 0;
+  std::map<std::string, std::pair<double, double>> predictors;  // name -> (mean |error|, minus no_gyro)
+  double wy_sd_rad_s = 0;              // population sd of the true launch w_y
+  double hybrid_corr = 0;              // corr(hybrid x error, no_gyro x error); NaN without hybrid
+  int heading_n = 0;
+  double heading_shift_mean_mm = 0, heading_shift_max_mm = 0;
+};
+
+// What EvaluateAgainstTruth found; FullReport() is the truth report (Markdown).
+struct TruthSummary {
+  std::string dataset_path, truth_path, frames_path, scenario_path, command;
+  int dataset_throws = 0, truth_throws = 0;
+  bool test_split = false;            // predictor and x tables over the fit's test throws (else all)
+  int evaluated_throws = 0;           // throws in those tables
+  std::vector<int> truth_without_row; // truth throws no dataset row was joined to
+  std::vector<LabelTruthRow> labels;  // per true class, then "all"
+  std::map<std::pair<std::string, std::string>, int> confusion;  // (true class, dataset class) -> throws
+  std::vector<PredictorTruthRow> predictors;
+  std::vector<GrossMissRow> gross_misses;
+  std::vector<XDecompositionRow> x_decomposition;
+  int x_without_state = 0;            // throws without a true pre-bounce state at point 11
+  TruthOptions options;
+  BallModel ball;                     // the scenario's model the x decomposition used
+  SurfaceModel table;
+  double step_ms = 0, hitting_plane_y_cm = 0;
+  std::string BriefReport() const;    // a few lines for the terminal
+  std::string FullReport() const;     // Markdown
+};
+
+// Joins every dataset row to the truth throw whose first_frame..last_frame contain the
+// row's frame1 (an extra column extract-dataset writes) and compares: the labels, the
+// spin classes, `evals` (EvaluateDataset on the same dataset, same order) against the
+// exact crossing, gross misses, the x decomposition (needs truth.frames and `points`).
+// Errors name the file and the row or column: no frame1 column, a NaN frame1, a frame1 no
+// truth throw contains, evals of another dataset, invalid options.
+Result<TruthSummary> EvaluateAgainstTruth(const Dataset& dataset, const ThrowPoints& points,
+                                          const std::vector<ThrowEvaluation>& evals, const SimTruth& truth,
+                                          const Scenario& scenario, const TruthOptions& options = {});
+
+// Writes summary.FullReport() to `path` atomically.
+Status WriteTruthReport(const std::string& path, const TruthSummary& summary);
 
 }  // namespace spinstrike
