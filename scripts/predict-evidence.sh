@@ -3,7 +3,8 @@
 # default noise, 1000 throws (~500 per spin class: ~385 train / ~115 test), a seed not used
 # in development; labels replaced by the simulator's exact crossing; physics constants
 # fitted on ANOTHER simulated run. Regenerates reports/predict/ (evaluate-dataset.md, plots,
-# fit-regressors.md, x-decomposition.md, outliers.md).
+# fit-regressors.md, truth.md: the predictors against the exact crossing, the gross misses and
+# the x_hp error decomposition, from evaluate-dataset --truth).
 #   scripts/predict-evidence.sh [OUT (default out/predict-evidence)] [SEED (default 20261216)]
 # Steps whose output exists are skipped (delete OUT to redo everything).
 # SCENARIO=FILE (default configs/paper-scenario.yml) and REPORT_DIR=DIR (default
@@ -43,11 +44,7 @@ fi
 step "fit-regressors (split seed 1, test fraction 0.23; spin-along-flight prior 0.03 /s, docs/predict.md)"
 "$BIN" fit-regressors --dataset "$OUT/dataset.csv" --physics "$OUT/physics-sim/physics.yml" \
   --kw-prior-along-sd 0.03 --out "$OUT/regressors.yml" --report "$REP" --quiet
-step "evaluate-dataset"
+step "evaluate-dataset --truth: every predictor, the gross misses of the point-11 predictors (serves landing near the end line) and the x_hp error decomposition on the simulator's truth"
 "$BIN" evaluate-dataset --dataset "$OUT/dataset.csv" --regressors "$OUT/regressors.yml" \
-  --predictions "$OUT/predictions.csv" --report "$REP" --quiet | tee "$OUT/evaluate.txt"
-step "x_hp error decomposition on the simulator's truth (test throws)"
-python3 scripts/predict-x-decomposition.py "$OUT/sim" "$OUT/dataset.csv" "$OUT/predictions.csv" \
-  "$OUT/regressors.yml" | tee "$REP/x-decomposition.md"
-step "gross misses of the point-11 predictors and serves landing near the end line"
-python3 scripts/predict-outliers.py "$OUT/sim" "$OUT/dataset.csv" "$OUT/predictions.csv" | tee "$REP/outliers.md"
+  --predictions "$OUT/predictions.csv" --report "$REP" --truth "$OUT/sim" --scenario "$SCENARIO" --quiet \
+  | tee "$OUT/evaluate.txt"

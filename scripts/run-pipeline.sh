@@ -33,8 +33,6 @@ step "extract-dataset: the rendered stereo video (detector + triangulation with 
 step "extract-dataset: the whole detections log with the same calibration"
 "$BIN" extract-dataset --detections "$OUT/sim/detections.csv" --stereo "$OUT/params/stereo.yml" \
   --out "$OUT/dataset.csv" --report "$REP/extraction" --quiet
-# The measured labels and spin classes against the simulator's exact crossings.
-python3 scripts/label-errors.py "$OUT/sim" "$OUT/dataset.csv" "$REP/extraction/labels-vs-truth.md"
 
 step "fit-physics: k_D, k_M, e, mu from the 88 real MPI launcher flights"
 "$BIN" fit-physics --positions data/real/mpi-launcher/positions.csv --throws data/real/mpi-launcher/throws.csv \
@@ -59,9 +57,10 @@ cp configs/fuzzy-default.yml "$OUT/params-default/fuzzy.yml"
   --robot "$OUT/params/robot.yml" --strike "$OUT/params/strike.yml" --predictor paper \
   --out "$OUT/params-paper/fuzzy.yml" --report "$REP/tune/paper" --quiet
 
-step "evaluate-dataset: errors of every predictor next to the paper's Tables 3-4"
+step "evaluate-dataset: errors of every predictor next to the paper's Tables 3-4; with --truth the measured labels, spin classes and predictors against the simulator's exact crossings (truth.md)"
 "$BIN" evaluate-dataset --dataset "$OUT/dataset.csv" --regressors "$OUT/params/regressors.yml" \
-  --fuzzy "$OUT/params/fuzzy.yml" --predictions "$OUT/predictions.csv" --report "$REP/evaluation" --quiet
+  --fuzzy "$OUT/params/fuzzy.yml" --predictions "$OUT/predictions.csv" --report "$REP/evaluation" \
+  --truth "$OUT/sim" --scenario configs/paper-scenario.yml --quiet
 
 STRIKE_SEED="${SPINSTRIKE_STRIKE_SEED:-5}"
 step "simulate --strike: the closed loop on fresh throws (seed $STRIKE_SEED), the paper's Table 5 analogue: paper-faithful and refined prediction, default and tuned sets"
