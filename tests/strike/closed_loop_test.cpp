@@ -153,7 +153,7 @@ TEST(ClosedLoopStriker, TheControllerStrikesEveryThrowItPlannedAndWritesItsInput
   while (*reader->Next()) {
     const double z = *reader->Number(reader->Column("z_hp")), s = *reader->Number(reader->Column("spin_per_s"));
     if (!std::isfinite(z)) continue;
-    SpinClass c;
+    SpinClass c = SpinClass::kNone;
     ASSERT_TRUE(SpinClassFromString(reader->Text(reader->Column("plan_spin")), &c));
     // strikes.csv holds what tune-fuzzy --strikes learns from: the tilt follows from its inputs.
     EXPECT_NEAR(tilt->Evaluate(c, z, s).tilt_deg, *reader->Number(reader->Column("tilt_deg")), 1e-9);
