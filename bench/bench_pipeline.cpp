@@ -1,6 +1,6 @@
 // The whole pipeline per stereo frame, as the robot runs it: ball detection in both
 // 1280x1024 images (spinstrike_vision's BallTracker: window search around the prediction,
-// full-frame search when untracked), triangulation (spinstrike_stereo, the rig's true
+// full-frame search when untracked), triangulation (spinstrike_params' stereo.yml geometry, the rig's true
 // calibration) and the runtime controller's Update (tracking, planning at point 11,
 // refinement). Input: frames of one simulated serve of configs/paper-scenario.yml rendered
 // by spinstrike_render (motion blur, anti-aliasing, sensor noise), 60 fps, from launch to

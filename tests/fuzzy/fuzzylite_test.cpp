@@ -128,7 +128,9 @@ TEST(FuzzyliteOracle, RandomValidSetsAgreeWithin0p01DegAtTheExportedResolution) 
       const CentroidSampling chosen = ChooseCentroidResolution(p, spin);
       // The target bound, or the cap (the bound is then reported, and the measured
       // difference below must still hold).
-      if (chosen.resolution < kMaxCentroidResolution) ASSERT_LE(chosen.sampling_deg, 1e-3);
+      if (chosen.resolution < kMaxCentroidResolution) {
+        ASSERT_LE(chosen.sampling_deg, 1e-3);
+      }
       auto peer = Import(ToFll(p, spin));
       const Worst w = MaxDifferenceAtProbes(*ours, spin, *peer, AffordablePairs(chosen.resolution), rng);
       worst_exported = std::max(worst_exported, w.diff);

@@ -127,8 +127,8 @@ Status WriteEvaluationReport(const std::string& dir, const std::vector<ThrowEval
     if (rows.empty()) {
       md.Paragraph("None: the point-11 classifier decided every planned throw.");
     } else {
-      md.Paragraph("The plan aimed with the physics predictor (no class needed) and the physics estimate's tilt "
-                   "controller; later pre-bounce points re-classified and re-planned. Errors of the point-11 plan "
+      md.Paragraph("The plan used the physics estimate's class (the sign of the fitted k_M w_x) for its models and "
+                   "tilt controller; later pre-bounce points re-classified and re-planned. Errors of the point-11 plan "
                    "against the labels; `struck with another class` counts throws whose committed tilt controller is "
                    "not the dataset's class.");
       md.Table({"spin (dataset)", "undecided at point 11", "z_hp error (cm)", "T_h error (ms)", "re-planned",

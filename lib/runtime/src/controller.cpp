@@ -237,13 +237,9 @@ void Controller::Predict(SpinClass spin, bool from_physics, const FeatureVector&
   c->spin_from_physics = from_physics;
   c->paper = PredictPaper(regs, spin, x);
   c->hybrid = regs.HasHybrid() ? PredictHybrid(regs, spin, x) : Prediction{};
-  if (from_physics && c->physics.ok) {
-    c->primary = c->physics;  // needs no class
-  } else {
-    c->primary = regs.primary == PredictorKind::kPaper     ? c->paper
-                 : regs.primary == PredictorKind::kPhysics ? c->physics
-                                                           : c->hybrid;
-  }
+  c->primary = regs.primary == PredictorKind::kPaper     ? c->paper
+               : regs.primary == PredictorKind::kPhysics ? c->physics
+                                                         : c->hybrid;
 }
 
 void Controller::Reclassify(int n_pre) noexcept {

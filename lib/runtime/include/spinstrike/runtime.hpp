@@ -12,12 +12,13 @@
 //
 // Doubt about the spin class is explicit. Where the point-11 classifier cannot tell topspin
 // from backspin (`none`: the measured flight is within the noise of the drag-only model),
-// the plan aims with the physics predictor, which needs no class, and the physics estimate
-// of the spin (the sign of the fitted k_M w_x) picks the class models and the tilt
-// controller (spin_from_physics). Every later pre-bounce point re-classifies; once the class
-// is clear the command is re-planned with it (kEventReclassified). A non-refining
-// controller commits an undecided plan only at the commit deadline. An undecided class never
-// falls back to the topspin table.
+// the physics estimate of the spin (the sign of the fitted k_M w_x, the physics predictor's
+// fit) picks the class models and the tilt controller (plan_spin, spin_from_physics). Every
+// later pre-bounce point re-classifies; once the class is clear the command is re-planned
+// with it (kEventReclassified). A non-refining controller commits an undecided plan once the
+// class is clear, the bounce shows or the deadline comes. An undecided class never falls
+// back to the topspin table. (Aiming with the class-free physics predictor instead was
+// measured and is worse: docs/runtime.md.)
 //
 // Frames come as 3-D positions (Update(const Frame&)) or as a stereo pair of detections in
 // raw pixels (UpdateStereo(const StereoFrame&)), triangulated with stereo.yml's calibration by
@@ -224,8 +225,8 @@ class Controller {
   // Plan, keeping the point-11 features (for a re-plan).
   StrikeCommand Plan(const WorldPoint* points, int count, FeatureVector* x) const noexcept;
   // The point-11 predictions with `spin`'s models (paper, hybrid, the primary; from_physics:
-  // the class is the physics estimate's and the physics prediction aims). Fills c's
-  // predictions, plan_spin and spin_from_physics.
+  // the class is the physics estimate's). Fills c's predictions, plan_spin and
+  // spin_from_physics.
   void Predict(SpinClass spin, bool from_physics, const FeatureVector& x, StrikeCommand* c) const noexcept;
   void Apply(const Segmenter::Step& step) noexcept;  // the segmenter's verdict on a frame
   void Append(const WorldPoint& p) noexcept;
