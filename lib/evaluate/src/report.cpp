@@ -11,10 +11,7 @@ namespace {
 
 using report::Fixed;
 
-std::string Cell(const ErrorStats& s, int decimals) {
-  if (s.n == 0) return "—";
-  return Fixed(s.mae, decimals) + " ± " + Fixed(s.sd, decimals) + " (" + std::to_string(s.n) + ")";
-}
+std::string Cell(const ErrorStats& s, int decimals) { return report::MaeSd(s.mae, s.sd, s.n, decimals); }
 
 const char* kPredictors[] = {"paper", "physics", "hybrid", "refined"};
 

@@ -13,6 +13,11 @@ std::string Fixed(double value, int decimals) {
   return buf;
 }
 
+std::string MaeSd(double mae, double sd, int n, int decimals) {
+  if (n == 0) return "—";
+  return Fixed(mae, decimals) + " ± " + Fixed(sd, decimals) + " (" + std::to_string(n) + ")";
+}
+
 void Markdown::Heading(int level, const std::string& text) {
   if (!text_.empty()) text_ += '\n';
   text_ += std::string(static_cast<size_t>(std::max(1, std::min(level, 6))), '#') + " " + text + "\n";

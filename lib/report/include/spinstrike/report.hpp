@@ -40,6 +40,8 @@ Series Histogram(const std::string& label, const std::vector<double>& values, in
 
 // Number formatting for tables: fixed decimals, "—" for NaN.
 std::string Fixed(double value, int decimals);
+// An error-statistics cell "mae ± sd (n)", "—" when n is 0.
+std::string MaeSd(double mae, double sd, int n, int decimals);
 
 // A Markdown document built in order.
 class Markdown {
