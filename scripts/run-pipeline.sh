@@ -3,6 +3,8 @@
 # simulated data with the built-in defaults:
 #   simulate -> stereo-calibrate -> extract-dataset -> fit-physics -> fit-regressors
 #   -> tune-fuzzy -> evaluate-dataset -> closed-loop strikes
+# and on the bundled real launcher flights (data/real/lfg-launcher, reports/real-flights/):
+#   fit-physics -> extract-dataset at 60 fps -> fit-regressors with those constants -> evaluate-dataset
 # Data go to out/ (or $SPINSTRIKE_OUT), reports to reports/ (or $SPINSTRIKE_REPORTS).
 # SPINSTRIKE_THROWS (training serves, default 600) and SPINSTRIKE_STRIKE_THROWS (closed-loop
 # serves per run, default 300) make a short run of the same stages (.ci/run uses one).
@@ -40,6 +42,22 @@ step "extract-dataset: the whole detections log with the same calibration"
 step "fit-physics: k_D, k_M, e, mu from the 88 real MPI launcher flights"
 "$BIN" fit-physics --positions data/real/mpi-launcher/positions.csv --throws data/real/mpi-launcher/throws.csv \
   --out "$OUT/physics-real.yml" --report "$REP/physics-real" --quiet
+
+REAL="$OUT/real-flights"
+REAL_REP="$REP/real-flights"
+mkdir -p "$REAL" "$REAL_REP"
+step "real flights: fit-physics on the 365 recorded lfg launcher flights (every bounce, served balls included; per-flight constants)"
+"$BIN" fit-physics --positions data/real/lfg-launcher/positions.csv --throws data/real/lfg-launcher/throws.csv \
+  --out "$REAL/physics.yml" --report "$REAL_REP/physics" --quiet
+step "real flights: extract-dataset at the paper's 60 fps, hitting plane 20 cm inside the end line"
+"$BIN" extract-dataset --positions data/real/lfg-launcher/positions.csv --frame-rate 60 --y-hp 20 \
+  --out "$REAL/dataset.csv" --report "$REAL_REP/extraction" --quiet
+step "real flights: fit-regressors with the constants fit-physics just fitted on them, train/test split"
+"$BIN" fit-regressors --dataset "$REAL/dataset.csv" --physics "$REAL/physics.yml" --y-hp 20 --min-throws 20 \
+  --out "$REAL/regressors.yml" --report "$REAL_REP/fit" --quiet
+step "real flights: evaluate-dataset (every predictor, per spin class)"
+"$BIN" evaluate-dataset --dataset "$REAL/dataset.csv" --regressors "$REAL/regressors.yml" --robot configs/robot-real-flights.yml \
+  --predictions "$REAL/predictions.csv" --report "$REAL_REP/evaluation" --quiet
 
 step "fit-regressors: the paper's Eq. 6-8 per spin class, physics and hybrid predictors"
 "$BIN" fit-regressors --dataset "$OUT/dataset.csv" --out "$OUT/params/regressors.yml" --report "$REP/fit" --quiet

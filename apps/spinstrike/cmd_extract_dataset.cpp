@@ -27,6 +27,7 @@ void RegisterExtractDataset(CLI::App& app, Runner& runner) {
   struct Args {
     std::string detections, positions, left_video, right_video, timestamps, stereo, config, out, report, detector;
     double y_hp = table::kDefaultHittingPlaneYCm;
+    double frame_rate = 0.0;
     double exposure_ms = 0.0;
     CommonOptions common;
   };
@@ -58,6 +59,10 @@ void RegisterExtractDataset(CLI::App& app, Runner& runner) {
   lv->needs(rv);
   rv->needs(lv);
   sub->add_option("--stereo", args->stereo, "stereo.yml (needed for detections and video)")->check(CLI::ExistingFile);
+  sub->add_option("--frame-rate", args->frame_rate,
+                  "Resample the input to this camera rate (fps): each frame keeps the measured sample\n"
+                  "nearest its time, as recorded (e.g. 60 for a 180-380 Hz real log; 0 = as recorded)")
+      ->check(CLI::Range(0.0, 10000.0));
   auto* yhp = sub->add_option("--y-hp", args->y_hp, "Hitting plane y in cm (default -42, or the config's)");
   sub->add_option("--config", args->config, "Extraction config (YAML, format spinstrike-extract; "
                                              "see configs/extract-dataset.yml)")
@@ -116,6 +121,7 @@ void RegisterExtractDataset(CLI::App& app, Runner& runner) {
           input = args->detections;
         }
       }
+      if (args->frame_rate > 0) source = ResampleToFrameRate(std::move(source), args->frame_rate);
       Progress progress("extracting frames", args->common.quiet);
       const std::string counted = args->left_video.empty() ? input : args->timestamps;
       const long long total = !args->common.quiet && ::isatty(2) && !counted.empty() ? CountLines(counted) - 1 : 0;

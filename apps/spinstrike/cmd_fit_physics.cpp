@@ -20,14 +20,15 @@ void RegisterFitPhysics(CLI::App& app, Runner& runner) {
   CLI::App* sub = app.add_subcommand(
       "fit-physics",
       "Estimate the drag k_D, Magnus k_M, table restitution e and friction mu from logged ball flights:\n"
-      "every flight's initial state and spin and the four constants are fitted jointly (Ceres, Huber loss)\n"
+      "every flight's initial state and spin and the four constants (Ceres, Huber loss)\n"
       "through drag + Magnus flight and the Nakashima bounce. Flights are split at time gaps, or taken\n"
-      "from --throws (throw,spin,t_first_ms,t_last_ms). Writes physics.yml (format spinstrike-physics v1)\n"
-      "for fit-regressors --physics, and prints the constants with their standard errors.\n"
+      "from --throws (throw,spin,t_first_ms, and t_last_ms or n_points). Each flight is fitted alone, then\n"
+      "all jointly, then each with its own constants (ball-to-ball spread in the report). Writes physics.yml\n"
+      "(format spinstrike-physics v1) for fit-regressors --physics, and prints the constants with their standard errors.\n"
       "Example: spinstrike fit-physics --positions data/real/mpi-launcher/positions.csv\n"
       "         --throws data/real/mpi-launcher/throws.csv --out out/physics-real.yml");
   sub->add_option("--positions", args->positions, "Positions log CSV (frame,t_ms,x_cm,y_cm,z_cm)")->required();
-  sub->add_option("--throws", args->throws, "Optional flights table (throw,spin,t_first_ms,t_last_ms)");
+  sub->add_option("--throws", args->throws, "Optional flights table (throw,spin,t_first_ms and t_last_ms or n_points)");
   sub->add_option("--out", args->out, "physics.yml to write")->required();
   sub->add_option("--report", args->report, "Folder for the report (Markdown)");
   sub->add_option("--gap-ms", args->gap_ms, "A time gap longer than this starts a new flight")->check(CLI::Range(1.0, 1e6));

@@ -172,6 +172,30 @@ TEST(FitPhysicsCli, FitsTheSimulatorsConstantsFromItsPositionsLog) {
   EXPECT_FALSE(fs::exists(never));
 }
 
+TEST(FitPhysicsCli, RealServedFlightsFromATableOfPointCounts) {
+  // The lfg recordings' table ends each flight by its number of points (no t_last_ms); its
+  // first 14 flights, served ones among them, through every bounce.
+  const std::string real = std::string(SPINSTRIKE_SOURCE_DIR) + "/data/real/lfg-launcher/";
+  const std::string all = *ReadFile(real + "throws.csv");
+  size_t cut = 0;
+  for (int lines = 0; lines < 15; ++lines) cut = all.find('\n', cut) + 1;
+  const std::string throws = Temp("lfg_throws14.csv"), out = Temp("lfg_physics.yml"), rep = Temp("lfg_physics");
+  ASSERT_TRUE(spinstrike::WriteFileAtomically(throws, all.substr(0, cut)).ok());
+  const RunResult r = Spinstrike("fit-physics --positions " + real + "positions.csv --throws " + throws + " --out " + out +
+                                 " --report " + rep + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto f = spinstrike::LoadPhysics(out);
+  ASSERT_TRUE(f.ok()) << f.error().message;
+  EXPECT_GE(f->flights, 13);
+  EXPECT_NEAR(f->physics.ball.k_drag_per_m, 0.145, 0.02);  // PHYSICS.md: 0.13-0.16
+  EXPECT_LT(f->rms_cm, 2.5);  // the recordings scatter ~1 cm with the odd 5 cm jump
+  const std::string md = *ReadFile(rep + "/fit-physics.md");
+  EXPECT_NE(md.find("## Ball-to-ball variation"), std::string::npos) << md;
+  EXPECT_NE(md.find("| k_D | "), std::string::npos) << md;
+  EXPECT_NE(ReadFile(rep + "/spins.csv")->find(",k_drag_per_m,k_magnus_per_rad,restitution,friction,"),
+            std::string::npos);
+}
+
 TEST(FitPhysicsCli, SpinAxisNoiseOnRealFlightsAndItsErrors) {
   // Seven of the real launcher's flights with the bounce in the log (4 top, 3 back).
   const std::string real = std::string(SPINSTRIKE_SOURCE_DIR) + "/data/real/mpi-launcher/";

@@ -33,6 +33,16 @@ std::vector<WorldPoint> Flight(const PhysicsParams& p, const BallState& s, doubl
   return pts;
 }
 
+// Fit options whose starting constants are off Truth()'s.
+PhysicsFitOptions StartingOffTruth() {
+  PhysicsFitOptions o;
+  o.initial.ball.k_drag_per_m = 0.12;
+  o.initial.ball.k_magnus_per_rad = 0.0015;
+  o.initial.table.restitution = 0.93;
+  o.initial.table.friction = 0.3;
+  return o;
+}
+
 BallState Serve(int k) {
   BallState s;
   const double spin = (k % 3 == 0 ? 1 : k % 3 == 1 ? -1 : 0) * (180.0 + 10.0 * k);
@@ -62,12 +72,7 @@ TEST(FitPhysics, RecoversDragMagnusRestitutionAndFrictionFromNoisyFlights) {
   std::vector<LoggedFlight> flights;
   for (int k = 0; k < 12; ++k)
     flights.push_back({k + 1, "", Flight(p, Serve(k), 120.0, 0.2, 7 + static_cast<std::uint64_t>(k))});
-  PhysicsFitOptions o;
-  o.initial.ball.k_drag_per_m = 0.12;
-  o.initial.ball.k_magnus_per_rad = 0.0015;
-  o.initial.table.restitution = 0.93;
-  o.initial.table.friction = 0.3;
-  auto fit = FitPhysics(flights, o);
+  auto fit = FitPhysics(flights, StartingOffTruth());
   ASSERT_TRUE(fit.ok()) << fit.error().message;
   const PhysicsFile& r = fit->result;
   EXPECT_EQ(fit->flights_used, 12);
@@ -198,6 +203,90 @@ TEST(SpinAxisNoise, NeedsADrawAndASpinningFlight) {
   auto other_log = EstimateSpinAxisNoise({}, f.fit, f.options, 2, 1);
   ASSERT_FALSE(other_log.ok());
   EXPECT_NE(other_log.error().message.find("is not in the log"), std::string::npos);
+}
+
+// A served ball: launched from behind the far end line, first bounce on the launcher's half,
+// a second on the robot's half.
+BallState ServedBall(int k) {
+  BallState s;
+  s.p_m = {0.02 * (k % 5 - 2), 2.9, 0.30};
+  s.v_mps = {0.03 * (k % 3 - 1), -4.4 - 0.05 * k, -0.3};
+  s.w_radps = {80.0 + 10.0 * k, 0.0, 0.0};  // topspin: a backspin serve slows to a crawl in its bounces
+  return s;
+}
+
+// Where the ball touches the table before it crosses the end line (y cm): visits below 6 cm,
+// each after the ball was above 8 cm.
+std::vector<double> TableContacts(const std::vector<WorldPoint>& pts) {
+  std::vector<double> y;
+  bool high = true;
+  for (const WorldPoint& q : pts) {
+    if (q.y_cm < 0) break;
+    if (high && q.z_cm < 6.0) y.push_back(q.y_cm), high = false;
+    if (q.z_cm > 8.0) high = true;
+  }
+  return y;
+}
+
+TEST(FitPhysics, ServedBallsWithABounceOnEachHalfFitAsWellAsOthers) {
+  const PhysicsParams p = Truth();
+  std::vector<LoggedFlight> flights;
+  for (int k = 0; k < 10; ++k) {
+    std::vector<WorldPoint> pts = Flight(p, ServedBall(k), 200.0, 0.2, 40 + static_cast<std::uint64_t>(k));
+    const std::vector<double> contacts = TableContacts(pts);
+    ASSERT_GE(contacts.size(), 2u) << "flight " << k;
+    ASSERT_GT(contacts[0], 137.0) << "flight " << k << " is not served";
+    ASSERT_LT(contacts[1], 137.0) << "flight " << k;
+    flights.push_back({k + 1, "", std::move(pts)});
+  }
+  auto fit = FitPhysics(flights, StartingOffTruth());
+  ASSERT_TRUE(fit.ok()) << fit.error().message;
+  EXPECT_EQ(fit->flights_used, 10);
+  const PhysicsFile& r = fit->result;
+  EXPECT_NEAR(r.physics.ball.k_drag_per_m, 0.15, 0.005);
+  EXPECT_NEAR(r.physics.table.restitution, 0.90, 0.01);
+  // (mu is not checked: these topspin bounces barely slip, so they hardly show it.)
+  // Both bounces followed: the typical flight's residuals are the noise.
+  std::vector<double> sd;
+  for (const FlightSpin& f : fit->spins) sd.push_back(f.residual_sd_cm.maxCoeff());
+  std::nth_element(sd.begin(), sd.begin() + 5, sd.end());
+  EXPECT_LT(sd[5], 0.3);
+}
+
+TEST(FitPhysics, EachFlightsOwnConstantsShowTheBallToBallSpread) {
+  // Every flight with its own drag (sd 0.01 1/m) and restitution (sd 0.02).
+  std::vector<LoggedFlight> flights;
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::vector<double> k_drag, restitution;
+  for (int k = 0; k < 40; ++k) {
+    PhysicsParams p = Truth();
+    p.ball.k_drag_per_m += 0.01 * n(rng);
+    p.table.restitution += 0.02 * n(rng);
+    k_drag.push_back(p.ball.k_drag_per_m);
+    restitution.push_back(p.table.restitution);
+    flights.push_back({k + 1, "", Flight(p, Serve(k % 12), 180.0, 0.3, 100 + static_cast<std::uint64_t>(k))});
+  }
+  auto fit = FitPhysics(flights, PhysicsFitOptions{});
+  ASSERT_TRUE(fit.ok()) << fit.error().message;
+  ASSERT_EQ(fit->spins.size(), 40u);
+  double err_drag = 0, err_e = 0;
+  for (size_t k = 0; k < 40; ++k) {
+    const FlightConstants& c = fit->spins[k].constants;
+    ASSERT_TRUE(c.ok) << k;
+    err_drag = std::max(err_drag, std::abs(c.value[0] - k_drag[k]) / c.sd[0]);
+    err_e = std::max(err_e, std::abs(c.value[2] - restitution[k]) / c.sd[2]);
+  }
+  EXPECT_LT(err_drag, 4.5);  // each flight's own value within its standard error
+  EXPECT_LT(err_e, 4.5);
+  ASSERT_EQ(fit->spreads.size(), 4u);
+  EXPECT_EQ(fit->spreads[0].name, "k_D");
+  EXPECT_EQ(fit->spreads[0].flights, 40);
+  EXPECT_NEAR(fit->spreads[0].median, 0.15, 0.005);
+  EXPECT_NEAR(fit->spreads[0].spread, 0.01, 0.004);
+  EXPECT_NEAR(fit->spreads[2].spread, 0.02, 0.008);
+  // Friction did not vary: what is left of its spread is far below the others'.
+  EXPECT_LT(fit->spreads[3].spread, 0.02);
 }
 
 TEST(FitPhysics, NoUsableFlightIsAnError) {

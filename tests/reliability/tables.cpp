@@ -264,8 +264,20 @@ Table FitPhysics() {
   auto throws = [](std::function<std::string(const std::string&)> f) {
     return [f] { return f(FirstLines(Src("data/real/mpi-launcher/throws.csv"), 4)); };
   };
-  r.push_back({"throws_missing_column", pos + "{C}/t.csv", {{"t.csv", throws([](const std::string& s) { return DropColumn(s, "t_last_ms"); })}},
-               {"{C}/t.csv:1", "t_last_ms"}});
+  r.push_back({"throws_missing_column", pos + "{C}/t.csv",
+               {{"t.csv", throws([](const std::string& s) { return DropColumn(DropColumn(s, "t_last_ms"), "n_points"); })}},
+               {"{C}/t.csv", "t_last_ms", "n_points"}});
+  // A table that ends its flights by count (as the lfg recordings' does).
+  const std::string lfg = "fit-physics --out {OUT} --every 5 --positions {S}/data/real/lfg-launcher/positions.csv --throws ";
+  auto lfg_throws = [](std::function<std::string(const std::string&)> f) {
+    return [f] { return f(FirstLines(Src("data/real/lfg-launcher/throws.csv"), 4)); };
+  };
+  r.push_back({"throws_n_points_fraction", lfg + "{C}/t.csv",
+               {{"t.csv", lfg_throws([](const std::string& s) { return SetField(s, 2, "n_points", "2.5"); })}},
+               {"{C}/t.csv:2", "n_points", "positive integer"}});
+  r.push_back({"throws_n_points_nan", lfg + "{C}/t.csv",
+               {{"t.csv", lfg_throws([](const std::string& s) { return SetField(s, 3, "n_points", "nan"); })}},
+               {"{C}/t.csv:3", "n_points"}});
   r.push_back({"throws_text", pos + "{C}/t.csv", {{"t.csv", throws([](const std::string& s) { return SetField(s, 3, "t_first_ms", "soon"); })}},
                {"{C}/t.csv:3", "t_first_ms"}});
   r.push_back({"throws_reversed_interval", pos + "{C}/t.csv",

@@ -149,6 +149,76 @@ Result<std::unique_ptr<SampleSource>> OpenPositionsLog(const std::string& path) 
   return std::unique_ptr<SampleSource>(new PositionsSource(std::move(*r)));
 }
 
+namespace {
+
+// What a camera at `hz` would have seen of a faster log: frame times t_first + k / hz; each
+// frame keeps the measured sample nearest its time within half a frame, with that sample's
+// own time and position (the noise of the log stays as it was; nothing is interpolated).
+// Frames without a sample near them are left out (the extraction splits throws at gaps).
+class ResampledSource : public SampleSource {
+ public:
+  ResampledSource(std::unique_ptr<SampleSource> in, double hz) : in_(std::move(in)), period_ms_(1000.0 / hz) {}
+  Result<bool> Next(LogSample* out) override {
+    while (true) {
+      if (!have_next_) {
+        auto more = NextMeasured(&next_);
+        if (!more) return more.error();
+        if (!*more) {
+          if (!have_best_) return false;
+          return Emit(out);
+        }
+        have_next_ = true;
+        if (!started_) {
+          t0_ms_ = next_.t_ms;
+          started_ = true;
+        }
+      }
+      const long long k = std::llround((next_.t_ms - t0_ms_) / period_ms_);
+      if (have_best_ && k != best_frame_) return Emit(out);  // `next_` belongs to a later frame
+      const double off = std::abs(next_.t_ms - (t0_ms_ + static_cast<double>(k) * period_ms_));
+      if (!have_best_ || off < best_offset_ms_) {
+        best_ = next_;
+        best_frame_ = k;
+        best_offset_ms_ = off;
+        have_best_ = true;
+      }
+      have_next_ = false;
+    }
+  }
+  const SourceStats& stats() const override { return stats_; }
+  std::string name() const override { return in_->name(); }
+
+ private:
+  Result<bool> NextMeasured(LogSample* s) {
+    while (true) {
+      auto more = in_->Next(s);
+      if (!more || !*more) return more;
+      if (s->valid) return true;
+    }
+  }
+  bool Emit(LogSample* out) {
+    *out = best_;
+    out->frame = best_frame_ + 1;
+    have_best_ = false;
+    ++stats_.frames;
+    ++stats_.measured;
+    return true;
+  }
+  std::unique_ptr<SampleSource> in_;
+  double period_ms_;
+  double t0_ms_ = 0, best_offset_ms_ = 0;
+  bool started_ = false, have_next_ = false, have_best_ = false;
+  long long best_frame_ = 0;
+  LogSample next_, best_;
+  SourceStats stats_;
+};
+
+}  // namespace
+
+std::unique_ptr<SampleSource> ResampleToFrameRate(std::unique_ptr<SampleSource> source, double hz) {
+  return std::make_unique<ResampledSource>(std::move(source), hz);
+}
+
 Result<std::unique_ptr<SampleSource>> TriangulateDetections(std::string name, DetectionProvider provider,
                                                             const StereoCalibration& calib,
                                                             const TriangulationOptions& options) {

@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <limits>
+#include <memory>
 #include <random>
 #include <sstream>
 
@@ -20,6 +22,14 @@ double HuberResidual(double r, double delta) {
   if (a <= delta) return r;
   return std::copysign(std::sqrt(2.0 * delta * a - delta * delta), r);
 }
+
+// How the fits of logged flights bounce: wherever the model ball meets the table's plane.
+// The fitted points end where the measured ball leaves the table over its end line, so every
+// contact in the fitted span is a bounce the ball made; with the table outline instead, a
+// model bounce near the side edge (a served ball's second bounce, say) would fall on or off
+// the table with an infinitesimal change of a constant: a jump of the residuals that stalls
+// the solver.
+constexpr BounceMode kFitBounces = BounceMode::kInfinitePlane;
 
 struct FlightResidual {
   PhysicsParams base;
@@ -76,7 +86,7 @@ struct LoggedFlightResidual {
     std::vector<double> t(static_cast<size_t>(n));
     std::vector<Eigen::Vector3d> p(static_cast<size_t>(n));
     for (int i = 0; i < n; ++i) t[static_cast<size_t>(i)] = points[static_cast<size_t>(i)].t_ms;
-    if (!PositionsAt(ph, s, t[0], t.data(), n, p.data(), BounceMode::kTable, step_ms)) return false;
+    if (!PositionsAt(ph, s, t[0], t.data(), n, p.data(), kFitBounces, step_ms)) return false;
     for (int i = 0; i < n; ++i) {
       const WorldPoint& m = points[static_cast<size_t>(i)];
       residuals[3 * i + 0] = HuberResidual(p[static_cast<size_t>(i)].x() - m.x_cm, huber_cm);
@@ -109,10 +119,11 @@ std::string Num(double v, int decimals) {
   return buf;
 }
 
-// The part of a logged flight FitPhysics fits: points up to max_flight_ms after its start;
-// the bounce is the lowest point over the table (a ball past the end line falls lower) and
-// needs 6 points before it; with fewer than 6 after it only the pre-bounce part is kept.
-// `pts` is empty when the flight is not usable; `note` says why, or that it was cut.
+// The part of a logged flight FitPhysics fits: points up to max_flight_ms after its start
+// and before the ball first crosses the robot's end line (y < 0);
+// its first bounce on the table (the launcher's half for a served ball) needs 6 points
+// before it; with fewer than 6 after it only the pre-bounce part is kept. `pts` is empty
+// when the flight is not usable; `note` says why, or that it was cut.
 struct PreparedFlight {
   std::vector<WorldPoint> pts;
   size_t bounce_index = 0;
@@ -120,17 +131,31 @@ struct PreparedFlight {
   std::string note;
 };
 
+// The first bounce: the first point over the table below 10 cm that is the lowest of the
+// points 3 either side and has the ball rising again after it, or the log's end (a ball past
+// the end line falls on: no bounce). Returns pts.size() when there is none.
+size_t FirstBounce(const std::vector<WorldPoint>& pts, double length_cm) {
+  constexpr size_t kSide = 3;
+  for (size_t i = kSide; i < pts.size(); ++i) {
+    if (!(pts[i].y_cm > 0 && pts[i].y_cm < length_cm && pts[i].z_cm < 10.0)) continue;
+    const size_t last = std::min(pts.size() - 1, i + kSide);  // a log may end at its bounce
+    bool lowest = true;
+    for (size_t j = i - kSide; j <= last && lowest; ++j) lowest = pts[j].z_cm >= pts[i].z_cm;
+    if (lowest && (last == i || pts[last].z_cm > pts[i].z_cm)) return i;
+  }
+  return pts.size();
+}
+
 PreparedFlight Prepare(const LoggedFlight& fl, const PhysicsFitOptions& o) {
   PreparedFlight out;
   std::vector<WorldPoint> pts;
-  for (const auto& p : fl.points)
-    if (p.t_ms - fl.points.front().t_ms <= o.max_flight_ms) pts.push_back(p);
-  const double length_cm = MToCm(o.initial.geometry.length_m);
-  size_t kmin = 0;
-  for (size_t i = 1; i < pts.size(); ++i)
-    if (pts[i].y_cm > 0 && pts[i].y_cm < length_cm && (pts[kmin].y_cm <= 0 || pts[i].z_cm < pts[kmin].z_cm)) kmin = i;
+  for (const auto& p : fl.points) {
+    if (p.t_ms - fl.points.front().t_ms > o.max_flight_ms || p.y_cm < 0.0) break;  // past the end line: see kFitBounces
+    pts.push_back(p);
+  }
+  const size_t kmin = FirstBounce(pts, MToCm(o.initial.geometry.length_m));
   const std::string name = "flight " + std::to_string(fl.id);
-  if (kmin < 6 || pts[kmin].z_cm > 10.0) {
+  if (kmin < 6 || kmin >= pts.size()) {
     out.note = name + ": no bounce with 6 points before it";
     return out;
   }
@@ -263,8 +288,12 @@ Result<std::vector<LoggedFlight>> ReadFlights(const std::string& positions_csv, 
   }
   std::vector<LoggedFlight> flights;
   if (!throws_csv.empty()) {
-    auto t = CsvReader::Open(throws_csv, {"throw", "spin", "t_first_ms", "t_last_ms"});
+    auto t = CsvReader::Open(throws_csv, {"throw", "spin", "t_first_ms"});
     if (!t) return t.error();
+    // A flight ends at t_last_ms or after n_points measured points (as the bundled tables list them).
+    const bool by_count = !t->Has("t_last_ms");
+    if (by_count && !t->Has("n_points"))
+      return Error{throws_csv + ": header: no column 't_last_ms' or 'n_points' (where each flight ends)"};
     int listed = 0;
     while (true) {
       auto more = t->Next();
@@ -272,11 +301,13 @@ Result<std::vector<LoggedFlight>> ReadFlights(const std::string& positions_csv, 
       if (!*more) break;
       auto id = t->FiniteNumber(t->Column("throw"));
       auto t0 = t->FiniteNumber(t->Column("t_first_ms"));
-      auto t1 = t->FiniteNumber(t->Column("t_last_ms"));
+      auto t1 = t->FiniteNumber(t->Column(by_count ? "n_points" : "t_last_ms"));
       if (!id) return id.error();
       if (!t0) return t0.error();
       if (!t1) return t1.error();
-      if (!(*t1 > *t0))
+      if (by_count && !(*t1 >= 1 && *t1 == std::floor(*t1)))
+        return Error{throws_csv + ":" + std::to_string(t->line()) + ": column 'n_points': not a positive integer"};
+      if (!by_count && !(*t1 > *t0))
         return Error{throws_csv + ":" + std::to_string(t->line()) + ": column 't_last_ms': not after t_first_ms"};
       const std::string& spin = t->Text(t->Column("spin"));
       if (spin != "top" && spin != "back" && spin != "none")
@@ -286,8 +317,12 @@ Result<std::vector<LoggedFlight>> ReadFlights(const std::string& positions_csv, 
       LoggedFlight f;
       f.id = static_cast<int>(*id);
       f.spin = t->Text(t->Column("spin"));
-      for (const auto& p : all)
-        if (p.t_ms >= *t0 - 1e-6 && p.t_ms <= *t1 + 1e-6) f.points.push_back(p);
+      const auto first = std::lower_bound(all.begin(), all.end(), *t0 - 1e-6,
+                                          [](const WorldPoint& p, double t_ms) { return p.t_ms < t_ms; });
+      for (auto p = first; p != all.end(); ++p) {
+        if (by_count ? f.points.size() >= static_cast<size_t>(*t1) : p->t_ms > *t1 + 1e-6) break;
+        f.points.push_back(*p);
+      }
       if (static_cast<int>(f.points.size()) >= min_points) flights.push_back(std::move(f));
     }
     if (listed == 0) return Error{throws_csv + ": no flights listed (header only)"};
@@ -370,85 +405,187 @@ std::string PhysicsFitSummary::FullReport() const {
   return ss.str();
 }
 
+namespace {
+
+// One used flight's cost blocks, owned here (the problems below do not take ownership) so
+// that the same blocks enter the flight's own fits and the joint fit.
+struct FlightCosts {
+  std::unique_ptr<ceres::CostFunction> points;      // LoggedFlightResidual: (state, w, constants)
+  std::unique_ptr<ceres::CostFunction> spin_prior;  // SpinPrior: (w)
+  const LoggedFlightResidual* functor = nullptr;    // owned by `points`
+};
+
+FlightCosts MakeFlightCosts(const PhysicsFitOptions& o, std::vector<WorldPoint> pts) {
+  FlightCosts c;
+  auto* functor = new LoggedFlightResidual{o.initial, std::move(pts), o.huber_cm, o.step_ms};
+  auto* cost = new ceres::DynamicNumericDiffCostFunction<LoggedFlightResidual, ceres::FORWARD>(functor);
+  cost->AddParameterBlock(6);
+  cost->AddParameterBlock(3);
+  cost->AddParameterBlock(4);
+  cost->SetNumResiduals(3 * static_cast<int>(functor->points.size()));
+  c.points.reset(cost);
+  c.spin_prior = std::make_unique<ceres::AutoDiffCostFunction<SpinPrior, 3, 3>>(new SpinPrior{1000.0});
+  c.functor = functor;
+  return c;
+}
+
+ceres::Problem::Options NotOwningCosts() {
+  ceres::Problem::Options po;
+  po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  return po;
+}
+
+// k_D [1/m], k_M [1/rad], e, mu: the physical range the fits keep them in.
+constexpr double kConstantLower[4] = {0.0, 0.0, 0.5, 0.0};
+constexpr double kConstantUpper[4] = {0.5, 0.01, 1.0, 1.0};
+
+void BoundConstants(ceres::Problem& problem, double* constants) {
+  for (int k = 0; k < 4; ++k) {
+    problem.SetParameterLowerBound(constants, k, kConstantLower[k]);
+    problem.SetParameterUpperBound(constants, k, kConstantUpper[k]);
+  }
+}
+
+// A flight's own constants are held loosely at the population's with these sds (k_D 1/m,
+// k_M 1/rad, e, mu): wide against what a flight with a bounce determines.
+constexpr double kConstantPriorSd[4] = {0.1, 0.002, 0.1, 0.3};
+
+// The prior: a constant a flight's points do not determine (e and mu without a bounce)
+// stays at the population's.
+struct ConstantsPrior {
+  double mean[4];
+  template <typename T>
+  bool operator()(const T* g, T* r) const {
+    for (int k = 0; k < 4; ++k) r[k] = (g[k] - T(mean[k])) / T(kConstantPriorSd[k]);
+    return true;
+  }
+};
+
+ceres::Solver::Options SolverOptions(const PhysicsFitOptions& o, ceres::LinearSolverType type) {
+  ceres::Solver::Options so;
+  so.linear_solver_type = type;
+  so.max_num_iterations = o.max_iterations;
+  so.logging_type = ceres::SILENT;
+  so.num_threads = 1;  // deterministic: multi-threaded Schur elimination sums in thread order
+  return so;
+}
+
+// The robust spread of one constant over flights: median, 1.4826 x MAD, the median standard
+// error of a flight's estimate, and what is left when that error is taken out.
+ConstantSpread Spread(const char* name, std::vector<double> values, std::vector<double> se) {
+  ConstantSpread c;
+  c.name = name;
+  c.flights = static_cast<int>(values.size());
+  if (values.empty()) return c;
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  };
+  c.median = median(values);
+  for (double& v : values) v -= c.median;
+  c.robust_sd = RobustSd(values);
+  c.median_se = se.empty() ? 0.0 : median(se);
+  c.spread = std::sqrt(std::max(0.0, c.robust_sd * c.robust_sd - c.median_se * c.median_se));
+  return c;
+}
+
+}  // namespace
+
 Result<PhysicsFitSummary> FitPhysics(const std::vector<LoggedFlight>& flights, const PhysicsFitOptions& o) {
   if (Violations v = o.Validate(); !v.empty()) return ViolationError("options", v);
   PhysicsFitSummary summary;
-  double globals[4] = {o.initial.ball.k_drag_per_m, o.initial.ball.k_magnus_per_rad, o.initial.table.restitution,
-                       o.initial.table.friction};
+  const double initial[4] = {o.initial.ball.k_drag_per_m, o.initial.ball.k_magnus_per_rad,
+                             o.initial.table.restitution, o.initial.table.friction};
+  double globals[4];
+  std::copy(initial, initial + 4, globals);
   const double k_m0 = o.initial.ball.k_magnus_per_rad > 0 ? o.initial.ball.k_magnus_per_rad : 0.002;
-  struct FlightParams {
+  struct UsedFlight {
+    const LoggedFlight* flight = nullptr;
+    FlightCosts costs;
     double state[6];
     double w[3];
+    bool bounce = false;
+    int after = 0;  // points after the bounce
   };
-  std::vector<FlightParams> params(flights.size());
-  ceres::Problem problem;
-  std::vector<const LoggedFlight*> used;
-  std::vector<const LoggedFlightResidual*> used_residuals;  // owned by `problem`
-  std::vector<size_t> used_index;
-  std::vector<bool> used_bounce;
-  std::vector<int> used_after;  // points after the bounce
+  std::vector<UsedFlight> used;
   int total_points = 0;
-  for (size_t f = 0; f < flights.size(); ++f) {
-    const LoggedFlight& fl = flights[f];
+  for (const LoggedFlight& fl : flights) {
     PreparedFlight prep = Prepare(fl, o);
     if (!prep.note.empty()) summary.notes.push_back(prep.note);
     if (prep.pts.empty()) {
       ++summary.flights_dropped;
       continue;
     }
-    const std::string name = "flight " + std::to_string(fl.id);
-    std::vector<WorldPoint>& pts = prep.pts;
-    const size_t kmin = prep.bounce_index;
-    const bool with_bounce = prep.with_bounce;
     // Initial state from the pre-bounce points (the lowest few excluded).
-    const int n_pre = static_cast<int>(kmin) - 2;
+    const int n_pre = static_cast<int>(prep.bounce_index) - 2;
     EstimatorOptions eo;
     eo.kw_prior_sd_per_s = 1.0;
-    const FlightEstimate est = EstimateFlight(o.initial, pts.data(), std::min(n_pre, kMaxEstimatorPoints), eo);
+    const FlightEstimate est = EstimateFlight(o.initial, prep.pts.data(), std::min(n_pre, kMaxEstimatorPoints), eo);
     if (!est.ok) {
-      summary.notes.push_back(name + ": the pre-bounce flight fit failed");
+      summary.notes.push_back("flight " + std::to_string(fl.id) + ": the pre-bounce flight fit failed");
       ++summary.flights_dropped;
       continue;
     }
     BallState s0 = est.state;
     s0.w_radps = est.kw_per_s / k_m0;
-    s0 = Backward(o.initial.ball, s0, MsToS(est.t_ms - pts.front().t_ms));
-    FlightParams& fp = params[f];
+    s0 = Backward(o.initial.ball, s0, MsToS(est.t_ms - prep.pts.front().t_ms));
+    UsedFlight u;
+    u.flight = &fl;
     for (int k = 0; k < 3; ++k) {
-      fp.state[k] = s0.p_m[k];
-      fp.state[3 + k] = s0.v_mps[k];
-      fp.w[k] = est.kw_per_s[k] / k_m0;
+      u.state[k] = s0.p_m[k];
+      u.state[3 + k] = s0.v_mps[k];
+      u.w[k] = est.kw_per_s[k] / k_m0;
     }
-    const int n_points = static_cast<int>(pts.size());
-    const int n_after = with_bounce ? n_points - static_cast<int>(kmin) - 1 : 0;
-    auto* functor = new LoggedFlightResidual{o.initial, std::move(pts), o.huber_cm, o.step_ms};
-    auto* cost = new ceres::DynamicNumericDiffCostFunction<LoggedFlightResidual, ceres::CENTRAL>(functor);
-    cost->AddParameterBlock(6);
-    cost->AddParameterBlock(3);
-    cost->AddParameterBlock(4);
-    cost->SetNumResiduals(3 * n_points);
-    problem.AddResidualBlock(cost, nullptr, fp.state, fp.w, globals);
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<SpinPrior, 3, 3>(new SpinPrior{1000.0}), nullptr, fp.w);
-    used.push_back(&fl);
-    used_residuals.push_back(functor);
-    used_index.push_back(f);
-    used_bounce.push_back(with_bounce);
-    used_after.push_back(n_after);
+    const int n_points = static_cast<int>(prep.pts.size());
+    u.bounce = prep.with_bounce;
+    u.after = u.bounce ? n_points - static_cast<int>(prep.bounce_index) - 1 : 0;
+    u.costs = MakeFlightCosts(o, std::move(prep.pts));
     total_points += n_points;
+    used.push_back(std::move(u));
   }
   if (used.empty()) return Error{"no usable flight (each needs 6 points before its bounce on the table)"};
-  const double lo[4] = {0.0, 0.0, 0.5, 0.0}, hi[4] = {0.5, 0.01, 1.0, 1.0};
-  for (int k = 0; k < 4; ++k) {
-    problem.SetParameterLowerBound(globals, k, lo[k]);
-    problem.SetParameterUpperBound(globals, k, hi[k]);
+
+  std::clock_t stage_start = std::clock();
+  auto stage_cpu_s = [&stage_start] {
+    const std::clock_t now = std::clock();
+    const double s = static_cast<double>(now - stage_start) / CLOCKS_PER_SEC;
+    stage_start = now;
+    return s;
+  };
+  // 1. Each flight alone with the starting constants: its state and spin, so that the joint
+  //    fit starts near its minimum (few of its expensive iterations).
+  for (UsedFlight& u : used) {
+    double fixed[4];
+    std::copy(initial, initial + 4, fixed);
+    ceres::Problem problem(NotOwningCosts());
+    problem.AddResidualBlock(u.costs.points.get(), nullptr, u.state, u.w, fixed);
+    problem.AddResidualBlock(u.costs.spin_prior.get(), nullptr, u.w);
+    problem.SetParameterBlockConstant(fixed);
+    ceres::Solver::Summary cs;
+    ceres::Solve(SolverOptions(o, ceres::DENSE_QR), &problem, &cs);
   }
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_SCHUR;
-  so.max_num_iterations = o.max_iterations;
-  so.logging_type = ceres::SILENT;
-  so.num_threads = 1;  // deterministic: multi-threaded Schur elimination sums in thread order
+
+  const double alone_cpu_s = stage_cpu_s();
+  // 2. The joint fit: every flight's state and spin with the four shared constants.
+  ceres::Problem problem(NotOwningCosts());
+  for (UsedFlight& u : used) {
+    problem.AddResidualBlock(u.costs.points.get(), nullptr, u.state, u.w, globals);
+    problem.AddResidualBlock(u.costs.spin_prior.get(), nullptr, u.w);
+  }
+  // The same loose prior at the starting constants: negligible against the points where they
+  // determine a constant, it holds one they do not (mu when every bounce rolls) instead of
+  // letting the step run along a flat direction into a bound.
+  ConstantsPrior population_prior;
+  std::copy(initial, initial + 4, population_prior.mean);
+  const auto population_cost =
+      std::make_unique<ceres::AutoDiffCostFunction<ConstantsPrior, 4, 4>>(new ConstantsPrior(population_prior));
+  problem.AddResidualBlock(population_cost.get(), nullptr, globals);
+  BoundConstants(problem, globals);
+  ceres::Solver::Options joint_options = SolverOptions(o, ceres::SPARSE_SCHUR);
+  joint_options.function_tolerance = 1e-9;  // the constants settle well below their standard errors
   ceres::Solver::Summary cs;
-  ceres::Solve(so, &problem, &cs);
+  ceres::Solve(joint_options, &problem, &cs);
   if (!cs.IsSolutionUsable()) return Error{"the solver failed: " + cs.message};
   const int n_res = 3 * total_points;
   const int n_par = 9 * static_cast<int>(used.size()) + 4;
@@ -459,9 +596,11 @@ Result<PhysicsFitSummary> FitPhysics(const std::vector<LoggedFlight>& flights, c
   r.physics.ball.k_magnus_per_rad = globals[1];
   r.physics.table.restitution = globals[2];
   r.physics.table.friction = globals[3];
+  // The constants' covariance from the sparse Jacobian (memory grows with the points, not
+  // with points x flights as a dense one would).
   ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  co.null_space_rank = -1;
+  co.algorithm_type = ceres::SPARSE_QR;
+  co.num_threads = 1;
   ceres::Covariance cov(co);
   std::vector<std::pair<const double*, const double*>> blocks = {{globals, globals}};
   double c[16];
@@ -473,25 +612,33 @@ Result<PhysicsFitSummary> FitPhysics(const std::vector<LoggedFlight>& flights, c
   } else {
     summary.notes.push_back("covariance of k_D, k_M, e, mu not computable (degenerate)");
   }
+  static const char* const kConstantNames[4] = {"k_D", "k_M", "e", "mu"};
+  for (int k = 0; k < 4; ++k)
+    if (globals[k] - kConstantLower[k] < 1e-3 * (kConstantUpper[k] - kConstantLower[k]) ||
+        kConstantUpper[k] - globals[k] < 1e-3 * (kConstantUpper[k] - kConstantLower[k]))
+      summary.notes.push_back(std::string(kConstantNames[k]) + " ended at its bound [" + Num(kConstantLower[k], 3) + ", " +
+                              Num(kConstantUpper[k], 3) + "]: the flight model does not fit these flights' bounces well");
   r.flights = static_cast<int>(used.size());
   r.points = total_points;
   summary.flights_used = r.flights;
   summary.rms_cm = std::sqrt(2.0 * cs.final_cost / std::max(1, total_points));
   r.rms_cm = summary.rms_cm;
-  for (size_t u = 0; u < used.size(); ++u) {
-    const FlightParams& fp = params[used_index[u]];
+  summary.notes.push_back("ceres: " + cs.BriefReport());
+  const double joint_cpu_s = stage_cpu_s();
+
+  for (UsedFlight& u : used) {
     FlightSpin fs;
-    fs.id = used[u]->id;
-    fs.spin = used[u]->spin;
-    fs.w_radps = {fp.w[0], fp.w[1], fp.w[2]};
-    fs.v0_mps = {fp.state[3], fp.state[4], fp.state[5]};
-    fs.bounce_used = used_bounce[u];
-    fs.points_after_bounce = used_after[u];
-    fs.points = static_cast<int>(used[u]->points.size());
+    fs.id = u.flight->id;
+    fs.spin = u.flight->spin;
+    fs.w_radps = {u.w[0], u.w[1], u.w[2]};
+    fs.v0_mps = {u.state[3], u.state[4], u.state[5]};
+    fs.bounce_used = u.bounce;
+    fs.points_after_bounce = u.after;
+    fs.points = static_cast<int>(u.flight->points.size());
     AxisTilts(fs.w_radps, fs.v0_mps, &fs.side_deg, &fs.gyro_deg);
-    fs.p0_m = {fp.state[0], fp.state[1], fp.state[2]};
+    fs.p0_m = {u.state[0], u.state[1], u.state[2]};
     // The fit's residuals per axis (unweighted), for EstimateSpinAxisNoise.
-    const std::vector<WorldPoint>& pts = used_residuals[u]->points;
+    const std::vector<WorldPoint>& pts = u.costs.functor->points;
     std::vector<double> t(pts.size());
     std::vector<Eigen::Vector3d> model(pts.size());
     for (size_t i = 0; i < pts.size(); ++i) t[i] = pts[i].t_ms;
@@ -499,7 +646,7 @@ Result<PhysicsFitSummary> FitPhysics(const std::vector<LoggedFlight>& flights, c
     s0.p_m = fs.p0_m;
     s0.v_mps = fs.v0_mps;
     s0.w_radps = fs.w_radps;
-    if (PositionsAt(r.physics, s0, t[0], t.data(), static_cast<int>(t.size()), model.data(), BounceMode::kTable,
+    if (PositionsAt(r.physics, s0, t[0], t.data(), static_cast<int>(t.size()), model.data(), kFitBounces,
                     o.step_ms)) {
       std::vector<double> res[3];
       for (size_t i = 0; i < pts.size(); ++i) {
@@ -509,9 +656,54 @@ Result<PhysicsFitSummary> FitPhysics(const std::vector<LoggedFlight>& flights, c
       }
       for (int k = 0; k < 3; ++k) fs.residual_sd_cm[k] = RobustSd(res[k]);
     }
+
+    // 3. The flight's own constants (ball-to-ball variation), from the joint solution and
+    //    held loosely at the population's; the flight's state and spin refitted with them.
+    double state[6], w[3], own[4];
+    std::copy(u.state, u.state + 6, state);
+    std::copy(u.w, u.w + 3, w);
+    std::copy(globals, globals + 4, own);
+    ceres::Problem single(NotOwningCosts());
+    single.AddResidualBlock(u.costs.points.get(), nullptr, state, w, own);
+    single.AddResidualBlock(u.costs.spin_prior.get(), nullptr, w);
+    ConstantsPrior prior;
+    std::copy(globals, globals + 4, prior.mean);
+    auto prior_cost = std::make_unique<ceres::AutoDiffCostFunction<ConstantsPrior, 4, 4>>(new ConstantsPrior(prior));
+    single.AddResidualBlock(prior_cost.get(), nullptr, own);
+    BoundConstants(single, own);
+    ceres::Solver::Summary ss;
+    ceres::Solve(SolverOptions(o, ceres::DENSE_QR), &single, &ss);
+    if (ss.IsSolutionUsable()) {
+      fs.constants.ok = true;
+      fs.constants.value = Eigen::Vector4d(own[0], own[1], own[2], own[3]);
+      const int n_single = 3 * static_cast<int>(pts.size());
+      const double s2 = 2.0 * ss.final_cost / std::max(1, n_single - 13);
+      ceres::Covariance::Options sco;
+      sco.algorithm_type = ceres::DENSE_SVD;
+      sco.null_space_rank = -1;
+      ceres::Covariance single_cov(sco);
+      std::vector<std::pair<const double*, const double*>> own_block = {{own, own}};
+      double oc[16];
+      if (single_cov.Compute(own_block, &single) && single_cov.GetCovarianceBlock(own, own, oc))
+        for (int k = 0; k < 4; ++k) fs.constants.sd[k] = std::sqrt(std::max(0.0, oc[5 * k] * s2));
+      else
+        fs.constants.sd.setConstant(std::numeric_limits<double>::quiet_NaN());
+    }
     summary.spins.push_back(fs);
   }
-  summary.notes.push_back("ceres: " + cs.BriefReport());
+  summary.notes.push_back("CPU: each flight alone " + Num(alone_cpu_s, 1) + " s, joint fit " + Num(joint_cpu_s, 1) +
+                          " s, each flight's own constants " + Num(stage_cpu_s(), 1) + " s");
+  // The spread of each constant over the flights that determine it (e, mu and k_M, which
+  // the flight shows only through the bounce, over flights with one).
+  for (int k = 0; k < 4; ++k) {
+    std::vector<double> values, se;
+    for (const FlightSpin& fs : summary.spins) {
+      if (!fs.constants.ok || (k > 0 && !fs.bounce_used)) continue;
+      values.push_back(fs.constants.value[k]);
+      if (std::isfinite(fs.constants.sd[k])) se.push_back(fs.constants.sd[k]);
+    }
+    summary.spreads.push_back(Spread(kConstantNames[k], std::move(values), std::move(se)));
+  }
   return summary;
 }
 
@@ -544,7 +736,7 @@ Result<std::vector<SpinAxisNoise>> EstimateSpinAxisNoise(const std::vector<Logge
     std::vector<double> t(prep.pts.size());
     std::vector<Eigen::Vector3d> p(prep.pts.size());
     for (size_t i = 0; i < t.size(); ++i) t[i] = prep.pts[i].t_ms;
-    if (!PositionsAt(ph, rb.start, t[0], t.data(), static_cast<int>(t.size()), p.data(), BounceMode::kTable, o.step_ms))
+    if (!PositionsAt(ph, rb.start, t[0], t.data(), static_cast<int>(t.size()), p.data(), kFitBounces, o.step_ms))
       return Error{"--axis-noise: flight " + std::to_string(fs.id) + ": its fitted flight cannot be propagated"};
     for (size_t i = 0; i < t.size(); ++i) rb.model.push_back({t[i], p[i].x(), p[i].y(), p[i].z()});
     rebuilt.push_back(std::move(rb));

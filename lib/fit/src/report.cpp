@@ -66,6 +66,23 @@ Status WritePhysicsReport(const std::string& dir, const PhysicsFitSummary& s) {
             {"k_M (1/rad)", Fixed(r.physics.ball.k_magnus_per_rad, 5), Fixed(r.k_magnus_sd, 5), "0.0017-0.003"},
             {"e", Fixed(r.physics.table.restitution, 3), Fixed(r.restitution_sd, 3), "0.88-0.95"},
             {"mu", Fixed(r.physics.table.friction, 3), Fixed(r.friction_sd, 3), "0.20-0.25"}});
+  if (!s.spreads.empty()) {
+    md.Heading(2, "Ball-to-ball variation");
+    md.Paragraph(
+        "Each flight refitted with its own constants (held loosely at the population's: the prior keeps what a "
+        "flight does not show). Over the flights that determine a constant (k_M, e and mu: flights with their "
+        "bounce in the fit): the median, the robust sd (1.4826 x MAD) of the per-flight values, their median "
+        "standard error, and the spread left when that error is taken out, sqrt(max(0, sd^2 - se^2)): the "
+        "variation of the balls and the launcher, the measurement removed. A spread of 0 means the flights "
+        "cannot tell it from their own error. Per flight: spins.csv.");
+    std::vector<std::vector<std::string>> rows;
+    for (const ConstantSpread& c : s.spreads) {
+      const int d = c.name == "k_M" ? 5 : (c.name == "k_D" ? 4 : 3);
+      rows.push_back({c.name, std::to_string(c.flights), Fixed(c.median, d), Fixed(c.robust_sd, d),
+                      Fixed(c.median_se, d), Fixed(c.spread, d)});
+    }
+    md.Table({"constant", "flights", "median", "robust sd", "median se", "spread"}, rows);
+  }
   if (!s.spins.empty()) {
     md.Heading(2, "Spin axes per flight class");
     md.Paragraph(
@@ -99,14 +116,18 @@ Status WritePhysicsReport(const std::string& dir, const PhysicsFitSummary& s) {
     }
     std::ofstream csv(JoinPath(dir, "spins.csv"));
     csv << "flight,spin,bounce_used,points,wx_rad_s,wy_rad_s,wz_rad_s,w_rad_s,vx0_mps,vy0_mps,vz0_mps,side_deg,gyro_deg,"
-           "res_sd_x_cm,res_sd_y_cm,res_sd_z_cm,points_after_bounce\n";
-    for (const auto& f : s.spins)
+           "res_sd_x_cm,res_sd_y_cm,res_sd_z_cm,points_after_bounce,k_drag_per_m,k_magnus_per_rad,restitution,friction,"
+           "k_drag_sd,k_magnus_sd,restitution_sd,friction_sd\n";
+    for (const auto& f : s.spins) {
       csv << f.id << "," << f.spin << "," << (f.bounce_used ? 1 : 0) << "," << f.points << "," << Fixed(f.w_radps.x(), 2)
           << "," << Fixed(f.w_radps.y(), 2) << "," << Fixed(f.w_radps.z(), 2) << "," << Fixed(f.w_radps.norm(), 2) << ","
           << Fixed(f.v0_mps.x(), 4) << "," << Fixed(f.v0_mps.y(), 4) << "," << Fixed(f.v0_mps.z(), 4) << ","
           << Fixed(f.side_deg, 3) << "," << Fixed(f.gyro_deg, 3) << "," << Fixed(f.residual_sd_cm.x(), 3) << ","
-          << Fixed(f.residual_sd_cm.y(), 3) << "," << Fixed(f.residual_sd_cm.z(), 3) << "," << f.points_after_bounce
-          << "\n";
+          << Fixed(f.residual_sd_cm.y(), 3) << "," << Fixed(f.residual_sd_cm.z(), 3) << "," << f.points_after_bounce;
+    for (int k = 0; k < 4; ++k) csv << "," << (f.constants.ok ? Fixed(f.constants.value[k], 6) : "nan");
+    for (int k = 0; k < 4; ++k) csv << "," << (f.constants.ok ? Fixed(f.constants.sd[k], 6) : "nan");
+    csv << "\n";
+    }
     if (!csv) return Error{JoinPath(dir, "spins.csv") + ": cannot write"};
   }
   md.Bullets(s.notes);

@@ -57,6 +57,13 @@ class SampleSource {
 // is "not measured".
 Result<std::unique_ptr<SampleSource>> OpenPositionsLog(const std::string& path);
 
+// What a camera at `hz` frames per second would have seen of a faster log (real recordings
+// at ~180-380 Hz against the paper's 60 fps cameras): frame times t_first + k / hz, each with
+// the measured sample nearest it within half a frame, with that sample's own time and
+// position (nothing interpolated, the noise as recorded); frames without one are left out.
+// Frame numbers count those frame times from 1. hz must be > 0.
+std::unique_ptr<SampleSource> ResampleToFrameRate(std::unique_ptr<SampleSource> source, double hz);
+
 // One stereo frame of detections in raw pixels; NaN where a camera saw no ball.
 struct DetectionFrame {
   long long frame = 0;

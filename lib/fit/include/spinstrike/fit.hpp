@@ -73,8 +73,8 @@ struct LoggedFlight {
 
 // Splits a positions log (frame,t_ms,x_cm,y_cm,z_cm; NaN rows skipped) into flights at time
 // gaps > gap_ms between finite points; flights with fewer than min_points points dropped.
-// When `throws_csv` is given (throw,spin,t_first_ms,t_last_ms) flights are taken from its
-// time ranges instead and labelled.
+// When `throws_csv` is given (throw,spin,t_first_ms and t_last_ms or n_points) flights are
+// taken from it instead and labelled: from t_first_ms to t_last_ms, or n_points points.
 Result<std::vector<LoggedFlight>> ReadFlights(const std::string& positions_csv, const std::string& throws_csv,
                                               double gap_ms = 150.0, int min_points = 20);
 
@@ -82,9 +82,26 @@ struct PhysicsFitOptions {
   PhysicsParams initial;        // starting values (and radius, gravity)
   double huber_cm = 1.0;        // robust loss scale
   double max_flight_ms = 1200;  // points later than this after a flight's start are ignored
-  double step_ms = 2.0;         // RK4 step of the model
+  double step_ms = 5.0;         // RK4 step of the model (at most; 5 ms: ~1e-10 relative error)
   int max_iterations = 100;
   Violations Validate() const;
+};
+
+// One flight's own constants (k_D 1/m, k_M 1/rad, e, mu, in this order) and their standard
+// errors, fitted with the flight's state and spin, held loosely at the population's.
+struct FlightConstants {
+  bool ok = false;
+  Eigen::Vector4d value = Eigen::Vector4d::Zero();
+  Eigen::Vector4d sd = Eigen::Vector4d::Zero();  // NaN where not computable
+};
+
+// Ball-to-ball variation of one constant over the flights that determine it: the median,
+// the robust sd (1.4826 x MAD) of the per-flight estimates, their median standard error,
+// and the spread left when that error is taken out: sqrt(max(0, robust_sd^2 - median_se^2)).
+struct ConstantSpread {
+  std::string name;  // k_D, k_M, e, mu
+  int flights = 0;
+  double median = 0, robust_sd = 0, median_se = 0, spread = 0;
 };
 
 // One used flight's fitted spin and where its axis points. The nominal axis is e_z x h
@@ -105,6 +122,7 @@ struct FlightSpin {
   Eigen::Vector3d p0_m = Eigen::Vector3d::Zero();  // fitted position at the first used point
   // Robust sd (1.4826 x median absolute deviation) of the fit's residuals per axis, cm.
   Eigen::Vector3d residual_sd_cm = Eigen::Vector3d::Zero();
+  FlightConstants constants;  // this flight's own k_D, k_M, e, mu
 };
 
 // Per spin class: mean and sd of |w| and of the two tilt angles (gyro over bounce flights only).
@@ -127,6 +145,7 @@ struct PhysicsFitSummary {
   PhysicsFile result;
   std::vector<FlightSpin> spins;  // per used flight
   std::vector<SpinAxisNoise> axis_noise;  // filled by the caller (EstimateSpinAxisNoise), may be empty
+  std::vector<ConstantSpread> spreads;     // k_D, k_M, e, mu over the flights (k_M, e, mu: bounce flights)
   int flights_used = 0, flights_dropped = 0;
   std::vector<std::string> notes;   // why flights were dropped
   double rms_cm = 0;
@@ -137,8 +156,11 @@ struct PhysicsFitSummary {
 // Fits k_D, k_M, e and mu jointly with every flight's initial state and spin (rad/s)
 // through drag + Magnus flight and the Nakashima bounce, with a Huber loss on the point
 // residuals. Bounces count inside the table outline only (a ball past the end line falls
-// on). A flight is used when its lowest point over the table has 6 points before it; with
-// fewer than 6 after it only the pre-bounce part is used (drag and Magnus only).
+// on); a served ball bounces on both halves. A flight is used when its first bounce has 6
+// points before it; with fewer than 6 after it only the pre-bounce part is used (drag and
+// Magnus only). Each flight is first fitted alone with the starting constants, then all
+// jointly (Schur elimination of the flights: memory grows with the points, not with points
+// x flights), then each again with its own constants (`FlightSpin::constants`, `spreads`).
 // Errors: no usable flight, invalid options.
 Result<PhysicsFitSummary> FitPhysics(const std::vector<LoggedFlight>& flights, const PhysicsFitOptions& options);
 

@@ -1,0 +1,41 @@
+%YAML:1.0
+---
+# The arm of configs/robot.yml moved to a hitting plane 20 cm inside the robot's end line,
+# for the recorded real launcher flights (data/real/*: they end 0-90 cm past the end line,
+# so y = -42 cm is not in them). Everything else as configs/robot.yml:
+# The robot arm of Sun et al. 2024 (§2.1, §4) as spinstrike models it. The paper gives
+# the swing radius window (40-50 cm), the hitting plane (y = -42 cm), the swing start
+# (30 deg behind the plane) and its total (120 deg); every other value is an assumption,
+# reasoned in docs/kinematics.md. Units: cm, deg, deg/s, deg/s^2, ms.
+format: spinstrike-robot
+version: 1
+description: "Sun et al. 2024 arm at y_hp = 20 cm, for the real launcher recordings (configs/robot.yml otherwise)"
+provenance:
+  command: "hand-written (docs/kinematics.md)"
+  project_version: "0.1.0"
+  inputs: []
+hitting_plane_y_cm: 20           # inside the recorded span (the paper's -42 is past it)
+rail:                            # Joint-0 slide along X (assumed travel)
+  x_cm: [ -130, 90 ]
+swing_radius:                    # paper: 40-50 cm is appropriate
+  range_cm: [ 40, 50 ]
+  preferred_cm: 40               # assumed: the slowest racket the window allows (docs/strike.md "Swing speed")
+arm:                             # Joints 2-4, planar (assumed lengths and limits)
+  joint2_height_cm: 20           # Joint-2 centre above the table surface
+  joint2_offset_cm: 0            # radial offset of Joint-2 from the Joint-1 axis
+  l2_cm: 25
+  l3_cm: 25
+  l4_cm: 20                      # wrist to racket centre (handle + half the blade)
+  theta2_deg: [ -90, 150 ]
+  theta3_deg: [ -160, 160 ]
+  theta4_deg: [ -160, 160 ]
+  elbow: up
+swing:                           # Joint-1, trapezoidal point-to-point
+  start_behind_deg: 30           # paper
+  total_deg: 120                 # paper
+  max_speed_deg_s: 350           # assumed, measured choice: 2.4 m/s racket at r = 40 cm; the success window
+                                 # of tilt grows as the racket slows (docs/strike.md "Swing speed")
+  max_accel_deg_s2: 12250        # assumed: reaches the plane (30 deg) exactly 100 ms after the start, the
+                                 # refined predictor's commit deadline (50 ms accelerating, 50 ms cruising)
+  latency_ms: 0                  # earliest swing start after point 11 (assumed)
+tilt_deg: [ -45, 45 ]            # Joint-5 limits (assumed)
