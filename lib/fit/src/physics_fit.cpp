@@ -193,11 +193,19 @@ void AxisTilts(const Eigen::Vector3d& w, const Eigen::Vector3d& v0, double* side
 }
 
 // 1.4826 x the median absolute value: the sd of Gaussian residuals, blind to outliers.
+// The median (the mean of the middle two for an even count); 0 for none.
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const size_t n = v.size();
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(n / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  if (n % 2) return *mid;
+  return 0.5 * (*mid + *std::max_element(v.begin(), mid));
+}
+
 double RobustSd(std::vector<double> r) {
-  if (r.empty()) return 0.0;
   for (double& x : r) x = std::abs(x);
-  std::nth_element(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2), r.end());
-  return 1.4826 * r[r.size() / 2];
+  return 1.4826 * Median(std::move(r));
 }
 
 }  // namespace
@@ -477,15 +485,10 @@ ConstantSpread Spread(const char* name, std::vector<double> values, std::vector<
   c.name = name;
   c.flights = static_cast<int>(values.size());
   if (values.empty()) return c;
-  auto median = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    const size_t n = v.size();
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-  };
-  c.median = median(values);
+  c.median = Median(values);
   for (double& v : values) v -= c.median;
   c.robust_sd = RobustSd(values);
-  c.median_se = se.empty() ? 0.0 : median(se);
+  c.median_se = Median(std::move(se));
   c.spread = std::sqrt(std::max(0.0, c.robust_sd * c.robust_sd - c.median_se * c.median_se));
   return c;
 }
