@@ -168,3 +168,73 @@ TEST(Extract, ReportHasCountsAndFigure2Plot) {
 
 }  // namespace
 }  // namespace spinstrike
+
+namespace spinstrike {
+namespace {
+
+// One flight sampled at 60 fps from t = 0 until `until_s`, a few idle frames around it.
+class FlightSource : public SampleSource {
+ public:
+  FlightSource(const FlightPath& path, double until_s) : path_(path), until_s_(until_s) {}
+  Result<bool> Next(LogSample* s) override {
+    const double t_s = (frame_ - 5) / 60.0;
+    if (t_s > until_s_ + 0.1) return false;
+    s->frame = frame_++;
+    s->t_ms = SToMs(t_s) + 1000.0;
+    s->valid = t_s >= 0.0 && t_s <= until_s_;
+    if (s->valid) s->p_cm = MToCm(1.0) * path_.StateAt(t_s).p_m;
+    ++stats_.frames;
+    stats_.measured += s->valid;
+    return true;
+  }
+  const SourceStats& stats() const override { return stats_; }
+  std::string name() const override { return "served flight"; }
+
+ private:
+  const FlightPath& path_;
+  double until_s_;
+  long long frame_ = 0;
+  SourceStats stats_;
+};
+
+// A served ball whose second bounce (on the robot's half) comes a frame or two before the
+// hitting plane: the label fit must stay after that bounce (a fit across it is cm off).
+TEST(Extract, LabelsOfAServedBallComeFromThePointsAfterItsLastBounce) {
+  PhysicsParams world;
+  world.ball.k_drag_per_m = 0.14;
+  world.ball.k_magnus_per_rad = 0.002;
+  BallState s;
+  s.p_m = {0.05, 3.2, 0.3};
+  s.v_mps = {-0.1, -5.7, 0.6};
+  s.w_radps = {150, 0, 0};
+  FlightOptions fo;
+  fo.step_s = 0.25e-3;
+  fo.hitting_plane_y_m = 0.20;
+  const FlightPath path = FlightPath::Integrate(world.ball, world.table, world.geometry, s, 0.0, fo);
+  const FlightEvent* plane = path.Find(FlightEventType::kHittingPlane);
+  ASSERT_NE(plane, nullptr);
+  std::vector<const FlightEvent*> bounces;
+  for (const FlightEvent& e : path.events())
+    if (e.type == FlightEventType::kTableBounce && e.t_s < plane->t_s) bounces.push_back(&e);
+  ASSERT_EQ(bounces.size(), 2u);
+  EXPECT_GT(bounces[0]->before.p_m.y(), 0.5 * world.geometry.length_m);
+  const double frames_after_bounce = (plane->t_s - bounces[1]->t_s) * 60.0;
+  std::printf("bounces at y %.2f, %.2f m; plane %.1f frames after the second\n", bounces[0]->before.p_m.y(),
+              bounces[1]->before.p_m.y(), frames_after_bounce);
+  ASSERT_LT(frames_after_bounce, 3.0);  // inside the label fit's reach
+
+  FlightSource source(path, plane->t_s + 0.15);
+  ExtractionOptions o;
+  o.labels.y_hp_cm = 20;
+  auto result = ExtractDataset(source, o);
+  ASSERT_TRUE(result.ok()) << result.error().message;
+  ASSERT_EQ(result->dataset.rows.size(), 1u) << result->summary.BriefReport();
+  const DatasetRow& row = result->dataset.rows[0];
+  EXPECT_NEAR(row.z_hit, MToCm(plane->before.p_m.z()), 0.3);
+  EXPECT_NEAR(row.x_hit, MToCm(plane->before.p_m.x()), 0.3);
+  EXPECT_NEAR(row.t_hit_ms + row.t11_ms, SToMs(plane->t_s) + 1000.0, 1.0);
+  EXPECT_EQ(result->dataset.Extra(row, "n_bounces"), 2.0);
+}
+
+}  // namespace
+}  // namespace spinstrike

@@ -91,8 +91,12 @@ TEST(RealFlightsChain, RefinedBeatsTheMeanBaselineAndPhysicsIsSaneAt60Hz) {
       "estimator:\n   position_sd_cm: 0.3\n   kw_prior_sd_per_s: 0.5\n   kw_prior_along_sd_per_s: 0.03\n"
       "   kw_prior_vertical_sd_per_s: 0.03\n   max_iterations: 8\n   step_ms: 4\n";
   std::ofstream(dir + "/regs.yml") << regs;
-  r = RunSpinstrike("evaluate-dataset --dataset " + dir + "/ds.csv --regressors " + dir + "/regs.yml --predictions " +
-                        dir + "/pred.csv --quiet",
+  // The runtime plans for one hitting plane: the arm's file moved to the same y = 10 cm.
+  std::string robot = Slurp(std::string(SPINSTRIKE_SOURCE_DIR) + "/configs/robot.yml");
+  robot.replace(robot.find("hitting_plane_y_cm: -42"), 23, "hitting_plane_y_cm: 10");
+  std::ofstream(dir + "/robot.yml") << robot;
+  r = RunSpinstrike("evaluate-dataset --dataset " + dir + "/ds.csv --regressors " + dir + "/regs.yml --robot " + dir +
+                        "/robot.yml --predictions " + dir + "/pred.csv --quiet",
                     dir);
   ASSERT_EQ(r.code, 0) << r.err;
 

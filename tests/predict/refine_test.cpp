@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "spinstrike/predict.hpp"
@@ -14,9 +15,11 @@ struct Throw {
   double x_cm, z_cm, t_ms;
 };
 
-Throw Simulated(const PhysicsParams& p, const BallState& s, double noise_cm, std::uint64_t seed) {
+Throw Simulated(const PhysicsParams& p, const BallState& s, double noise_cm, std::uint64_t seed,
+                double y_hp_m = -0.42) {
   FlightOptions o;
   o.step_s = 0.25e-3;
+  o.hitting_plane_y_m = y_hp_m;
   const FlightPath path = FlightPath::Integrate(p.ball, p.table, p.geometry, s, 0.0, o);
   const FlightEvent* plane = path.Find(FlightEventType::kHittingPlane);
   Throw t{{}, MToCm(plane->before.p_m.x()), MToCm(plane->before.p_m.z()), SToMs(plane->t_s)};
@@ -89,6 +92,53 @@ TEST(RefiningPredictor, BackspinWithAnUnknownSpinStillConvergesAfterTheBounce) {
   EXPECT_NEAR(u.prediction.z_hp_cm, t.z_cm, 0.7);
   EXPECT_NEAR(u.prediction.x_hp_cm, t.x_cm, 0.7);
   EXPECT_NEAR(u.t_contact_ms, t.t_ms, 2.0);
+}
+
+// A served ball: first bounce on the server's half, the second on the robot's, in a world
+// whose bounce is not the model's (e 0.85 / mu 0.2 against 0.9 / 0.25). Each bounce's
+// model error is measured away by the fit of the points after it; a fit across the second
+// bounce (one post-bounce segment) is tens of cm off.
+TEST(RefiningPredictor, AServedBallIsRefinedThroughBothBounces) {
+  Regressors regs = Regs();
+  regs.y_hp_cm = 20;  // inside the end line, as for the recorded real flights
+  PhysicsParams world = regs.physics;
+  world.table.restitution = 0.85;
+  world.table.friction = 0.2;
+  BallState s;
+  s.p_m = {0.1, 3.1, 0.35};
+  s.v_mps = {-0.2, -4.2, 0.2};
+  s.w_radps = {120, 0, -40};
+  FlightOptions fo;
+  fo.step_s = 0.25e-3;
+  fo.hitting_plane_y_m = CmToM(regs.y_hp_cm);
+  const FlightPath path = FlightPath::Integrate(world.ball, world.table, world.geometry, s, 0.0, fo);
+  const FlightEvent* plane = path.Find(FlightEventType::kHittingPlane);
+  ASSERT_NE(plane, nullptr);
+  std::vector<double> bounce_y;
+  for (const FlightEvent& e : path.events())
+    if (e.type == FlightEventType::kTableBounce && e.t_s < plane->t_s) bounce_y.push_back(e.before.p_m.y());
+  for (double y : bounce_y) std::printf("bounce y %.2f\n", y);
+  ASSERT_EQ(bounce_y.size(), 2u);
+  EXPECT_GT(bounce_y[0], 0.5 * world.geometry.length_m);  // on the server's half
+  EXPECT_LT(bounce_y[1], 0.5 * world.geometry.length_m);
+  double ez = 0, ex = 0, et = 0;
+  const int reps = 10;
+  for (int k = 0; k < reps; ++k) {
+    const Throw t = Simulated(world, s, 0.2, 40 + static_cast<std::uint64_t>(k), CmToM(regs.y_hp_cm));
+    RefiningPredictor rp(regs, SpinClass::kTop);
+    for (const auto& p : t.points)
+      if (!rp.committed()) rp.AddPoint(p);
+    const auto& u = rp.latest();
+    ASSERT_TRUE(u.ok);
+    EXPECT_TRUE(u.post_bounce);
+    ez += std::abs(u.prediction.z_hp_cm - t.z_cm) / reps;
+    ex += std::abs(u.prediction.x_hp_cm - t.x_cm) / reps;
+    et += std::abs(u.t_contact_ms - t.t_ms) / reps;
+  }
+  std::printf("served ball, refined at the commit: z %.2f cm, x %.2f cm, T %.2f ms\n", ez, ex, et);
+  EXPECT_LT(ez, 0.7);
+  EXPECT_LT(ex, 0.7);
+  EXPECT_LT(et, 2.0);
 }
 
 TEST(RefiningPredictor, IgnoresPointsOutOfTimeOrder) {

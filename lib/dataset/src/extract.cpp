@@ -72,7 +72,8 @@ const std::vector<std::string>& ExtraDatasetColumns() {
   static const std::vector<std::string> cols = {
       "t1_ms",        "frame1",          "n_frames",         "n_pre_bounce", "t_bounce_ms",
       "bounce_x",     "bounce_y",        "spin_az_cm_s2",    "spin_az_sd",   "spin_score",
-      "az11_sd",      "fit_rms_cm",      "spin_rms_cm",      "label_rms_cm", "label_points"};
+      "az11_sd",      "fit_rms_cm",      "spin_rms_cm",      "label_rms_cm", "label_points",
+      "n_bounces"};
   return cols;
 }
 
@@ -183,9 +184,24 @@ Result<ExtractionResult> ExtractDataset(SampleSource& source, const ExtractionOp
     for (int i = first_post; i < n && j < 0; ++i)
       if (pts[i].y_cm <= y_hp) j = i;
     if (j < 0) return drop_throw("no_plane");
+    // Later bounces (a served ball bounces on the launcher's half, then on the robot's, and
+    // slow balls bounce again): the label fit stays between the last bounce before point j
+    // and the next one. The z minimum itself is left out before the crossing; a bounce at or
+    // after j ends the fit there.
+    int seg = first_post, bounces = 1, next_bounce = n;
+    while (seg < n) {
+      const int b = seg + PreBounceCount(pts.data() + seg, n - seg, o.segmentation.bounce_max_z_cm);
+      if (b >= n) break;
+      if (b >= j) {
+        next_bounce = b;
+        break;
+      }
+      seg = b + 1;
+      ++bounces;
+    }
     const int m = o.labels.points_each_side;
-    const int lo = std::max(first_post, j - m), hi = std::min(n - 1, j + m - 1);
-    if (j - 1 < first_post || hi - lo + 1 < 3) return drop_throw("too_few_label_points");
+    const int lo = std::max(seg, j - m), hi = std::min({n - 1, j + m - 1, next_bounce});
+    if (j - 1 < lo || hi - lo + 1 < 3) return drop_throw("too_few_label_points");
     const double t_ref = pts[j].t_ms;
     Quad lx, ly, lz;
     if (!FitQuad(pts, lo, hi, t_ref, 0, &lx) || !FitQuad(pts, lo, hi, t_ref, 1, &ly) ||
@@ -224,7 +240,8 @@ Result<ExtractionResult> ExtractDataset(SampleSource& source, const ExtractionOp
                  f.fit_rms_cm,
                  spin.rms_cm,
                  label_rms,
-                 static_cast<double>(hi - lo + 1)};
+                 static_cast<double>(hi - lo + 1),
+                 static_cast<double>(bounces)};
     ds.rows.push_back(std::move(row));
     result.points[id] = pts;
     ++sum.kept;

@@ -62,6 +62,9 @@ Result<std::vector<ThrowEvaluation>> EvaluateDataset(const Dataset& ds, const Th
     const double code = ds.Extra(row, "spin_true");
     ev.spin_true = std::isfinite(code) ? static_cast<int>(code > 0 ? SpinClass::kTop : code < 0 ? SpinClass::kBack : SpinClass::kNone) : -1;
     ev.spin_rev_s = ds.Extra(row, "spin_rev_s");
+    ev.first_bounce_y_cm = ds.Extra(row, "bounce_y");
+    const double bounces = ds.Extra(row, "n_bounces");
+    ev.bounces = std::isfinite(bounces) ? static_cast<int>(bounces) : 0;
     const double t_contact = row.t11_ms + row.t_hit_ms;  // the labelled contact, frame clock
     ev.decision = controller.Decide(it->second.data(), static_cast<int>(it->second.size()), [&](const StrikeCommand& c) {
       if (!params.refine || !c.refined.ok) return;

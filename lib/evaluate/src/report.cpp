@@ -18,6 +18,37 @@ const char* kPredictors[] = {"paper", "physics", "hybrid", "refined"};
 double Quantity(const Prediction& p, int q) { return !p.ok ? std::nan("") : q == 0 ? p.z_hp_cm : q == 1 ? p.t_h_ms : p.x_hp_cm; }
 double Truth(const ThrowEvaluation& e, int q) { return q == 0 ? e.z_hit : q == 1 ? e.t_hit_ms : e.x_hit; }
 
+// The leave-one-out mean baseline of quantity q for every throw: the mean label of the
+// training throws of its class (all throws of the class when there is no training split),
+// the throw itself left out. NaN where no other throw of the class is in the pool.
+std::vector<double> MeanBaseline(const std::vector<ThrowEvaluation>& evals, int q) {
+  bool any_train = false;
+  for (const auto& e : evals) any_train = any_train || e.train;
+  double sum[kSpinClassCount] = {}, n[kSpinClassCount] = {};
+  auto in_pool = [any_train](const ThrowEvaluation& e) { return e.train || !any_train; };
+  for (const auto& e : evals)
+    if (in_pool(e)) {
+      sum[static_cast<int>(e.spin)] += Truth(e, q);
+      ++n[static_cast<int>(e.spin)];
+    }
+  std::vector<double> out;
+  out.reserve(evals.size());
+  for (const auto& e : evals) {
+    const int c = static_cast<int>(e.spin);
+    const double s = sum[c] - (in_pool(e) ? Truth(e, q) : 0.0), m = n[c] - (in_pool(e) ? 1.0 : 0.0);
+    out.push_back(m > 0 ? s / m : std::nan(""));
+  }
+  return out;
+}
+
+// One bounce (the first on the robot's half, none after it before the plane), served (the
+// first on the launcher's half, past the net) or bounces again (the robot's half, twice).
+const char* BouncePattern(const ThrowEvaluation& e, const TableGeometry& g) {
+  if (!std::isfinite(e.first_bounce_y_cm) || e.bounces < 1) return "unknown";
+  if (e.first_bounce_y_cm > MToCm(g.net_y_m)) return "served";
+  return e.bounces == 1 ? "one bounce" : "bounces again";
+}
+
 }  // namespace
 
 Status WriteEvaluationReport(const std::string& dir, const std::vector<ThrowEvaluation>& evals,
@@ -36,14 +67,19 @@ Status WriteEvaluationReport(const std::string& dir, const std::vector<ThrowEval
                "physics-informed features; `refined` = progressive refinement committed " +
                Fixed(regs.regs.refine.deadline_ms, 0) + " ms before the predicted contact. Primary predictor: " +
                ToString(regs.regs.primary) + ".");
+  md.Paragraph("`mean` is the leave-one-out mean baseline: every throw predicted by the mean label of the other "
+               "training throws of its class (of the other throws of its class when there is no training split).");
   const char* quantity[] = {"z_hp (cm)", "T_h (ms)", "x_hp (cm)"};
+  std::vector<double> baseline[3];
+  for (int q = 0; q < 3; ++q) baseline[q] = MeanBaseline(evals, q);
   for (int q = 0; q < 3; ++q) {
     md.Heading(2, std::string("Mean absolute error of ") + quantity[q]);
     std::vector<std::string> header = {"spin", "phase"};
     if (q < 2) header.push_back("Sun et al. 2024");
+    header.push_back("mean");
     for (const char* p : kPredictors) header.push_back(p);
     std::vector<std::vector<std::string>> rows;
-    for (const char* spin : {"top", "back"}) {
+    for (const char* spin : {"top", "back", "none"}) {
       for (const char* phase : {"train", "test"}) {
         std::vector<std::string> row = {spin, phase};
         if (q < 2) {
@@ -52,6 +88,13 @@ Status WriteEvaluationReport(const std::string& dir, const std::vector<ThrowEval
             if (std::string(r.spin) == spin && std::string(r.phase) == phase)
               paper = q == 0 ? Fixed(r.z_mae_cm, 2) + " ± " + Fixed(r.z_sd_cm, 2) : Fixed(r.t_mae_ms, 2) + " ± " + Fixed(r.t_sd_ms, 2);
           row.push_back(paper);
+        }
+        {
+          std::vector<double> err;
+          for (size_t i = 0; i < evals.size(); ++i)
+            if (std::string(ToString(evals[i].spin)) == spin && evals[i].train == (std::string(phase) == "train"))
+              err.push_back(baseline[q][i] - Truth(evals[i], q));
+          row.push_back(Cell(AbsErrorStats(err), 2));
         }
         bool any = false;
         for (const char* p : kPredictors) {
@@ -67,6 +110,49 @@ Status WriteEvaluationReport(const std::string& dir, const std::vector<ThrowEval
         }
         if (any) rows.push_back(row);
       }
+    }
+    md.Table(header, rows);
+  }
+  // Per bounce pattern, over every class: test throws (all throws without a split).
+  {
+    bool any_test = false;
+    for (const auto& e : evals) any_test = any_test || !e.train;
+    const TableGeometry& g = regs.regs.physics.geometry;
+    md.Heading(2, "Mean absolute error by bounce pattern (test throws, every class): z_hp cm / T_h ms / x_hp cm");
+    md.Paragraph("`one bounce`: the first bounce on the robot's half and none after it before the plane; `served`: the "
+                 "first bounce on the launcher's half (past the net, y > " +
+                 Fixed(MToCm(g.net_y_m), 0) + " cm); `bounces again`: on the robot's half, more than once before the "
+                 "plane. From the dataset's `bounce_y` and `n_bounces`; n throws in brackets.");
+    std::vector<std::string> header = {"pattern", "throws", "mean"};
+    for (const char* p : kPredictors) header.push_back(p);
+    std::vector<std::vector<std::string>> rows;
+    for (const char* pattern : {"one bounce", "served", "bounces again", "unknown", "all"}) {
+      std::vector<size_t> idx;
+      for (size_t i = 0; i < evals.size(); ++i)
+        if ((!evals[i].train || !any_test) &&
+            (std::string(pattern) == "all" || BouncePattern(evals[i], g) == std::string(pattern)))
+          idx.push_back(i);
+      if (idx.empty()) continue;
+      auto cell = [&](auto&& predicted) {
+        std::string out;
+        int n = 0;
+        for (int q = 0; q < 3; ++q) {
+          std::vector<double> err;
+          for (size_t i : idx) err.push_back(predicted(i, q) - Truth(evals[i], q));
+          const ErrorStats s = AbsErrorStats(err);
+          out += (q ? " / " : "") + (s.n ? Fixed(s.mae, q == 1 ? 0 : 1) : std::string("—"));
+          n = std::max(n, s.n);
+        }
+        return out + " (" + std::to_string(n) + ")";
+      };
+      std::vector<std::string> row = {pattern, std::to_string(idx.size()),
+                                      cell([&](size_t i, int q) { return baseline[q][i]; })};
+      for (const char* p : kPredictors)
+        row.push_back(cell([&](size_t i, int q) {
+          auto it = evals[i].by_predictor.find(p);
+          return it == evals[i].by_predictor.end() ? std::nan("") : Quantity(it->second, q);
+        }));
+      rows.push_back(row);
     }
     md.Table(header, rows);
   }

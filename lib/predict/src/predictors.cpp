@@ -36,7 +36,7 @@ void RefiningPredictor::Reset() noexcept {
   committed_ = false;
   have_feature_prediction_ = false;
   pre_ = FlightEstimate{};
-  t_bounce_ms_ = 0;
+  t_bounce_ms_.fill(0.0);
   latest_ = Update{};
 }
 
@@ -74,38 +74,50 @@ RefiningPredictor::Update RefiningPredictor::Predict() noexcept {
   const Regressors& r = *regs_;
   const double t_now = points_[static_cast<size_t>(n_ - 1)].t_ms;
   u.t_latest_ms = t_now;
-  // Pre-bounce points: before the predicted bounce less the guard (all while none is known).
   const double guard = r.refine.bounce_guard_ms;
-  int n_pre = 0;
-  while (n_pre < n_ && (!(t_bounce_ms_ > 0) || points_[static_cast<size_t>(n_pre)].t_ms < t_bounce_ms_ - guard)) ++n_pre;
-  if (n_pre >= 3 && (n_pre != pre_.points || !pre_.ok)) {
-    const FlightEstimate e = EstimateFlight(r.physics, points_.data(), n_pre, r.estimator);
-    if (e.ok) pre_ = e;
-  }
-  if (!pre_.ok) return u;
-  const PlaneCrossing pre_cross =
-      PropagateToPlane(r.physics, pre_.state, pre_.t_ms, r.y_hp_cm, 1.0, 2000.0, kPredictionBounce);
-  if (!pre_cross.ok) return u;
-  if (pre_cross.bounces > 0) t_bounce_ms_ = pre_cross.t_bounce_ms;
-  PlaneCrossing best = pre_cross;
-
-  // Post-bounce points: after the bounce plus the guard.
-  if (pre_cross.bounces > 0) {
-    int first_post = n_pre;
-    while (first_post < n_ && points_[static_cast<size_t>(first_post)].t_ms <= t_bounce_ms_ + guard) ++first_post;
-    const int n_post = n_ - first_post;
-    if (n_post >= r.refine.min_post_bounce_points) {
-      EstimatorOptions o = r.estimator;
-      o.kw_prior_per_s = r.physics.ball.k_magnus_per_rad * pre_cross.after_bounce.w_radps;
-      const FlightEstimate post = EstimateFlight(r.physics, points_.data() + first_post, n_post, o);
-      if (post.ok) {
-        const PlaneCrossing c = PropagateToPlane(r.physics, post.state, post.t_ms, r.y_hp_cm);  // bounced already
-        if (c.ok) {
-          best = c;
-          u.post_bounce = true;
-        }
+  auto t_at = [this](int i) { return points_[static_cast<size_t>(i)].t_ms; };
+  // Flight segments between bounces. Segment s holds the points after bounce s-1 (plus the
+  // guard) and before bounce s (less the guard), bounce s as segment s's own fit predicted it
+  // at the previous update (all remaining points while none is known). Segment 0 is the
+  // pre-bounce fit propagated through the first bounce on the table's plane; each later one
+  // is fitted once it has min_post_bounce_points, with the spin the bounce model carries
+  // over as its prior, and replaces the prediction: a served ball (first bounce on the
+  // launcher's half) or a slow one keeps refining through every bounce before the plane.
+  PlaneCrossing best;
+  int begin = 0;
+  Eigen::Vector3d kw_prior = r.estimator.kw_prior_per_s;
+  for (int seg = 0; seg < kMaxSegments; ++seg) {
+    const double t_bounce = t_bounce_ms_[static_cast<size_t>(seg)];
+    int end = begin;
+    while (end < n_ && (!(t_bounce > 0) || t_at(end) < t_bounce - guard)) ++end;
+    FlightEstimate e;
+    if (seg == 0) {
+      if (end >= 3 && (end != pre_.points || !pre_.ok)) {
+        const FlightEstimate fit = EstimateFlight(r.physics, points_.data(), end, r.estimator);
+        if (fit.ok) pre_ = fit;
       }
+      if (!pre_.ok) return u;
+      e = pre_;
+    } else {
+      if (end - begin < r.refine.min_post_bounce_points) break;
+      EstimatorOptions o = r.estimator;
+      o.kw_prior_per_s = kw_prior;
+      e = EstimateFlight(r.physics, points_.data() + begin, end - begin, o);
+      if (!e.ok) break;
     }
+    const PlaneCrossing c = PropagateToPlane(r.physics, e.state, e.t_ms, r.y_hp_cm, 1.0, 2000.0,
+                                             seg == 0 ? kPredictionBounce : BounceMode::kTable);
+    if (!c.ok) {
+      if (seg == 0) return u;
+      break;
+    }
+    best = c;
+    u.post_bounce = seg > 0;
+    if (c.bounces == 0) break;
+    t_bounce_ms_[static_cast<size_t>(seg)] = c.t_bounce_ms;
+    begin = end;
+    while (begin < n_ && t_at(begin) <= c.t_bounce_ms + guard) ++begin;
+    kw_prior = r.physics.ball.k_magnus_per_rad * c.after_bounce.w_radps;
   }
   u.ok = true;
   u.prediction.ok = true;

@@ -38,6 +38,9 @@ struct ThrowEvaluation {
   std::map<std::string, Prediction> by_predictor;
   Prediction primary;                      // decision.first.primary
   double x_hit = 0, z_hit = 0, t_hit_ms = 0;
+  // The bounce pattern, from the dataset's bounce_y and n_bounces columns (NaN / 0 unknown).
+  double first_bounce_y_cm = 0;
+  int bounces = 0;  // table bounces before the plane
   // The refinement's trace: time to the labelled contact and errors after each point.
   std::vector<double> trace_ttc_ms, trace_err_z_cm, trace_err_x_cm, trace_err_t_ms;
   double refined_ttc_ms = 0;  // time to the labelled contact of the committed command's last point

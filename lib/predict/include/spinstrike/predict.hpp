@@ -237,8 +237,9 @@ Prediction PredictHybrid(const Regressors& regs, SpinClass spin, const FeatureVe
 
 // Progressive refinement for one throw. Feed points in time order with AddPoint(); from the
 // feature point on it predicts, refitting the flight with every point: before the bounce all
-// points so far (pre-bounce fit, propagated through the bounce), after it the post-bounce
-// points (kw carried through the bounce model as the prior). It commits, and ignores
+// points so far (pre-bounce fit, propagated through the bounce), after it the points since
+// the latest bounce (kw carried through the bounce model as the prior), through every bounce
+// before the plane (a served ball bounces on the launcher's half first). It commits, and ignores
 // further points, once the predicted contact is within refine.deadline_ms of the latest
 // point. Invariant: points are stored in time order, at most kMaxEstimatorPoints. Runtime:
 // AddPoint is noexcept and allocates nothing.
@@ -273,8 +274,10 @@ class RefiningPredictor {
   bool committed_ = false;
   bool have_feature_prediction_ = false;
   Prediction feature_prediction_;
+  static constexpr int kMaxSegments = 8;  // flight segments followed: up to 7 bounces
   FlightEstimate pre_;  // latest pre-bounce fit
-  double t_bounce_ms_ = 0;
+  // Bounce s as segment s's latest fit predicts it (0: none known).
+  std::array<double, kMaxSegments> t_bounce_ms_{};
   Update latest_;
 };
 
