@@ -34,22 +34,23 @@ struct Simulated {
   Scenario scenario;
 };
 
-const Simulated& Sim() {
-  static const Simulated sim = [] {
-    Simulated s;
-    s.dir = (fs::temp_directory_path() / ("spinstrike_dataset_" + std::to_string(::getpid()))).string();
-    auto sc = LoadScenario(std::string(SPINSTRIKE_SOURCE_DIR) + "/configs/paper-scenario.yml");
-    EXPECT_TRUE(sc.ok());
-    s.scenario = *sc;
-    SimulationOptions o;
-    o.out_dir = s.dir;
-    o.throws = 120;
-    o.seed = 17;
-    auto r = RunSimulation(s.scenario, o);
-    EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.error().message);
-    return s;
-  }();
-  return sim;
+// A simulation of `config` (configs/), made once per test binary.
+const Simulated& Sim(const std::string& config = "paper-scenario.yml") {
+  static std::map<std::string, Simulated> sims;
+  auto it = sims.find(config);
+  if (it != sims.end()) return it->second;
+  Simulated s;
+  s.dir = (fs::temp_directory_path() / ("spinstrike_dataset_" + std::to_string(::getpid()) + "_" + config)).string();
+  auto sc = LoadScenario(std::string(SPINSTRIKE_SOURCE_DIR) + "/configs/" + config);
+  EXPECT_TRUE(sc.ok());
+  s.scenario = *sc;
+  SimulationOptions o;
+  o.out_dir = s.dir;
+  o.throws = 120;
+  o.seed = 17;
+  auto r = RunSimulation(s.scenario, o);
+  EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.error().message);
+  return sims.emplace(config, s).first->second;
 }
 
 struct Errors {
@@ -57,8 +58,7 @@ struct Errors {
   double x = 0, z = 0, t = 0, vy = 0, vz = 0, az = 0, az_bias = 0;  // mean |error| (az_bias: mean)
 };
 
-Errors Compare(const ExtractionResult& result) {
-  const Simulated& sim = Sim();
+Errors Compare(const ExtractionResult& result, const Simulated& sim = Sim()) {
   std::vector<std::string> spins;
   const Table truth = ReadTable(sim.dir + "/truth.csv", &spins);
   const Table frames = ReadTable(sim.dir + "/truth_frames.csv");
@@ -131,6 +131,28 @@ TEST(Extract, PositionsLogMeetsTheIssueFiguresAgainstSimulatorTruth) {
   auto result = ExtractDataset(**src, ExtractionOptions{});
   ASSERT_TRUE(result.ok()) << result.error().message;
   ExpectIssueFigures(Compare(*result));
+}
+
+// Served balls (configs/serve-scenario.yml: first bounce on the launcher's half, then one or
+// more on the robot's), plane 20 cm inside the end line: the labels hold against the truth.
+TEST(Extract, ServedBallsMeetTheLabelFiguresAgainstSimulatorTruth) {
+  const Simulated& sim = Sim("serve-scenario.yml");
+  auto src = OpenPositionsLog(sim.dir + "/positions.csv");
+  ASSERT_TRUE(src.ok());
+  ExtractionOptions o;
+  o.labels.y_hp_cm = sim.scenario.hitting_plane_y_cm;
+  auto result = ExtractDataset(**src, o);
+  ASSERT_TRUE(result.ok()) << result.error().message;
+  std::printf("%s\n", result->summary.BriefReport().c_str());
+  const Errors e = Compare(*result, sim);
+  EXPECT_GE(e.found, 0.95 * e.truth);  // a few slow balls bounce right at the plane: too few label points
+  EXPECT_LE(e.x, 0.5);
+  EXPECT_LE(e.z, 0.5);
+  EXPECT_LE(e.t, 2.0);
+  for (const DatasetRow& row : result->dataset.rows) {
+    EXPECT_GE(result->dataset.Extra(row, "n_bounces"), 2.0) << "throw " << row.throw_id;
+    EXPECT_GT(result->dataset.Extra(row, "bounce_y"), MToCm(sim.scenario.geometry.net_y_m)) << "throw " << row.throw_id;
+  }
 }
 
 TEST(Extract, DatasetRoundTripsThroughTheIoReaderWithTheExtraColumns) {

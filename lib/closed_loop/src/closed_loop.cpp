@@ -135,6 +135,13 @@ Result<ClosedLoopStriker> ClosedLoopStriker::CreateTruthPlusError(const RuntimeP
   return s;
 }
 
+StrikeModel ClosedLoopStriker::ModelFor(const SimulatedThrow& ball) const {
+  StrikeModel m = model_;
+  m.ball = ball.ball;
+  m.table = ball.table;
+  return m;
+}
+
 const StrikeRecord& ClosedLoopStriker::Strike(const SimulatedThrow& ball, const std::vector<WorldPoint>& observed) {
   StrikeRecord r;
   r.throw_id = ball.index;
@@ -174,7 +181,7 @@ const StrikeRecord& ClosedLoopStriker::Strike(const SimulatedThrow& ball, const 
     } else {
       r.plan_status = ToString(c.plan.status);
       // The plan is on the frame clock, which is the simulator's log clock.
-      if (c.ok) r.judgement = JudgeStrike(model_, params_.robot, c.plan, 0.0, ball.path);
+      if (c.ok) r.judgement = JudgeStrike(ModelFor(ball), params_.robot, c.plan, 0.0, ball.path);
     }
   }
   records_.push_back(r);

@@ -19,6 +19,29 @@ const char* ToString(ServeOutcome o) {
   return "unknown";
 }
 
+namespace {
+
+// A normal draw around `mean` inside [lo, hi] (redrawn; the mean itself after 100 misses).
+double DrawIn(Rng& rng, double mean, double sd, double lo, double hi) {
+  if (!(sd > 0)) return mean;
+  for (int k = 0; k < 100; ++k) {
+    const double v = rng.Normal(mean, sd);
+    if (v >= lo && v <= hi) return v;
+  }
+  return mean;
+}
+
+// This throw's constants (BallToBall), in the ranges ValidateScenario allows.
+void DrawConstants(const Scenario& s, Rng& rng, BallModel* ball, SurfaceModel* table) {
+  const BallToBall& b = s.ball_to_ball;
+  ball->k_drag_per_m = DrawIn(rng, s.ball.k_drag_per_m, b.k_drag_sd_per_m, 0.0, 5.0);
+  ball->k_magnus_per_rad = DrawIn(rng, s.ball.k_magnus_per_rad, b.k_magnus_sd_per_rad, -0.1, 0.1);
+  table->restitution = DrawIn(rng, s.table.restitution, b.restitution_sd, 1e-3, 1.0);
+  table->friction = DrawIn(rng, s.table.friction, b.friction_sd, 0.0, 2.0);
+}
+
+}  // namespace
+
 SimulatedThrow LaunchThrow(const Scenario& s, Rng& rng, double t_launch_ms) {
   // Pick a profile by weight.
   double total = 0.0;
@@ -68,7 +91,10 @@ SimulatedThrow LaunchThrow(const Scenario& s, Rng& rng, double t_launch_ms) {
   opt.max_duration_s = 4.0;
   opt.hitting_plane_y_m = CmToM(s.hitting_plane_y_cm);
   opt.stop_after_plane_s = MsToS(s.after_plane_ms);
-  t.path = FlightPath::Integrate(s.ball, s.table, s.geometry, t.launch, MsToS(t_launch_ms), opt);
+  t.ball = s.ball;
+  t.table = s.table;
+  if (s.ball_to_ball.any()) DrawConstants(s, rng, &t.ball, &t.table);
+  t.path = FlightPath::Integrate(t.ball, t.table, s.geometry, t.launch, MsToS(t_launch_ms), opt);
   t.outcome = ClassifyServe(s, t.path);
   return t;
 }
@@ -90,8 +116,20 @@ ServeOutcome ClassifyServe(const Scenario& s, const FlightPath& path) {
     if (floor != nullptr && std::abs(floor->before.p_m.x()) > 0.5 * s.geometry.width_m) return ServeOutcome::kWide;
     return ServeOutcome::kLong;
   }
-  if (first->before.p_m.y() > s.geometry.net_y_m) return ServeOutcome::kShort;
-  if (bounces > 1) return ServeOutcome::kDoubleBounce;
+  const bool on_server_half = first->before.p_m.y() > s.geometry.net_y_m;
+  if (s.serve) {
+    // A served ball: first on the launcher's half, then on the robot's only (a slow one
+    // bounces there more than once before the plane, as the real launcher's do).
+    if (!on_server_half) return ServeOutcome::kLong;
+    if (bounces < 2) return plane != nullptr ? ServeOutcome::kLong : ServeOutcome::kNoPlane;
+    for (const auto& e : path.events())
+      if (e.type == FlightEventType::kTableBounce && &e != first && e.t_s <= t_plane &&
+          e.before.p_m.y() > s.geometry.net_y_m)
+        return ServeOutcome::kShort;
+  } else {
+    if (on_server_half) return ServeOutcome::kShort;
+    if (bounces > 1) return ServeOutcome::kDoubleBounce;
+  }
   if (plane == nullptr) return ServeOutcome::kNoPlane;
   return ServeOutcome::kKept;
 }

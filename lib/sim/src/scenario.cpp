@@ -108,10 +108,16 @@ Status ValidateScenario(const Scenario& s) {
   need(s.ball.spin_decay_per_s >= 0, "ball.spin_decay_per_s", "expected >= 0");
   need(s.table.restitution > 0 && s.table.restitution <= 1, "table.restitution", "expected 0 < e <= 1");
   need(s.table.friction >= 0 && s.table.friction <= 2, "table.friction", "expected 0 <= mu <= 2");
+  const BallToBall& b = s.ball_to_ball;
+  need(b.k_drag_sd_per_m >= 0 && b.k_drag_sd_per_m < 1, "ball_to_ball.k_drag_sd_per_m", "expected 0 <= sd < 1");
+  need(b.k_magnus_sd_per_rad >= 0 && b.k_magnus_sd_per_rad < 0.05, "ball_to_ball.k_magnus_sd_per_rad",
+       "expected 0 <= sd < 0.05");
+  need(b.restitution_sd >= 0 && b.restitution_sd < 0.5, "ball_to_ball.restitution_sd", "expected 0 <= sd < 0.5");
+  need(b.friction_sd >= 0 && b.friction_sd < 1, "ball_to_ball.friction_sd", "expected 0 <= sd < 1");
   need(s.geometry.floor_z_m < 0, "table.floor_below_cm", "expected a positive height of the table above the floor");
   need(s.step_ms > 0 && s.step_ms <= 1.0, "integrator.step_ms", "expected 0 < step <= 1 ms");
-  need(s.hitting_plane_y_cm < 0 && s.hitting_plane_y_cm > -200, "hitting_plane_y_cm",
-       "expected a plane behind the robot's end line, -200 < y < 0 cm");
+  need(s.hitting_plane_y_cm < 100 && s.hitting_plane_y_cm > -200, "hitting_plane_y_cm",
+       "expected a plane on the robot's side, -200 < y < 100 cm (behind its end line or inside it)");
   need(s.after_plane_ms >= 0 && s.after_plane_ms <= 2000, "after_plane_ms", "expected 0..2000 ms");
   need(s.throws > 0 && s.throws <= 1000000, "throws", "expected 1..1000000");
   need(s.max_attempts_per_throw >= 1, "max_attempts_per_throw", "expected >= 1");
@@ -171,7 +177,8 @@ Result<Scenario> LoadScenario(const std::string& path) {
   s.path = path;
   r.RejectUnknownKeys(root, "", {"format", "version", "seed", "throws", "ball", "table", "integrator",
                                   "hitting_plane_y_cm", "after_plane_ms", "gap_ms", "max_attempts_per_throw",
-                                  "min_visible_frames", "launcher", "cameras", "noise", "description"});
+                                  "min_visible_frames", "launcher", "cameras", "noise", "description",
+                                  "ball_to_ball", "serve"});
   s.seed = static_cast<std::uint64_t>(std::max(0, r.Integer(root, "seed", "seed", 1)));
   s.throws = r.Integer(root, "throws", "throws", s.throws);
   s.hitting_plane_y_cm = r.Number(root, "hitting_plane_y_cm", "hitting_plane_y_cm", s.hitting_plane_y_cm);
@@ -195,6 +202,17 @@ Result<Scenario> LoadScenario(const std::string& path) {
   s.table.restitution = r.Number(table, "restitution", "table.restitution", s.table.restitution);
   s.table.friction = r.Number(table, "friction", "table.friction", s.table.friction);
   s.geometry.floor_z_m = -0.01 * r.Number(table, "floor_below_cm", "table.floor_below_cm", 76.0);
+
+  const cv::FileNode b2b = root["ball_to_ball"];
+  r.RejectUnknownKeys(b2b, "ball_to_ball", {"k_drag_sd_per_m", "k_magnus_sd_per_rad", "restitution_sd", "friction_sd"});
+  BallToBall& b = s.ball_to_ball;
+  b.k_drag_sd_per_m = r.Number(b2b, "k_drag_sd_per_m", "ball_to_ball.k_drag_sd_per_m", 0.0);
+  b.k_magnus_sd_per_rad = r.Number(b2b, "k_magnus_sd_per_rad", "ball_to_ball.k_magnus_sd_per_rad", 0.0);
+  b.restitution_sd = r.Number(b2b, "restitution_sd", "ball_to_ball.restitution_sd", 0.0);
+  b.friction_sd = r.Number(b2b, "friction_sd", "ball_to_ball.friction_sd", 0.0);
+  const int serve = r.Integer(root, "serve", "serve", 0);
+  if (serve != 0 && serve != 1) r.Fail("serve", "expected 0 (one bounce, on the robot's half) or 1 (served)");
+  s.serve = serve == 1;
 
   const cv::FileNode integ = root["integrator"];
   r.RejectUnknownKeys(integ, "integrator", {"step_ms"});

@@ -251,7 +251,8 @@ Result<SimulationSummary> RunSimulation(const Scenario& scenario_in, const Simul
                         th.bounce() ? MToCm(th.bounce()->before.p_m.y()) : nan, th.bounce() ? (th.bounce()->rolling ? 1 : 0) : 0,
                         MToCm(pl.before.p_m.x()), MToCm(pl.before.p_m.z()), SToMs(pl.t_s), MToCm(pl.before.v_mps.x()),
                         MToCm(pl.before.v_mps.y()), MToCm(pl.before.v_mps.z()), pl.before.w_radps.x(),
-                        pl.before.w_radps.y(), pl.before.w_radps.z(), first, last, visible});
+                        pl.before.w_radps.y(), pl.before.w_radps.z(), first, last, visible, th.ball.k_drag_per_m,
+                        th.ball.k_magnus_per_rad, th.table.restitution, th.table.friction});
         SpinSummary& ss = summary.per_spin[ToString(th.spin)];
         ++ss.throws;
         Extend(MToCm(pl.before.p_m.z()), ss.z_hit_min_cm, ss.z_hit_max_cm);

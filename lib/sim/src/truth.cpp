@@ -14,7 +14,8 @@ const std::vector<std::string>& TruthColumns() {
       "x0_cm",       "y0_cm",        "z0_cm",        "vx0_cm_s",     "vy0_cm_s",     "vz0_cm_s",     "wx0_rad_s",
       "wy0_rad_s",   "wz0_rad_s",    "t_bounce_ms",  "bounce_x_cm",  "bounce_y_cm",  "bounce_rolling", "x_hit",
       "z_hit",       "t_hit_abs_ms", "vx_hit_cm_s",  "vy_hit_cm_s",  "vz_hit_cm_s",  "wx_hit_rad_s", "wy_hit_rad_s",
-      "wz_hit_rad_s", "first_frame", "last_frame",   "visible_frames"};
+      "wz_hit_rad_s", "first_frame", "last_frame",   "visible_frames", "k_drag_per_m", "k_magnus_per_rad",
+      "restitution", "friction"};
   return cols;
 }
 
@@ -106,6 +107,10 @@ Result<std::vector<TruthThrow>> ReadTruthCsv(const std::string& path) {
     t.first_frame = first;
     t.last_frame = last;
     t.visible_frames = static_cast<int>(visible);
+    t.k_drag_per_m = get("k_drag_per_m");
+    t.k_magnus_per_rad = get("k_magnus_per_rad");
+    t.restitution = get("restitution");
+    t.friction = get("friction");
     out.push_back(t);
   }
   if (out.empty()) return Error{path + ": no throws"};

@@ -99,6 +99,9 @@ class ClosedLoopStriker {
 
  private:
   ClosedLoopStriker(const RuntimeParams& params, const StrikeModel& model, TiltController tilt);
+  // The judge's model for one throw: its own ball and table constants (they vary ball to
+  // ball under the scenario's BallToBall), the racket and geometry of model_.
+  StrikeModel ModelFor(const SimulatedThrow& ball) const;
   StrikeModel model_;
   RuntimeParams params_;
   TiltController tilt_;

@@ -110,10 +110,26 @@ struct NoiseConfig {
   double false_detection_prob = 0.005;  // per camera and frame: a detection somewhere else
 };
 
+// Ball-to-ball variation: every throw draws its own constants from normals around the
+// scenario's ball and table values with these sd's (0: every throw flies with the
+// scenario's). Draws outside the valid ranges are redrawn. Sources: docs/simulator.md.
+struct BallToBall {
+  double k_drag_sd_per_m = 0.0;
+  double k_magnus_sd_per_rad = 0.0;
+  double restitution_sd = 0.0;
+  double friction_sd = 0.0;
+  bool any() const { return k_drag_sd_per_m > 0 || k_magnus_sd_per_rad > 0 || restitution_sd > 0 || friction_sd > 0; }
+};
+
 struct Scenario {
   std::string path;  // where it was loaded from (for messages and provenance)
   BallModel ball;
   SurfaceModel table;
+  BallToBall ball_to_ball;
+  // Serve mode: a kept throw bounces first on the launcher's half, then on the robot's only
+  // (once or, slow, more often), then reaches the plane (a served ball). Off: exactly one
+  // bounce, on the robot's half.
+  bool serve = false;
   TableGeometry geometry;
   double step_ms = 0.5;               // RK4 step (<= 1 ms)
   double hitting_plane_y_cm = table::kDefaultHittingPlaneYCm;
@@ -181,6 +197,8 @@ struct SimulatedThrow {
   double launch_deg = 0, speed_cm_s = 0, azimuth_deg = 0, spin_rev_s = 0;
   double t_launch_ms = 0;       // on the log clock
   BallState launch;             // SI, world frame
+  BallModel ball;               // the constants this ball flew with (BallToBall)
+  SurfaceModel table;
   FlightPath path;
   ServeOutcome outcome = ServeOutcome::kKept;
   // First table bounce and the hitting-plane crossing, or nullptr.
@@ -192,7 +210,8 @@ struct SimulatedThrow {
 // Draws one serve from the launcher and integrates its flight from t_launch_ms.
 SimulatedThrow LaunchThrow(const Scenario& scenario, Rng& rng, double t_launch_ms);
 // Classifies a flight by the keep rules: clears the net, bounces exactly once on the
-// robot's half, then reaches the hitting plane (visibility is checked by the caller).
+// robot's half (serve mode: first on the launcher's half, then on the robot's only), then
+// reaches the hitting plane (visibility is checked by the caller).
 ServeOutcome ClassifyServe(const Scenario& scenario, const FlightPath& path);
 
 // What a frame of the log shows, for renderers and other per-frame consumers.
@@ -263,6 +282,8 @@ struct TruthThrow {
   Eigen::Vector3d v_hit_cm_s = Eigen::Vector3d::Zero(), w_hit_rad_s = Eigen::Vector3d::Zero();
   long long first_frame = 0, last_frame = 0;  // the frames of the log it is in (inclusive)
   int visible_frames = 0;
+  // The constants the ball flew with (per throw under BallToBall).
+  double k_drag_per_m = 0, k_magnus_per_rad = 0, restitution = 0, friction = 0;
 };
 
 // One row of truth_frames.csv (the pixel columns are not read).
