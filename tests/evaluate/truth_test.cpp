@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 
 #include "../common/shipped_params.hpp"
 #include "spinstrike/dataset.hpp"
@@ -26,37 +27,38 @@ struct Run {
   std::vector<ThrowEvaluation> evals;
 };
 
-// 40 throws of the paper scenario; the dataset from extract-dataset's library call on the
-// positions log (measured labels), every throw through the controller (paper regressors).
-const Run& Data() {
-  static const Run run = [] {
-    Run r;
-    const std::string dir = (fs::temp_directory_path() / ("spinstrike_truth_" + std::to_string(::getpid()))).string();
-    fs::remove_all(dir);
-    auto sc = LoadScenario(std::string(SPINSTRIKE_SOURCE_DIR) + "/configs/paper-scenario.yml");
-    EXPECT_TRUE(sc.ok());
-    r.scenario = *sc;
-    SimulationOptions o;
-    o.out_dir = dir;
-    o.throws = 40;
-    o.seed = 21;
-    EXPECT_TRUE(RunSimulation(r.scenario, o).ok());
-    auto src = OpenPositionsLog(dir + "/positions.csv");
-    EXPECT_TRUE(src.ok());
-    auto ex = ExtractDataset(**src, ExtractionOptions{});
-    EXPECT_TRUE(ex.ok()) << (ex.ok() ? "" : ex.error().message);
-    r.extracted = std::move(*ex);
-    r.extracted.dataset.path = dir + "/dataset.csv";
-    const RuntimeParams params = test::EvaluationParams(test::ShippedRuntimeParams().regressors);
-    auto evals = EvaluateDataset(r.extracted.dataset, r.extracted.points, params, nullptr);
-    EXPECT_TRUE(evals.ok()) << (evals.ok() ? "" : evals.error().message);
-    r.evals = std::move(*evals);
-    auto truth = ReadSimTruth(dir);
-    EXPECT_TRUE(truth.ok()) << (truth.ok() ? "" : truth.error().message);
-    r.truth = std::move(*truth);
-    return r;
-  }();
-  return run;
+// 40 throws of a scenario (configs/, default the paper's); the dataset from extract-dataset's
+// library call on the positions log (measured labels), every throw through the controller
+// (paper regressors). Made once per scenario.
+const Run& Data(const std::string& config = "paper-scenario.yml") {
+  static std::map<std::string, Run> runs;
+  if (auto it = runs.find(config); it != runs.end()) return it->second;
+  Run r;
+  const std::string dir =
+      (fs::temp_directory_path() / ("spinstrike_truth_" + std::to_string(::getpid()) + "_" + config)).string();
+  fs::remove_all(dir);
+  auto sc = LoadScenario(std::string(SPINSTRIKE_SOURCE_DIR) + "/configs/" + config);
+  EXPECT_TRUE(sc.ok());
+  r.scenario = *sc;
+  SimulationOptions o;
+  o.out_dir = dir;
+  o.throws = 40;
+  o.seed = 21;
+  EXPECT_TRUE(RunSimulation(r.scenario, o).ok());
+  auto src = OpenPositionsLog(dir + "/positions.csv");
+  EXPECT_TRUE(src.ok());
+  auto ex = ExtractDataset(**src, ExtractionOptions{});
+  EXPECT_TRUE(ex.ok()) << (ex.ok() ? "" : ex.error().message);
+  r.extracted = std::move(*ex);
+  r.extracted.dataset.path = dir + "/dataset.csv";
+  const RuntimeParams params = test::EvaluationParams(test::ShippedRuntimeParams().regressors);
+  auto evals = EvaluateDataset(r.extracted.dataset, r.extracted.points, params, nullptr);
+  EXPECT_TRUE(evals.ok()) << (evals.ok() ? "" : evals.error().message);
+  r.evals = std::move(*evals);
+  auto truth = ReadSimTruth(dir);
+  EXPECT_TRUE(truth.ok()) << (truth.ok() ? "" : truth.error().message);
+  r.truth = std::move(*truth);
+  return runs.emplace(config, std::move(r)).first->second;
 }
 
 Result<TruthSummary> Compare(const Dataset& ds, const std::vector<ThrowEvaluation>& evals) {
@@ -115,6 +117,29 @@ TEST(TruthEvaluation, TheTruePoint11StatePropagatedWithTheScenarioModelReproduce
     EXPECT_LT(x.heading_shift_max_mm, 2.0) << x.spin;  // the spin along the heading hides in the first 11 points
   }
   EXPECT_EQ(n, 40);  // no fit: every throw is a test throw
+}
+
+// Per-throw constants (configs/paper-scenario-varied.yml): the decomposition propagates each
+// throw with its own constants (the exact check holds), and the floor of not knowing them is
+// measured; with fixed constants that floor is zero.
+TEST(TruthEvaluation, TheOwnConstantsFloorIsZeroForFixedConstantsAndMeasuredForVariedOnes) {
+  auto fixed = Compare(Data().extracted.dataset, Data().evals);
+  ASSERT_TRUE(fixed.ok()) << fixed.error().message;
+  for (const XDecompositionRow& x : fixed->x_decomposition)
+    for (const Eigen::Vector3d& v : x.population) EXPECT_LT(v.maxCoeff(), 1e-4) << x.spin;  // event location
+  const auto& varied = Data("paper-scenario-varied.yml");
+  auto s = EvaluateAgainstTruth(varied.extracted.dataset, varied.extracted.points, varied.evals, varied.truth,
+                                varied.scenario);
+  ASSERT_TRUE(s.ok()) << s.error().message;
+  std::printf("%s", s->BriefReport().c_str());
+  ASSERT_FALSE(s->x_decomposition.empty());
+  for (const XDecompositionRow& x : s->x_decomposition) {
+    EXPECT_LT(x.exact_cm, 1e-3) << x.spin;
+    EXPECT_GT(x.population[0].x(), 0.3) << x.spin;  // z: e and k_D move it by ~1 cm
+    EXPECT_GT(x.population[0].y(), 1.0) << x.spin;  // T_h: k_D by several ms
+    EXPECT_GT(x.population[1].y(), 1.0) << x.spin;  // k_D alone
+  }
+  EXPECT_NE(s->FullReport().find("## Point-11 floor of the ball's own constants"), std::string::npos);
 }
 
 TEST(TruthEvaluation, AShiftedLabelShowsUpInTheLabelTableAndNotInThePredictorTable) {

@@ -1,6 +1,7 @@
 // evaluate-dataset --truth: a simulated dataset, its labels and the controller's predictions
 // against the simulator's truth, with the simulator's own flight model (FlightPath).
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -98,6 +99,27 @@ double XAtPlane(const Scenario& sc, const BallState& start, double t_ms) {
   return plane != nullptr ? MToCm(plane->before.p_m.x()) : kNaN;
 }
 
+// The crossing (x, z cm; t ms) of the flight from `start` at t_ms; NaN if never.
+Eigen::Vector3d CrossingAtPlane(const Scenario& sc, const BallState& start, double t_ms) {
+  FlightOptions o = ScenarioFlight(sc);
+  o.stop_after_plane_s = 0.0;
+  const FlightPath path = FlightPath::Integrate(sc.ball, sc.table, sc.geometry, start, MsToS(t_ms), o);
+  const FlightEvent* plane = path.Find(FlightEventType::kHittingPlane);
+  if (plane == nullptr) return Eigen::Vector3d::Constant(kNaN);
+  return {MToCm(plane->before.p_m.x()), MToCm(plane->before.p_m.z()), SToMs(plane->t_s)};
+}
+
+// The scenario with the constants this throw flew with (they vary ball to ball under
+// `ball_to_ball`; the truth file records them).
+Scenario ThrowScenario(const Scenario& sc, const TruthThrow& t) {
+  Scenario s = sc;
+  s.ball.k_drag_per_m = t.k_drag_per_m;
+  s.ball.k_magnus_per_rad = t.k_magnus_per_rad;
+  s.table.restitution = t.restitution;
+  s.table.friction = t.friction;
+  return s;
+}
+
 BallState WithSpin(BallState s, const Eigen::Vector3d& w) {
   s.w_radps = w;
   return s;
@@ -146,8 +168,12 @@ std::string Stat(const ErrorStats& s, int decimals) {
 }
 
 // Per-throw x decomposition values.
+constexpr int kConstantViews = 5;
+
 struct XThrow {
   double exact, no_gyro, no_heading, no_side, wy;
+  // x, z cm; t ms with the scenario's constants: all, then k_D, k_M, e, mu alone.
+  std::array<Eigen::Vector3d, kConstantViews> population;
   std::map<std::string, double> predictor;
   double shift_mm = kNaN;
 };
@@ -292,19 +318,31 @@ Result<TruthSummary> EvaluateAgainstTruth(const Dataset& ds, const ThrowPoints& 
     if (evals[i].train) continue;
     const DatasetRow& row = ds.rows[i];
     const TruthThrow& t = *match[i];
+    const Scenario own = ThrowScenario(sc, t);
     const std::vector<const TruthFrame*> frames = truth.FramesOf(t.throw_id);
     BallState s11;
-    if (!TrueStateAt(t, frames, row.t11_ms, sc, &s11)) {
+    if (!TrueStateAt(t, frames, row.t11_ms, own, &s11)) {
       ++sum.x_without_state;
       continue;
     }
     const Eigen::Vector3d w = s11.w_radps, h = Heading(t);
     XThrow x;
-    x.exact = XAtPlane(sc, s11, row.t11_ms) - t.x_hit;
-    x.no_gyro = XAtPlane(sc, WithSpin(s11, {w.x(), 0.0, w.z()}), row.t11_ms) - t.x_hit;
-    x.no_heading = XAtPlane(sc, WithSpin(s11, w - w.dot(h) * h), row.t11_ms) - t.x_hit;
-    x.no_side = XAtPlane(sc, WithSpin(s11, {w.x(), 0.0, 0.0}), row.t11_ms) - t.x_hit;
+    x.exact = XAtPlane(own, s11, row.t11_ms) - t.x_hit;
+    x.no_gyro = XAtPlane(own, WithSpin(s11, {w.x(), 0.0, w.z()}), row.t11_ms) - t.x_hit;
+    x.no_heading = XAtPlane(own, WithSpin(s11, w - w.dot(h) * h), row.t11_ms) - t.x_hit;
+    x.no_side = XAtPlane(own, WithSpin(s11, {w.x(), 0.0, 0.0}), row.t11_ms) - t.x_hit;
     x.wy = t.w0_rad_s.y();
+    // Everything true but the constants: the population's (the scenario's) instead of the
+    // ball's, all of them, then one at a time (k_D, k_M, e, mu).
+    for (int k = 0; k < kConstantViews; ++k) {
+      Scenario mixed = k == 0 ? sc : own;
+      if (k == 1) mixed.ball.k_drag_per_m = sc.ball.k_drag_per_m;
+      if (k == 2) mixed.ball.k_magnus_per_rad = sc.ball.k_magnus_per_rad;
+      if (k == 3) mixed.table.restitution = sc.table.restitution;
+      if (k == 4) mixed.table.friction = sc.table.friction;
+      const Eigen::Vector3d pop = CrossingAtPlane(mixed, s11, row.t11_ms);
+      x.population[static_cast<size_t>(k)] = {pop.x() - t.x_hit, pop.y() - t.z_hit, pop.z() - t.t_hit_abs_ms};
+    }
     if (!std::isfinite(x.exact) || !std::isfinite(x.no_gyro) || !std::isfinite(x.no_heading) || !std::isfinite(x.no_side)) {
       ++sum.x_without_state;
       continue;
@@ -313,9 +351,9 @@ Result<TruthSummary> EvaluateAgainstTruth(const Dataset& ds, const ThrowPoints& 
       if (const Prediction* p = prediction(evals[i], name)) x.predictor[name] = p->x_hp_cm - t.x_hit;
     auto pts = points.find(row.throw_id);
     BallState s1;
-    if (pts != points.end() && pts->second.size() >= 2 && TrueStateAt(t, frames, pts->second[0].t_ms, sc, &s1)) {
+    if (pts != points.end() && pts->second.size() >= 2 && TrueStateAt(t, frames, pts->second[0].t_ms, own, &s1)) {
       const Eigen::Vector3d w1 = s1.w_radps;
-      x.shift_mm = LargestShiftMm(sc, s1, pts->second[0].t_ms, w1, w1 - w1.dot(h) * h, pts->second, row.t11_ms);
+      x.shift_mm = LargestShiftMm(own, s1, pts->second[0].t_ms, w1, w1 - w1.dot(h) * h, pts->second, row.t11_ms);
     }
     xs[ToString(t.spin)].push_back(x);
   }
@@ -334,6 +372,15 @@ Result<TruthSummary> EvaluateAgainstTruth(const Dataset& ds, const ThrowPoints& 
       side.push_back(x.no_side);
       wy.push_back(x.wy);
       if (std::isfinite(x.shift_mm)) shift.push_back(x.shift_mm);
+    }
+    for (int k = 0; k < kConstantViews; ++k) {
+      std::vector<double> px, pz, pt;
+      for (const XThrow& x : rows) {
+        px.push_back(x.population[static_cast<size_t>(k)].x());
+        pz.push_back(x.population[static_cast<size_t>(k)].y());
+        pt.push_back(x.population[static_cast<size_t>(k)].z());
+      }
+      r.population[static_cast<size_t>(k)] = {MeanAbs(pz), MeanAbs(pt), MeanAbs(px)};
     }
     r.exact_cm = MeanAbs(exact);
     r.no_gyro_cm = MeanAbs(gyro);
@@ -389,6 +436,15 @@ std::string TruthSummary::BriefReport() const {
   if (!floor.empty())
     ss << "  x_hp floor at point 11 (true state, spin along the heading unknown): " << Join(floor, ", ")
        << " (exact propagation: " << Join(check, ", ") << " cm)\n";
+  const char* views[] = {"all", "k_D", "k_M", "e", "mu"};
+  for (const XDecompositionRow& x : x_decomposition) {
+    std::vector<std::string> parts;
+    for (size_t k = 0; k < x.population.size(); ++k)
+      parts.push_back(std::string(views[k]) + " " + Fixed(x.population[k].x(), 2) + " / " +
+                      Fixed(x.population[k].y(), 2) + " / " + Fixed(x.population[k].z(), 2));
+    ss << "  " << x.spin << " point-11 floor of the ball's own constants (true state and spin, the scenario's "
+       << "constants instead of the throw's), z cm / T_h ms / x cm: " << Join(parts, "; ") << "\n";
+  }
   std::map<std::string, int> misses;
   std::map<std::string, int> near;
   for (const GrossMissRow& g : gross_misses) {
@@ -532,6 +588,21 @@ std::string TruthSummary::FullReport() const {
       bullets.push_back(b);
     }
     if (!bullets.empty()) md.Bullets(bullets);
+  }
+  md.Heading(2, "Point-11 floor of the ball's own constants (test throws)");
+  md.Paragraph("The true state and spin at point 11 propagated with the scenario's constants instead of the throw's "
+               "own (they differ under the scenario's `ball_to_ball`; 0 otherwise): what a point-11 predictor that knew "
+               "everything but this ball's constants would miss, mean |error| z cm / T_h ms / x cm; then each constant "
+               "alone at the scenario's value.");
+  {
+    std::vector<std::vector<std::string>> rows;
+    for (const XDecompositionRow& x : x_decomposition) {
+      std::vector<std::string> row = {x.spin, std::to_string(x.n)};
+      for (const Eigen::Vector3d& v : x.population)
+        row.push_back(Fixed(v.x(), 2) + " / " + Fixed(v.y(), 2) + " / " + Fixed(v.z(), 2));
+      rows.push_back(row);
+    }
+    md.Table({"spin (truth)", "n", "all constants", "k_D", "k_M", "e", "mu"}, rows);
   }
   return md.text();
 }

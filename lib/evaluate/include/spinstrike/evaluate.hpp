@@ -8,6 +8,7 @@
 // exact crossings, using the simulator's own flight model.
 #pragma once
 
+#include <array>
 #include <functional>
 #include <map>
 #include <string>
@@ -163,6 +164,10 @@ struct XDecompositionRow {
   std::string spin;
   int n = 0;
   double exact_cm = 0, no_gyro_cm = 0, no_heading_cm = 0, no_side_cm = 0;
+  // The ball's own constants unknown: the true state and spin at point 11 propagated with the
+  // scenario's constants instead of the throw's (0 without ball_to_ball), mean |error| of
+  // (z cm, T_h ms, x cm): all constants, then k_D, k_M, e, mu alone.
+  std::array<Eigen::Vector3d, 5> population{};
   std::map<std::string, std::pair<double, double>> predictors;  // name -> (mean |error|, minus no_gyro)
   double wy_sd_rad_s = 0;              // population sd of the true launch w_y
   double hybrid_corr = 0;              // corr(hybrid x error, no_gyro x error); NaN without hybrid
