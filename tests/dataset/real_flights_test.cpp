@@ -105,10 +105,28 @@ TEST(RealFlights, LfgClassesAt60FpsFollowTheStrongSettings) {
         break;
       }
   }
-  std::printf("lfg at 60 fps, |wx| >= 2: %d flights, %d in the dataset's throws, %d of them classed as set (%.1f %%)\n",
-              strong, found, right, 100.0 * right / std::max(1, found));
+  // The same over the dataset's rows (the throws kept for the predictors).
+  int kept = 0, kept_right = 0;
+  for (size_t k = 0; k < starts.size(); ++k) {
+    if (std::abs(starts[k].second) < 2) continue;
+    const double t_end = k + 1 < starts.size() ? starts[k + 1].first : 1e18;
+    for (const DatasetRow& row : result->dataset.rows) {
+      const double t1 = result->dataset.Extra(row, "t1_ms");
+      if (t1 >= starts[k].first - 1e-6 && t1 < t_end) {
+        ++kept;
+        kept_right += row.spin == (starts[k].second > 0 ? "top" : "back");
+        break;
+      }
+    }
+  }
+  std::printf("lfg at 60 fps, |wx| >= 2: %d flights, %d found by the segmentation, %d of them classed as set (%.1f %%); "
+              "of the %d kept in the dataset %d (%.1f %%)\n",
+              strong, found, right, 100.0 * right / std::max(1, found), kept, kept_right,
+              100.0 * kept_right / std::max(1, kept));
   EXPECT_GE(found, 100);
   EXPECT_GE(right, 0.9 * found);  // measured: see docs/real-flights.md
+  EXPECT_GE(kept, 100);
+  EXPECT_GE(kept_right, 0.97 * kept);  // the goal; measured 141 / 143
 }
 
 // A fake source with samples at the given times (all measured, x = the sample's index).
