@@ -3,3 +3,4 @@ spinstrike_test(fit_test SOURCES linear_fit_test.cpp regressors_test.cpp physics
 spinstrike_test(fit_cli_test SOURCES fit_cli_test.cpp LIBS spinstrike_fit spinstrike_evaluate spinstrike_test_fixtures LABELS cli)
 spinstrike_test(fit_accuracy_test SOURCES accuracy_test.cpp LIBS spinstrike_fit spinstrike_evaluate spinstrike_test_fixtures)
 spinstrike_test(fit_real_chain_test SOURCES real_chain_test.cpp LIBS spinstrike_fit LABELS slow)
+spinstrike_test(fit_serve_chain_test SOURCES serve_chain_test.cpp LIBS spinstrike_fit LABELS cli)

@@ -261,6 +261,7 @@ class RefiningPredictor {
   Update AddPoint(const WorldPoint& point) noexcept;
   void SetFeaturePointPrediction(const Prediction& p) noexcept;
   bool committed() const { return committed_; }
+  SpinClass spin() const { return spin_; }  // the class it was made for
   // The committed prediction, or the latest one if the deadline never came.
   const Update& latest() const { return latest_; }
 
