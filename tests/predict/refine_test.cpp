@@ -141,6 +141,35 @@ TEST(RefiningPredictor, AServedBallIsRefinedThroughBothBounces) {
   EXPECT_LT(et, 2.0);
 }
 
+// The model's bounce turns a backspin ball back toward the launcher (friction 0.6: its flight
+// never reaches the plane) where the world's (friction 0.1) lets it go on: once the bounce is
+// known, the measured points after it still refine, instead of the prediction freezing at
+// the last one the model could make.
+TEST(RefiningPredictor, RefinesAfterABounceTheModelGetsWrong) {
+  Regressors regs = Regs();
+  regs.physics.table.friction = 0.6;
+  PhysicsParams world = regs.physics;
+  world.table.friction = 0.1;
+  BallState s;
+  s.p_m = {0.0, 3.0, 0.4};
+  s.v_mps = {0.0, -5.0, 0.8};
+  s.w_radps = {-320, 0, 0};
+  const Throw t = Simulated(world, s, 0.2, 9);
+  // Precondition: from the true state the model misses the plane, the world does not.
+  FlightOptions fo;
+  fo.step_s = 0.25e-3;
+  const FlightPath path = FlightPath::Integrate(world.ball, world.table, world.geometry, s, 0.0, fo);
+  ASSERT_FALSE(PropagateToPlane(regs.physics, path.StateAt(0.2), 200.0, regs.y_hp_cm, 1.0, 2000.0, kPredictionBounce).ok);
+  RefiningPredictor rp(regs, SpinClass::kBack);
+  RefiningPredictor::Update u;
+  for (const auto& p : t.points)
+    if (!rp.committed()) u = rp.AddPoint(p);
+  ASSERT_TRUE(rp.latest().ok);
+  EXPECT_TRUE(rp.latest().post_bounce);
+  EXPECT_NEAR(rp.latest().prediction.z_hp_cm, t.z_cm, 1.0);
+  EXPECT_NEAR(rp.latest().t_contact_ms, t.t_ms, 3.0);
+}
+
 TEST(RefiningPredictor, IgnoresPointsOutOfTimeOrder) {
   const Regressors regs = Regs();
   RefiningPredictor rp(regs, SpinClass::kTop);

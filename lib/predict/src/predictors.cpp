@@ -1,4 +1,5 @@
 // Physics predictor at the feature point and the progressive refinement.
+#include <algorithm>
 #include <cmath>
 
 #include "spinstrike/predict.hpp"
@@ -108,8 +109,24 @@ RefiningPredictor::Update RefiningPredictor::Predict() noexcept {
     const PlaneCrossing c = PropagateToPlane(r.physics, e.state, e.t_ms, r.y_hp_cm, 1.0, 2000.0,
                                              seg == 0 ? kPredictionBounce : BounceMode::kTable);
     if (!c.ok) {
-      if (seg == 0) return u;
-      break;
+      // The model flight misses the plane after a bounce (its bounce turns a backspin ball
+      // back, or a later model bounce falls off the table's outline): the bounce itself is
+      // still known, now or from an earlier update, and the measured points after it still
+      // refine, with the spin the model carries through it as their prior.
+      const bool bounced = c.bounces > 0;
+      if (bounced) t_bounce_ms_[static_cast<size_t>(seg)] = c.t_bounce_ms;
+      const double tb = t_bounce_ms_[static_cast<size_t>(seg)];
+      if (!(tb > 0)) {
+        if (seg == 0) return u;
+        break;
+      }
+      const BallState after = bounced ? c.after_bounce
+                                      : Advance(r.physics, e.state, std::max(0.0, tb + guard - e.t_ms),
+                                                seg == 0 ? kPredictionBounce : BounceMode::kTable);
+      begin = end;
+      while (begin < n_ && t_at(begin) <= tb + guard) ++begin;
+      kw_prior = r.physics.ball.k_magnus_per_rad * after.w_radps;
+      continue;
     }
     best = c;
     u.post_bounce = seg > 0;
@@ -119,6 +136,7 @@ RefiningPredictor::Update RefiningPredictor::Predict() noexcept {
     while (begin < n_ && t_at(begin) <= c.t_bounce_ms + guard) ++begin;
     kw_prior = r.physics.ball.k_magnus_per_rad * c.after_bounce.w_radps;
   }
+  if (!best.ok) return u;
   u.ok = true;
   u.prediction.ok = true;
   u.prediction.x_hp_cm = best.x_cm;
