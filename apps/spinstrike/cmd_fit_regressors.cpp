@@ -13,6 +13,7 @@ void RegisterFitRegressors(CLI::App& app, Runner& runner) {
     std::string dataset, out, report, physics, features, primary = "hybrid";
     double test_fraction = 0.23, y_hp = table::kDefaultHittingPlaneYCm, deadline_ms = 100.0, kw_along_sd = 0.0,
            kw_vertical_sd = 0.0;
+    std::string position_sd = "auto";
     long long seed = 1;
     int folds = 5, min_throws = 30;
     bool robust = false, no_hybrid = false;
@@ -49,6 +50,10 @@ void RegisterFitRegressors(CLI::App& app, Runner& runner) {
   sub->add_option("--kw-prior-vertical-sd", args->kw_vertical_sd,
                   "Physics estimator: prior sd (1/s) of the vertical k_M w (sidespin; 0: as the other components)")
       ->check(CLI::Range(0.0, 10.0));
+  sub->add_option("--position-sd-cm", args->position_sd,
+                  "Physics estimator: noise of the points per axis (cm), weighed against its spin prior; auto "
+                  "(default): measured on the dataset (median fit_rms_cm / sqrt(3))")
+      ->check(CLI::IsMember({"auto"}) | CLI::Range(0.01, 10.0));
   sub->add_flag("--robust", args->robust, "Huber fits (Ceres) instead of least squares");
   sub->add_flag("--no-hybrid", args->no_hybrid, "Fit the paper models only (no points file needed)");
   AddCommonOptions(*sub, args->common);
@@ -66,6 +71,8 @@ void RegisterFitRegressors(CLI::App& app, Runner& runner) {
       o.refine.deadline_ms = args->deadline_ms;
       o.estimator.kw_prior_along_sd_per_s = args->kw_along_sd;
       o.estimator.kw_prior_vertical_sd_per_s = args->kw_vertical_sd;
+      o.position_sd_from_data = args->position_sd == "auto";
+      if (!o.position_sd_from_data) o.estimator.position_sd_cm = std::stod(args->position_sd);
       PredictorKindFromString(args->primary, &o.primary);
       if (!args->features.empty()) {
         std::stringstream ss(args->features);

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "sim_dataset.hpp"
@@ -57,6 +59,47 @@ TEST(FitRegressorsCli, WritesRegressorsAndAReportThenEvaluateWritesPredictions) 
   EXPECT_NE(md.find("Spin classification"), std::string::npos);
   EXPECT_TRUE(fs::exists(rep + "/refine_err_vs_ttc.png"));
   EXPECT_TRUE(fs::exists(rep + "/z_pred_vs_actual.png"));
+}
+
+// The physics estimator's noise: measured on the dataset by default (median fit_rms_cm /
+// sqrt(3): ~0.93 cm on the bundled real flights at 60 fps), kept when the dataset cannot
+// tell (no fit_rms_cm column) or when given; anything else is a usage error.
+TEST(FitRegressorsCli, TheEstimatorNoiseIsMeasuredOnTheDatasetUnlessGiven) {
+  const std::string real = Temp("lfg.csv");
+  RunResult r = Spinstrike("extract-dataset --positions " + std::string(SPINSTRIKE_SOURCE_DIR) +
+                           "/data/real/lfg-launcher/positions.csv --frame-rate 60 --y-hp 20 --out " + real + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto ds = spinstrike::ReadDataset(real);
+  ASSERT_TRUE(ds.ok()) << ds.error().message;
+  std::vector<double> rms;
+  for (const auto& row : ds->rows) rms.push_back(ds->Extra(row, "fit_rms_cm"));
+  std::nth_element(rms.begin(), rms.begin() + static_cast<long>(rms.size() / 2), rms.end());
+  const double expected = rms[rms.size() / 2] / std::sqrt(3.0);
+  const std::string regs = Temp("regs_noise.yml"), rep = Temp("report_noise");
+  r = Spinstrike("fit-regressors --dataset " + real + " --y-hp 20 --min-throws 20 --no-hybrid --out " + regs +
+                 " --report " + rep + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto file = spinstrike::LoadRegressors(regs);
+  ASSERT_TRUE(file.ok()) << file.error().message;
+  EXPECT_NEAR(file->regs.estimator.position_sd_cm, expected, 1e-9);
+  EXPECT_GT(expected, 0.7);  // real points scatter ~1 cm per axis (the simulator's ~0.4)
+  EXPECT_NE(ReadFile(rep + "/fit-regressors.md")->find("measured: median fit_rms_cm"), std::string::npos);
+  // A dataset without the column (the test fixture's) keeps the estimator's default.
+  r = Spinstrike("fit-regressors --dataset " + Dataset() + " --out " + regs + " --report " + rep + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  file = spinstrike::LoadRegressors(regs);
+  ASSERT_TRUE(file.ok()) << file.error().message;
+  EXPECT_EQ(file->regs.estimator.position_sd_cm, spinstrike::EstimatorOptions{}.position_sd_cm);
+  EXPECT_NE(ReadFile(rep + "/fit-regressors.md")->find("no fit_rms_cm column"), std::string::npos);
+  r = Spinstrike("fit-regressors --dataset " + Dataset() + " --out " + regs + " --position-sd-cm 0.5 --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  file = spinstrike::LoadRegressors(regs);
+  ASSERT_TRUE(file.ok()) << file.error().message;
+  EXPECT_EQ(file->regs.estimator.position_sd_cm, 0.5);
+  r = Spinstrike("fit-regressors --dataset " + Dataset() + " --out " + Temp("never.yml") + " --position-sd-cm fast");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--position-sd-cm"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(Temp("never.yml")));
 }
 
 TEST(EvaluateDatasetCli, RunsThePapersEquationsFromTheShippedConfig) {

@@ -1,7 +1,9 @@
 // fit-regressors: the paper's Eq. 7/8 per spin class and the hybrid models, with a seeded
 // train/test split, k-fold CV and error scores.
+#include <algorithm>
 #include <cmath>
 #include <set>
+#include <sstream>
 
 #include "spinstrike/fit.hpp"
 
@@ -80,6 +82,23 @@ Result<RegressorsFile> FitRegressors(const Dataset& ds, const ThrowPoints* point
   regs.y_hp_cm = o.y_hp_cm;
   regs.physics = o.physics;
   regs.estimator = o.estimator;
+  file.estimator_source = "given";
+  if (o.position_sd_from_data) {
+    std::vector<double> rms;
+    for (const DatasetRow& row : ds.rows)
+      if (const double v = ds.Extra(row, "fit_rms_cm"); std::isfinite(v) && v > 0) rms.push_back(v);
+    if (rms.size() >= 5) {
+      auto mid = rms.begin() + static_cast<long>(rms.size() / 2);
+      std::nth_element(rms.begin(), mid, rms.end());
+      regs.estimator.position_sd_cm = std::clamp(*mid / std::sqrt(3.0), 0.05, 10.0);
+      std::ostringstream ss;
+      ss.precision(3);
+      ss << "measured: median fit_rms_cm " << *mid << " cm over " << rms.size() << " throws / sqrt(3)";
+      file.estimator_source = ss.str();
+    } else {
+      file.estimator_source = "given (the dataset has no fit_rms_cm column to measure it from)";
+    }
+  }
   regs.refine = o.refine;
   regs.none_uses = SpinClass::kTop;
   file.physics_source = o.physics_source;

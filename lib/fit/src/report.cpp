@@ -23,7 +23,9 @@ Status WriteFitReport(const std::string& dir, const RegressorsFile& f, const Dat
   md.Paragraph("Dataset `" + f.dataset + "` (fnv1a64 " + f.dataset_hash + ", " + std::to_string(ds.rows.size()) +
                " throws). Split: test fraction " + Fixed(f.test_fraction, 2) + ", seed " + std::to_string(f.seed) +
                ", " + std::to_string(f.folds) + "-fold CV on the training set, " + (f.robust ? "Huber" : "least-squares") +
-               " fits. Physics constants: " + f.physics_source + ". Errors: mean |error| ± sd of the signed error (n).");
+               " fits. Physics constants: " + f.physics_source + ". Physics estimator noise: position_sd_cm " +
+               Fixed(f.regs.estimator.position_sd_cm, 3) + " (" + (f.estimator_source.empty() ? "given" : f.estimator_source) +
+               "). Errors: mean |error| ± sd of the signed error (n).");
   std::vector<std::vector<std::string>> rows;
   for (const auto& [k, v] : f.counts) rows.push_back({k, std::to_string(v)});
   md.Table({"count", "throws"}, rows);

@@ -193,6 +193,10 @@ struct RegressorFitOptions {
   PhysicsParams physics;
   std::string physics_source = "defaults (PHYSICS.md)";
   EstimatorOptions estimator;
+  // Measure estimator.position_sd_cm on the dataset instead: the median of its fit_rms_cm
+  // column (the point-11 fit's residual rms over the three axes) / sqrt(3), the noise of
+  // this rig's points (kept as given when the column is missing).
+  bool position_sd_from_data = false;
   RefineOptions refine;
   Violations Validate() const;
 };

@@ -93,6 +93,7 @@ struct RegressorsFile {
   Provenance provenance;
   std::string dataset, dataset_hash;  // the fit's dataset and its fnv1a-64 hash
   std::string physics_source;         // where the physics constants came from
+  std::string estimator_source;       // where estimator.position_sd_cm came from (the fit run's; not stored)
   double test_fraction = 0;
   std::uint64_t seed = 0;
   int folds = 0;
