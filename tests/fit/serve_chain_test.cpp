@@ -68,7 +68,8 @@ TEST(ServeChain, TheRefinedPredictorFollowsServedBallsThroughEveryBounce) {
   std::printf("%s", r.out.c_str());
   // Test throws of the fit's split against the exact crossings (seed 3). Backspin serves are
   // slow (60-220 cm/s at the plane) and bounce up to several times: their T_h is loose.
-  // Measured: top 0.39 cm / 1.85 ms / 0.54 cm, back 0.83 cm / 16.7 ms / 0.96 cm.
+  // Measured: top 0.38 cm / 1.86 ms / 0.34 cm, back 0.63 cm / 10.0 ms / 0.25 cm (with the
+  // estimator noise fixed at 0.3 cm: top 0.39 / 1.85 / 0.54, back 0.83 / 16.7 / 0.96).
   EXPECT_LT(Figure(r.out, "top", "refined", "z"), 0.6);
   EXPECT_LT(Figure(r.out, "top", "refined", "x"), 0.8);
   EXPECT_LT(Figure(r.out, "top", "refined", "T_h"), 2.5);
