@@ -168,7 +168,7 @@ std::string Stat(const ErrorStats& s, int decimals) {
 }
 
 // Per-throw x decomposition values.
-constexpr int kConstantViews = 5;
+constexpr int kConstantViews = XDecompositionRow::kConstantViews;
 
 struct XThrow {
   double exact, no_gyro, no_heading, no_side, wy;

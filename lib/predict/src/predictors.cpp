@@ -38,6 +38,7 @@ void RefiningPredictor::Reset() noexcept {
   have_feature_prediction_ = false;
   pre_ = FlightEstimate{};
   t_bounce_ms_.fill(0.0);
+  segments_.fill(SegmentFit{});
   latest_ = Update{};
 }
 
@@ -92,6 +93,7 @@ RefiningPredictor::Update RefiningPredictor::Predict() noexcept {
     int end = begin;
     while (end < n_ && (!(t_bounce > 0) || t_at(end) < t_bounce - guard)) ++end;
     FlightEstimate e;
+    PlaneCrossing c;
     if (seg == 0) {
       if (end >= 3 && (end != pre_.points || !pre_.ok)) {
         const FlightEstimate fit = EstimateFlight(r.physics, points_.data(), end, r.estimator);
@@ -99,15 +101,23 @@ RefiningPredictor::Update RefiningPredictor::Predict() noexcept {
       }
       if (!pre_.ok) return u;
       e = pre_;
+      c = PropagateToPlane(r.physics, e.state, e.t_ms, r.y_hp_cm, 1.0, 2000.0, kPredictionBounce);
     } else {
       if (end - begin < r.refine.min_post_bounce_points) break;
-      EstimatorOptions o = r.estimator;
-      o.kw_prior_per_s = kw_prior;
-      e = EstimateFlight(r.physics, points_.data() + begin, end - begin, o);
-      if (!e.ok) break;
+      SegmentFit& sf = segments_[static_cast<size_t>(seg)];
+      if (sf.begin != begin || sf.end != end || sf.kw_prior != kw_prior) {
+        EstimatorOptions o = r.estimator;
+        o.kw_prior_per_s = kw_prior;
+        sf.begin = begin;
+        sf.end = end;
+        sf.kw_prior = kw_prior;
+        sf.fit = EstimateFlight(r.physics, points_.data() + begin, end - begin, o);
+        sf.crossing = sf.fit.ok ? PropagateToPlane(r.physics, sf.fit.state, sf.fit.t_ms, r.y_hp_cm) : PlaneCrossing{};
+      }
+      if (!sf.fit.ok) break;
+      e = sf.fit;
+      c = sf.crossing;
     }
-    const PlaneCrossing c = PropagateToPlane(r.physics, e.state, e.t_ms, r.y_hp_cm, 1.0, 2000.0,
-                                             seg == 0 ? kPredictionBounce : BounceMode::kTable);
     if (!c.ok) {
       // The model flight misses the plane after a bounce (its bounce turns a backspin ball
       // back, or a later model bounce falls off the table's outline): the bounce itself is

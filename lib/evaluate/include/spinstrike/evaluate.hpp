@@ -167,7 +167,8 @@ struct XDecompositionRow {
   // The ball's own constants unknown: the true state and spin at point 11 propagated with the
   // scenario's constants instead of the throw's (0 without ball_to_ball), mean |error| of
   // (z cm, T_h ms, x cm): all constants, then k_D, k_M, e, mu alone.
-  std::array<Eigen::Vector3d, 5> population{};
+  static constexpr int kConstantViews = 5;  // all, k_D, k_M, e, mu
+  std::array<Eigen::Vector3d, kConstantViews> population{};
   std::map<std::string, std::pair<double, double>> predictors;  // name -> (mean |error|, minus no_gyro)
   double wy_sd_rad_s = 0;              // population sd of the true launch w_y
   double hybrid_corr = 0;              // corr(hybrid x error, no_gyro x error); NaN without hybrid

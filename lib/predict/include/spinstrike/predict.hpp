@@ -279,6 +279,15 @@ class RefiningPredictor {
   FlightEstimate pre_;  // latest pre-bounce fit
   // Bounce s as segment s's latest fit predicts it (0: none known).
   std::array<double, kMaxSegments> t_bounce_ms_{};
+  // The latest fit of each later segment and its crossing, for its points [begin, end) and
+  // prior: refitted only when those change (a segment before the latest bounce stops changing).
+  struct SegmentFit {
+    int begin = -1, end = -1;
+    Eigen::Vector3d kw_prior = Eigen::Vector3d::Zero();
+    FlightEstimate fit;
+    PlaneCrossing crossing;
+  };
+  std::array<SegmentFit, kMaxSegments> segments_{};
   Update latest_;
 };
 
