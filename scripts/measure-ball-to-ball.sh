@@ -9,7 +9,8 @@
 #
 #   scripts/measure-ball-to-ball.sh [--train N] [--test N] [--seed S] [--scenario FILE]...
 #
-# Environment: BUILD (default build), OUT (default ${TMPDIR:-/tmp}/spinstrike-ball-to-ball).
+# Environment: BUILD (default build), OUT (default ${TMPDIR:-/tmp}/spinstrike-ball-to-ball),
+# FIT_ARGS (extra fit-regressors options, e.g. "--bounce nakashima" for the baseline).
 # CPU: ~3 min per scenario at the defaults (600 training, 300 test throws).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -26,7 +27,7 @@ while [ $# -gt 0 ]; do
     --test) test="$2"; shift 2 ;;
     --seed) seed="$2"; shift 2 ;;
     --scenario) scenarios+=("$2"); shift 2 ;;
-    -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
     *) echo "measure-ball-to-ball.sh: unknown argument $1 (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -41,7 +42,7 @@ for sc in "${scenarios[@]}"; do
   "$BIN" simulate --config "$sc" --out "$D/train" --throws "$train" --seed 1 --quiet
   "$BIN" extract-dataset --positions "$D/train/positions.csv" --out "$D/train.csv" --quiet
   "$BIN" fit-physics --positions "$D/train/positions.csv" --out "$D/physics.yml" --report "$D/physics" --quiet
-  "$BIN" fit-regressors --dataset "$D/train.csv" --physics "$D/physics.yml" --out "$D/regressors.yml" --quiet
+  "$BIN" fit-regressors --dataset "$D/train.csv" --physics "$D/physics.yml" --out "$D/regressors.yml" --quiet ${FIT_ARGS:-}
   "$BIN" simulate --config "$sc" --out "$D/test" --throws "$test" --seed "$seed" --quiet
   "$BIN" extract-dataset --positions "$D/test/positions.csv" --out "$D/test.csv" --quiet
   "$BIN" evaluate-dataset --dataset "$D/test.csv" --regressors "$D/regressors.yml" --predictions "$D/predictions.csv" \

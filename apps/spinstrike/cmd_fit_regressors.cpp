@@ -13,9 +13,9 @@ void RegisterFitRegressors(CLI::App& app, Runner& runner) {
     std::string dataset, out, report, physics, features, primary = "hybrid";
     double test_fraction = 0.23, y_hp = table::kDefaultHittingPlaneYCm, deadline_ms = 100.0, kw_along_sd = 0.0,
            kw_vertical_sd = 0.0;
-    std::string position_sd = "auto";
+    std::string position_sd = "auto", bounce = "learned";
     long long seed = 1;
-    int folds = 5, min_throws = 30;
+    int folds = 5, min_throws = 30, min_bounces = 12;
     bool robust = false, no_hybrid = false;
     CommonOptions common;
   };
@@ -54,6 +54,13 @@ void RegisterFitRegressors(CLI::App& app, Runner& runner) {
                   "Physics estimator: noise of the points per axis (cm), weighed against its spin prior; auto "
                   "(default): measured on the dataset (median fit_rms_cm / sqrt(3))")
       ->check(CLI::IsMember({"auto"}) | CLI::Range(0.01, 10.0));
+  sub->add_option("--bounce", args->bounce,
+                  "Table bounce of the physics predictors: learned (default: the Nakashima bounce corrected per table "
+                  "half from the training throws' own bounces) or nakashima")
+      ->check(CLI::IsMember({"learned", "nakashima"}));
+  sub->add_option("--min-bounces", args->min_bounces,
+                  "Fewest training bounces on a table half for its learned correction (else Nakashima there)")
+      ->check(CLI::Range(8, 1000000));
   sub->add_flag("--robust", args->robust, "Huber fits (Ceres) instead of least squares");
   sub->add_flag("--no-hybrid", args->no_hybrid, "Fit the paper models only (no points file needed)");
   AddCommonOptions(*sub, args->common);
@@ -71,6 +78,8 @@ void RegisterFitRegressors(CLI::App& app, Runner& runner) {
       o.refine.deadline_ms = args->deadline_ms;
       o.estimator.kw_prior_along_sd_per_s = args->kw_along_sd;
       o.estimator.kw_prior_vertical_sd_per_s = args->kw_vertical_sd;
+      o.learn_bounce = args->bounce == "learned";
+      o.min_bounces = args->min_bounces;
       o.position_sd_from_data = args->position_sd == "auto";
       if (!o.position_sd_from_data) o.estimator.position_sd_cm = std::stod(args->position_sd);
       PredictorKindFromString(args->primary, &o.primary);
@@ -123,6 +132,7 @@ void RegisterFitRegressors(CLI::App& app, Runner& runner) {
         if (s.test.n > 0)
           std::cout << "  " << key << ": test mean |error| " << s.test.mae << " (sd " << s.test.sd << ", n " << s.test.n
                     << ")\n";
+      std::cout << "  bounce: " << file->bounce_source << "\n";
       std::cout << "wrote: " << args->out << (args->report.empty() ? "" : " " + JoinPath(args->report, "fit-regressors.md"))
                 << std::endl;
       return kExitOk;

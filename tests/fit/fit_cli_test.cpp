@@ -102,6 +102,45 @@ TEST(FitRegressorsCli, TheEstimatorNoiseIsMeasuredOnTheDatasetUnlessGiven) {
   EXPECT_FALSE(fs::exists(Temp("never.yml")));
 }
 
+// The learned bounce on the real flights: fitted per half from the training throws, reported,
+// and measurably closer to the measured outgoing velocity than Nakashima on the test throws;
+// --bounce nakashima leaves it out; a bad value is a usage error.
+TEST(FitRegressorsCli, LearnsTheRealLaunchersBounceOnTheTrainingThrows) {
+  const std::string real = Temp("lfg_bounce.csv");
+  RunResult r = Spinstrike("extract-dataset --positions " + std::string(SPINSTRIKE_SOURCE_DIR) +
+                           "/data/real/lfg-launcher/positions.csv --frame-rate 60 --y-hp 20 --out " + real + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string regs = Temp("regs_bounce.yml"), rep = Temp("report_bounce");
+  r = Spinstrike("fit-regressors --dataset " + real + " --y-hp 20 --min-throws 20 --out " + regs + " --report " + rep);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("bounce: learned"), std::string::npos) << r.out;
+  auto file = spinstrike::LoadRegressors(regs);
+  ASSERT_TRUE(file.ok()) << file.error().message;
+  for (int h = 0; h < spinstrike::kTableHalfCount; ++h) {
+    const spinstrike::BounceScores& b = file->bounce_scores[static_cast<size_t>(h)];
+    std::printf("%s half: %d train / %d test bounces, test |v after| rms nakashima %.1f -> learned %.1f cm/s, gap %.2f cm\n",
+                spinstrike::ToString(static_cast<spinstrike::TableHalf>(h)), b.train_n, b.test_n, b.test_nakashima_cm_s,
+                b.test_learned_cm_s, b.contact_gap_cm);
+    EXPECT_TRUE(file->regs.learned_bounce[static_cast<size_t>(h)].active);
+    EXPECT_GE(b.test_n, 10);
+    EXPECT_LT(b.test_learned_cm_s, 0.8 * b.test_nakashima_cm_s);
+  }
+  EXPECT_NE(ReadFile(rep + "/fit-regressors.md")->find("The table bounce the refinement uses"), std::string::npos);
+  r = Spinstrike("fit-regressors --dataset " + real + " --y-hp 20 --min-throws 20 --bounce nakashima --out " + regs +
+                 " --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  file = spinstrike::LoadRegressors(regs);
+  ASSERT_TRUE(file.ok()) << file.error().message;
+  EXPECT_FALSE(file->regs.learned_bounce[0].active || file->regs.learned_bounce[1].active);
+  r = Spinstrike("fit-regressors --dataset " + real + " --out " + Temp("never_b.yml") + " --bounce rubber");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--bounce"), std::string::npos) << r.err;
+  r = Spinstrike("fit-regressors --dataset " + real + " --out " + Temp("never_b.yml") + " --min-bounces 3");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--min-bounces"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(Temp("never_b.yml")));
+}
+
 TEST(EvaluateDatasetCli, RunsThePapersEquationsFromTheShippedConfig) {
   const std::string pred = Temp("paper_pred.csv");
   const RunResult r = Spinstrike("evaluate-dataset --dataset " + Dataset() + " --regressors " + SPINSTRIKE_SOURCE_DIR +

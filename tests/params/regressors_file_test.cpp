@@ -1,6 +1,7 @@
 // regressors.yml / physics.yml: the paper's Eq. 9-12 file, round trips and bad files.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "spinstrike/params.hpp"
@@ -69,6 +70,35 @@ TEST(RegressorsFile, RoundTripsThroughSaveAndLoad) {
   EXPECT_DOUBLE_EQ(back->regs.estimator.kw_prior_vertical_sd_per_s, 0.02);
 }
 
+// The learned bounce: coefficients, activity and scores round trip; an inactive half keeps
+// no coefficients.
+TEST(RegressorsFile, RoundTripsTheLearnedBounce) {
+  auto file = LoadRegressors(kPaperFile);
+  ASSERT_TRUE(file.ok());
+  BounceCorrection& c = file->regs.learned_bounce[static_cast<size_t>(TableHalf::kRobot)];
+  c.active = true;
+  c.bounces = 40;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 7; ++j) c.coef(i, j) = 0.01 * (7 * i + j) - 0.1;
+  file->bounce_source = "learned";
+  file->bounce_scores[0].test_learned_cm_s = 12.5;
+  file->bounce_scores[1].test_nakashima_cm_s = std::nan("");
+  const std::string path = Temp("bounce.yml");
+  ASSERT_TRUE(SaveRegressors(path, *file).ok());
+  auto back = LoadRegressors(path);
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  const BounceCorrection& b = back->regs.learned_bounce[0];
+  EXPECT_TRUE(b.active);
+  EXPECT_EQ(b.bounces, 40);
+  EXPECT_TRUE(b.coef.isApprox(c.coef, 1e-15));
+  EXPECT_FALSE(back->regs.learned_bounce[1].active);
+  EXPECT_EQ(back->bounce_source, "learned");
+  EXPECT_DOUBLE_EQ(back->bounce_scores[0].test_learned_cm_s, 12.5);
+  EXPECT_TRUE(std::isnan(back->bounce_scores[1].test_nakashima_cm_s));
+  // The point-11 physics is untouched: the refinement alone applies the learned bounce.
+  EXPECT_FALSE(back->regs.physics.bounce[0].active);
+}
+
 void ExpectLoadError(const std::string& text, const std::string& name, const std::string& expected) {
   const std::string path = Temp(name);
   ASSERT_TRUE(WriteFileAtomically(path, text).ok());
@@ -99,6 +129,38 @@ TEST(RegressorsFile, RejectsUnknownFeaturesWrongCoefficientCountsAndMissingClass
   ExpectLoadError(t, "noback.yml", "models.back: missing");
   t = PaperText() + "typo_key: 1\n";
   ExpectLoadError(t, "typo.yml", "typo_key: unknown key");
+}
+
+TEST(RegressorsFile, RejectsABadLearnedBounceNamingTheKey) {
+  const std::string ok = "bounce:\n   robot:\n      active: 1\n      bounces: 20\n      coef: [ " +
+                         [] {
+                           std::string c;
+                           for (int i = 0; i < 21; ++i) c += std::string(i ? ", " : "") + "0.01";
+                           return c;
+                         }() + " ]\n";
+  {
+    const std::string path = Temp("bounce_ok.yml");
+    ASSERT_TRUE(WriteFileAtomically(path, PaperText() + ok).ok());
+    auto f = LoadRegressors(path);
+    ASSERT_TRUE(f.ok()) << f.error().message;
+    EXPECT_TRUE(f->regs.learned_bounce[0].active);
+    EXPECT_DOUBLE_EQ(f->regs.learned_bounce[0].coef(2, 6), 0.01);
+  }
+  std::string t = ok;
+  t.replace(t.find("0.01, "), 6, "");
+  ExpectLoadError(PaperText() + t, "bounce_count.yml", "bounce.robot.coef: expected 21 numbers");
+  t = ok;
+  t.replace(t.find("0.01"), 4, "99.0");
+  ExpectLoadError(PaperText() + t, "bounce_big.yml", "bounce.robot.coef: expected |values| <= 20");
+  t = ok;
+  t.replace(t.find("0.01"), 4, ".nan");
+  ExpectLoadError(PaperText() + t, "bounce_nan.yml", "bounce.robot.coef");
+  t = ok;
+  t.replace(t.find("active: 1"), 9, "active: 3");
+  ExpectLoadError(PaperText() + t, "bounce_active.yml", "bounce.robot.active: expected 0 or 1");
+  ExpectLoadError(PaperText() + "bounce:\n   middle:\n      active: 0\n", "bounce_half.yml",
+                  "bounce.middle: unknown key");
+  ExpectLoadError(PaperText() + "bounce: 3\n", "bounce_scalar.yml", "bounce: expected a map");
 }
 
 TEST(PhysicsFile, RoundTripsAndRejectsOutOfRangeConstants) {

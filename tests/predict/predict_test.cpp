@@ -133,6 +133,48 @@ TEST(PropagateToPlane, FirstBounceOutsideTheTableOnlyWhenAsked) {
   EXPECT_EQ(a.t_ms, b.t_ms);
 }
 
+// A ball whose centre meets the table's plane within one radius of the side edge touches the
+// table and bounces; one further out falls past it.
+TEST(PropagateToPlane, AnEdgeBallBouncesAndABallPastTheEdgeFalls) {
+  const PhysicsParams p = Physics();
+  auto landing_at = [&](double past_edge_m) {
+    BallState s;
+    s.p_m = {0.5 * p.geometry.width_m + past_edge_m, 1.0, 0.10};
+    s.v_mps = {0.0, -3.0, -1.0};
+    return PropagateToPlane(p, s, 0.0, 20.0, 1.0);
+  };
+  EXPECT_GE(landing_at(0.01).bounces, 1);
+  EXPECT_GE(landing_at(-0.01).bounces, 1);
+  EXPECT_EQ(landing_at(0.03).bounces, 0);
+}
+
+TEST(ApplyTableBounce, IsNakashimaUnlessTheHalfHasACorrection) {
+  PhysicsParams p = Physics();
+  BallState robot_half;
+  robot_half.p_m = {0.1, 0.8, p.ball.radius_m};
+  robot_half.v_mps = {0.2, -4.0, -2.5};
+  robot_half.w_radps = {150, 10, -20};
+  BallState launcher_half = robot_half;
+  launcher_half.p_m.y() = 2.0;
+  const BallState naka = TableBounce(p.table, p.ball.radius_m, robot_half).state;
+  EXPECT_EQ(ApplyTableBounce(p, robot_half).v_mps, naka.v_mps);
+  BounceCorrection& c = p.bounce[static_cast<size_t>(TableHalf::kRobot)];
+  c.active = true;
+  c.coef(0, 0) = 0.1;   // +0.1 m/s sideways
+  c.coef(1, 2) = 0.05;  // + 0.05 vy
+  const BallState corrected = ApplyTableBounce(p, robot_half);
+  EXPECT_NEAR(corrected.v_mps.x() - naka.v_mps.x(), 0.1, 1e-12);
+  EXPECT_NEAR(corrected.v_mps.y() - naka.v_mps.y(), 0.05 * robot_half.v_mps.y(), 1e-12);
+  EXPECT_EQ(corrected.v_mps.z(), naka.v_mps.z());
+  EXPECT_EQ(corrected.w_radps, naka.w_radps);  // the spin stays Nakashima's
+  EXPECT_EQ(ApplyTableBounce(p, launcher_half).v_mps, TableBounce(p.table, p.ball.radius_m, launcher_half).state.v_mps);
+  // A correction that would keep the ball in the table is not applied.
+  c.coef(2, 0) = -10.0;
+  EXPECT_EQ(ApplyTableBounce(p, robot_half).v_mps, naka.v_mps);
+  EXPECT_EQ(HalfAt(p.geometry, launcher_half.p_m), TableHalf::kLauncher);
+  EXPECT_STREQ(ToString(TableHalf::kLauncher), "launcher");
+}
+
 std::vector<WorldPoint> Sample(const FlightPath& path, int n, double noise_cm, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> normal(0.0, 1.0);

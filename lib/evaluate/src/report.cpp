@@ -65,8 +65,11 @@ Status WriteEvaluationReport(const std::string& dir, const std::vector<ThrowEval
                "`physics` = drag + Magnus fit of points 1.." +
                std::to_string(regs.regs.feature_point) + " through the Nakashima bounce; `hybrid` = linear models on "
                "physics-informed features; `refined` = progressive refinement committed " +
-               Fixed(regs.regs.refine.deadline_ms, 0) + " ms before the predicted contact. Primary predictor: " +
-               ToString(regs.regs.primary) + ".");
+               Fixed(regs.regs.refine.deadline_ms, 0) + " ms before the predicted contact, through the bounce " +
+               (regs.regs.learned_bounce[0].active || regs.regs.learned_bounce[1].active
+                    ? "the fit learned from its training throws (" + regs.bounce_source + ")"
+                    : std::string("of Nakashima")) +
+               ". Primary predictor: " + ToString(regs.regs.primary) + ".");
   md.Paragraph("`mean` is the leave-one-out mean baseline: every throw predicted by the mean label of the other "
                "training throws of its class (of the other throws of its class when there is no training split).");
   const char* quantity[] = {"z_hp (cm)", "T_h (ms)", "x_hp (cm)"};

@@ -66,6 +66,7 @@ Violations RegressorFitOptions::Validate() const {
   if (!(test_fraction >= 0.0 && test_fraction < 0.9)) v.push_back("test fraction must be in [0, 0.9)");
   if (folds != 0 && (folds < 2 || folds > 50)) v.push_back("folds must be 0 (no CV) or 2..50");
   if (min_class_throws < 8) v.push_back("min throws per class must be >= 8");
+  if (min_bounces < 8) v.push_back("min bounces per table half must be >= 8");
   if (!(huber_z_cm > 0 && huber_t_ms > 0 && huber_x_cm > 0)) v.push_back("Huber scales must be > 0");
   Append(&v, "estimator.", estimator.Validate());
   Append(&v, "refine.", refine.Validate());
@@ -110,13 +111,49 @@ Result<RegressorsFile> FitRegressors(const Dataset& ds, const ThrowPoints* point
   file.robust = o.robust;
   const std::vector<Feature>& paper_features = o.paper_features.empty() ? PaperFeatures() : o.paper_features;
 
-  // Features of every throw.
-  std::map<int, Sample> samples;
+  // Each class's throws and their split (seeded per class).
   std::array<std::vector<int>, kSpinClassCount> ids;
-  int physics_failed = 0;
   for (const DatasetRow& row : ds.rows) {
     SpinClass spin = SpinClass::kNone;
     SpinClassFromString(row.spin, &spin);  // ReadDataset accepts only top, back and none
+    ids[static_cast<size_t>(spin)].push_back(row.throw_id);
+  }
+  std::array<Split, kSpinClassCount> splits;
+  for (int c = 0; c < kSpinClassCount; ++c)
+    splits[static_cast<size_t>(c)] =
+        SplitIds(ids[static_cast<size_t>(c)], o.test_fraction, o.seed * 1000003ULL + static_cast<std::uint64_t>(c));
+  auto fitted = [&](int c) { return static_cast<int>(ids[static_cast<size_t>(c)].size()) >= o.min_class_throws; };
+
+  // The rig's table bounce (used by the refinement), from the training throws of the fitted
+  // classes.
+  file.bounce_source = "nakashima (the physics constants' e and mu)";
+  if (o.hybrid && o.learn_bounce) {
+    std::vector<MeasuredBounce> train_b, test_b;
+    for (int c = 0; c < kSpinClassCount; ++c) {
+      if (!fitted(c)) continue;
+      for (int pass = 0; pass < 2; ++pass)
+        for (int id : pass == 0 ? splits[static_cast<size_t>(c)].train : splits[static_cast<size_t>(c)].test) {
+          auto it = points->find(id);
+          if (it == points->end()) continue;  // reported below
+          const std::vector<MeasuredBounce> m = MeasureBounces(regs.physics, regs.estimator, id, it->second);
+          (pass == 0 ? train_b : test_b).insert((pass == 0 ? train_b : test_b).end(), m.begin(), m.end());
+        }
+    }
+    file.bounce_scores = FitBounceCorrections(regs.physics, train_b, test_b, o.min_bounces, &regs.learned_bounce);
+    std::ostringstream ss;
+    ss << "learned from the training throws' bounces";
+    for (int h = 0; h < kTableHalfCount; ++h) {
+      const BounceCorrection& b = regs.learned_bounce[static_cast<size_t>(h)];
+      ss << (h ? ", " : ": ") << ToString(static_cast<TableHalf>(h)) << " half "
+         << (b.active ? std::to_string(b.bounces) + " bounces" : "nakashima (" + std::to_string(file.bounce_scores[static_cast<size_t>(h)].train_n) + " bounces, fewer than " + std::to_string(o.min_bounces) + " or no gain)");
+    }
+    file.bounce_source = ss.str();
+  }
+
+  // Features of every throw.
+  std::map<int, Sample> samples;
+  int physics_failed = 0;
+  for (const DatasetRow& row : ds.rows) {
     const PlaneFeatures f{row.x2,   row.y2,   row.z2,   row.x11,  row.y11,    row.z11,
                           row.vx11, row.vy11, row.vz11, row.az11, row.az_vy11};
     Sample s;
@@ -135,7 +172,6 @@ Result<RegressorsFile> FitRegressors(const Dataset& ds, const ThrowPoints* point
       s.x = MakeFeatures(f, o.y_hp_cm, nullptr);
     }
     samples[row.throw_id] = s;
-    ids[static_cast<size_t>(spin)].push_back(row.throw_id);
   }
   file.counts["physics_failed"] = physics_failed;
 
@@ -149,7 +185,7 @@ Result<RegressorsFile> FitRegressors(const Dataset& ds, const ThrowPoints* point
       return Error{ds.path + ": spin class '" + cls + "' has " + std::to_string(count) + " throws, fewer than the " +
                    std::to_string(o.min_class_throws) + " needed to fit its models (--min-throws)"};
     }
-    const Split split = SplitIds(ids[static_cast<size_t>(c)], o.test_fraction, o.seed * 1000003ULL + static_cast<std::uint64_t>(c));
+    const Split& split = splits[static_cast<size_t>(c)];
     file.split[cls + "_train"] = split.train;
     file.split[cls + "_test"] = split.test;
     file.counts[cls + "_train"] = static_cast<int>(split.train.size());

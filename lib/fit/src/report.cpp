@@ -54,6 +54,29 @@ Status WriteFitReport(const std::string& dir, const RegressorsFile& f, const Dat
     }
     md.Table({"model", "train", "test", "CV mae ± sd over folds"}, score_rows);
   }
+  md.Heading(2, "The table bounce the refinement uses");
+  md.Paragraph(
+      "Bounce: " + (f.bounce_source.empty() ? std::string("nakashima") : f.bounce_source) +
+      ". Each bounce is measured in a throw's points (drag + Magnus fits of the points on either side, met at the "
+      "contact); the correction of Nakashima's outgoing velocity is a ridge regression on the incoming velocity "
+      "and spin per half of the table (docs/predict.md). rms |v after − measured| in cm/s: with Nakashima alone "
+      "and with the correction (training bounces: leave-one-out). Contact gap: median height of the "
+      "post-bounce flight's ball bottom at the moment the pre-bounce flight meets the table (a table plane "
+      "that is not at z = 0, or a bounce the flight model does not follow).");
+  std::vector<std::vector<std::string>> bounce_rows;
+  for (int h = 0; h < kTableHalfCount; ++h) {
+    const BounceScores& b = f.bounce_scores[static_cast<size_t>(h)];
+    const bool active = f.regs.learned_bounce[static_cast<size_t>(h)].active;
+    auto cell = [](double v) { return std::isfinite(v) ? Fixed(v, 1) : std::string("—"); };
+    bounce_rows.push_back({ToString(static_cast<TableHalf>(h)), active ? "learned" : "nakashima",
+                           std::to_string(b.train_n) + " / " + std::to_string(b.test_n),
+                           cell(b.train_nakashima_cm_s) + " / " + cell(b.train_learned_cm_s),
+                           cell(b.test_nakashima_cm_s) + " / " + cell(b.test_learned_cm_s),
+                           std::isfinite(b.contact_gap_cm) ? Fixed(b.contact_gap_cm, 2) : "—"});
+  }
+  md.Table({"half", "used", "bounces train / test", "train nakashima / learned", "test nakashima / learned",
+            "contact gap cm"},
+           bounce_rows);
   return md.Write(JoinPath(dir, "fit-regressors.md"));
 }
 

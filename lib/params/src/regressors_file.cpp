@@ -149,6 +149,24 @@ Status SaveRegressors(const std::string& path, const RegressorsFile& f) {
        << r.estimator.kw_prior_sd_per_s << "kw_prior_along_sd_per_s" << r.estimator.kw_prior_along_sd_per_s
        << "kw_prior_vertical_sd_per_s" << r.estimator.kw_prior_vertical_sd_per_s << "max_iterations" << r.estimator.max_iterations << "step_ms"
        << r.estimator.step_ms << "}";
+    // The learned bounce: per half, the 3 x 7 correction row by row (docs/predict.md).
+    fs << "bounce" << "{";
+    if (!f.bounce_source.empty()) fs << "source" << f.bounce_source;
+    for (int h = 0; h < kTableHalfCount; ++h) {
+      const BounceCorrection& b = r.learned_bounce[static_cast<size_t>(h)];
+      const BounceScores& sc = f.bounce_scores[static_cast<size_t>(h)];
+      fs << ToString(static_cast<TableHalf>(h)) << "{" << "active" << (b.active ? 1 : 0);
+      if (b.active) {
+        std::vector<double> coef;
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 7; ++j) coef.push_back(b.coef(i, j));
+        fs << "bounces" << b.bounces << "coef" << coef;
+      }
+      fs << "train_n" << sc.train_n << "test_n" << sc.test_n << "train_nakashima_cm_s" << sc.train_nakashima_cm_s
+         << "train_learned_cm_s" << sc.train_learned_cm_s << "test_nakashima_cm_s" << sc.test_nakashima_cm_s
+         << "test_learned_cm_s" << sc.test_learned_cm_s << "contact_gap_cm" << sc.contact_gap_cm << "}";
+    }
+    fs << "}";
     fs << "refine" << "{" << "deadline_ms" << r.refine.deadline_ms << "min_post_bounce_points"
        << r.refine.min_post_bounce_points << "bounce_guard_ms" << r.refine.bounce_guard_ms << "}";
     fs << "settings" << "{" << "test_fraction" << f.test_fraction << "seed" << static_cast<double>(f.seed) << "folds"
@@ -193,8 +211,8 @@ Result<RegressorsFile> LoadRegressors(const std::string& path) {
   NodeReader rd(path);
   rd.RejectUnknownKeys(root, "",
                        {"format", "version", "description", "provenance", "dataset", "dataset_hash", "y_hp_cm",
-                        "feature_point", "primary", "none_uses", "physics", "estimator", "refine", "settings", "counts",
-                        "split", "models"});
+                        "feature_point", "primary", "none_uses", "physics", "bounce", "estimator", "refine", "settings",
+                        "counts", "split", "models"});
   RegressorsFile f;
   Regressors& r = f.regs;
   f.dataset = rd.Text(root, "dataset", "dataset", "");
@@ -210,6 +228,53 @@ Result<RegressorsFile> LoadRegressors(const std::string& path) {
   if (!SpinClassFromString(none_uses, &r.none_uses) || r.none_uses == SpinClass::kNone)
     rd.Fail("none_uses", "expected top or back");
   r.physics = ReadPhysicsNode(rd, root, "physics", false, &f.physics_source);
+  if (const cv::FileNode b = root["bounce"]; !b.empty() && !b.isNone()) {
+    if (!b.isMap()) {
+      rd.Fail("bounce", "expected a map with robot and launcher");
+    } else {
+      rd.RejectUnknownKeys(b, "bounce", {"source", "robot", "launcher"});
+      f.bounce_source = rd.Text(b, "source", "bounce.source", "");
+      for (int h = 0; h < kTableHalfCount; ++h) {
+        const std::string name = ToString(static_cast<TableHalf>(h));
+        const std::string key = "bounce." + name;
+        const cv::FileNode n = b[name];
+        if (n.empty() || n.isNone()) continue;
+        if (!n.isMap()) {
+          rd.Fail(key, "expected a map (active, coef, ...)");
+          continue;
+        }
+        rd.RejectUnknownKeys(n, key,
+                             {"active", "bounces", "coef", "train_n", "test_n", "train_nakashima_cm_s",
+                              "train_learned_cm_s", "test_nakashima_cm_s", "test_learned_cm_s", "contact_gap_cm"});
+        BounceCorrection& c = r.learned_bounce[static_cast<size_t>(h)];
+        BounceScores& sc = f.bounce_scores[static_cast<size_t>(h)];
+        const int active = rd.Integer(n, "active", key + ".active", 0, true);
+        if (active != 0 && active != 1) rd.Fail(key + ".active", "expected 0 or 1");
+        c.active = active == 1;
+        sc.train_n = rd.Integer(n, "train_n", key + ".train_n", 0);
+        sc.test_n = rd.Integer(n, "test_n", key + ".test_n", 0);
+        for (auto [k, v] : {std::pair{"train_nakashima_cm_s", &sc.train_nakashima_cm_s},
+                            {"train_learned_cm_s", &sc.train_learned_cm_s},
+                            {"test_nakashima_cm_s", &sc.test_nakashima_cm_s},
+                            {"test_learned_cm_s", &sc.test_learned_cm_s}, {"contact_gap_cm", &sc.contact_gap_cm}}) {
+          const cv::FileNode x = n[k];  // NaN where not measured (no test bounces)
+          *v = x.isReal() || x.isInt() ? static_cast<double>(x) : std::nan("");
+        }
+        if (!c.active) continue;
+        c.bounces = rd.Integer(n, "bounces", key + ".bounces", 0, true);
+        const std::vector<double> coef = rd.Numbers(n, "coef", key + ".coef", {}, true);
+        if (coef.size() != 21) {
+          rd.Fail(key + ".coef", "expected 21 numbers (v x, y, z after the bounce x [1, v, r w] before it), got " +
+                                     std::to_string(coef.size()));
+          continue;
+        }
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 7; ++j) c.coef(i, j) = coef[static_cast<size_t>(7 * i + j)];
+        // A correction is small next to the bounce itself (a change of a few m/s at most).
+        if (!(c.coef.cwiseAbs().maxCoeff() <= 20.0)) rd.Fail(key + ".coef", "expected |values| <= 20");
+      }
+    }
+  }
   if (const cv::FileNode e = root["estimator"]; !e.empty() && !e.isNone()) {
     rd.RejectUnknownKeys(e, "estimator",
                          {"position_sd_cm", "kw_prior_sd_per_s", "kw_prior_along_sd_per_s", "kw_prior_vertical_sd_per_s",

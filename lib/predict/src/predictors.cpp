@@ -30,7 +30,10 @@ PhysicsPrediction PredictPhysics(const Regressors& regs, const WorldPoint* point
   return out;
 }
 
-RefiningPredictor::RefiningPredictor(const Regressors& regs, SpinClass spin) noexcept : regs_(&regs), spin_(spin) {}
+RefiningPredictor::RefiningPredictor(const Regressors& regs, SpinClass spin) noexcept
+    : regs_(&regs), physics_(regs.physics), spin_(spin) {
+  physics_.bounce = regs.learned_bounce;
+}
 
 void RefiningPredictor::Reset() noexcept {
   n_ = 0;
@@ -96,12 +99,12 @@ RefiningPredictor::Update RefiningPredictor::Predict() noexcept {
     PlaneCrossing c;
     if (seg == 0) {
       if (end >= 3 && (end != pre_.points || !pre_.ok)) {
-        const FlightEstimate fit = EstimateFlight(r.physics, points_.data(), end, r.estimator);
+        const FlightEstimate fit = EstimateFlight(physics_, points_.data(), end, r.estimator);
         if (fit.ok) pre_ = fit;
       }
       if (!pre_.ok) return u;
       e = pre_;
-      c = PropagateToPlane(r.physics, e.state, e.t_ms, r.y_hp_cm, 1.0, 2000.0, kPredictionBounce);
+      c = PropagateToPlane(physics_, e.state, e.t_ms, r.y_hp_cm, 1.0, 2000.0, kPredictionBounce);
     } else {
       if (end - begin < r.refine.min_post_bounce_points) break;
       SegmentFit& sf = segments_[static_cast<size_t>(seg)];
@@ -111,8 +114,8 @@ RefiningPredictor::Update RefiningPredictor::Predict() noexcept {
         sf.begin = begin;
         sf.end = end;
         sf.kw_prior = kw_prior;
-        sf.fit = EstimateFlight(r.physics, points_.data() + begin, end - begin, o);
-        sf.crossing = sf.fit.ok ? PropagateToPlane(r.physics, sf.fit.state, sf.fit.t_ms, r.y_hp_cm) : PlaneCrossing{};
+        sf.fit = EstimateFlight(physics_, points_.data() + begin, end - begin, o);
+        sf.crossing = sf.fit.ok ? PropagateToPlane(physics_, sf.fit.state, sf.fit.t_ms, r.y_hp_cm) : PlaneCrossing{};
       }
       if (!sf.fit.ok) break;
       e = sf.fit;
@@ -131,11 +134,11 @@ RefiningPredictor::Update RefiningPredictor::Predict() noexcept {
         break;
       }
       const BallState after = bounced ? c.after_bounce
-                                      : Advance(r.physics, e.state, std::max(0.0, tb + guard - e.t_ms),
+                                      : Advance(physics_, e.state, std::max(0.0, tb + guard - e.t_ms),
                                                 seg == 0 ? kPredictionBounce : BounceMode::kTable);
       begin = end;
       while (begin < n_ && t_at(begin) <= tb + guard) ++begin;
-      kw_prior = r.physics.ball.k_magnus_per_rad * after.w_radps;
+      kw_prior = physics_.ball.k_magnus_per_rad * after.w_radps;
       continue;
     }
     best = c;
@@ -144,7 +147,7 @@ RefiningPredictor::Update RefiningPredictor::Predict() noexcept {
     t_bounce_ms_[static_cast<size_t>(seg)] = c.t_bounce_ms;
     begin = end;
     while (begin < n_ && t_at(begin) <= c.t_bounce_ms + guard) ++begin;
-    kw_prior = r.physics.ball.k_magnus_per_rad * c.after_bounce.w_radps;
+    kw_prior = physics_.ball.k_magnus_per_rad * c.after_bounce.w_radps;
   }
   if (!best.ok) return u;
   u.ok = true;

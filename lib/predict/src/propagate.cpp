@@ -9,8 +9,11 @@ namespace {
 
 constexpr int kBisections = 32;  // 1 ms / 2^32: far below the 1e-7 s documented
 
-bool OverTable(const TableGeometry& g, const Eigen::Vector3d& p_m) {
-  return p_m.y() >= 0.0 && p_m.y() <= g.length_m && std::abs(p_m.x()) <= 0.5 * g.width_m;
+// Whether a ball meeting the table's plane at p_m touches the table: its centre within one
+// radius of the outline (a ball over the edge still meets it; real edge balls bounce up,
+// and a predictor that lets such a ball fall through the table misses by tens of cm).
+bool OverTable(const TableGeometry& g, const Eigen::Vector3d& p_m, double radius_m) {
+  return p_m.y() >= -radius_m && p_m.y() <= g.length_m + radius_m && std::abs(p_m.x()) <= 0.5 * g.width_m + radius_m;
 }
 
 // Height of the ball's bottom above the table plane.
@@ -29,7 +32,7 @@ bool FindBounce(const PhysicsParams& ph, const BallState& s, const BallState& en
   }
   const BallState at = Rk4Step(ph.ball, s, hi);
   if (!(at.v_mps.z() < 0.0)) return false;
-  if (mode == BounceMode::kTable && !OverTable(ph.geometry, at.p_m)) return false;
+  if (mode == BounceMode::kTable && !OverTable(ph.geometry, at.p_m, ph.ball.radius_m)) return false;
   *t_hit = hi;
   return true;
 }
@@ -37,6 +40,28 @@ bool FindBounce(const PhysicsParams& ph, const BallState& s, const BallState& en
 bool Finite(const BallState& s) { return s.p_m.allFinite() && s.v_mps.allFinite() && s.w_radps.allFinite(); }
 
 }  // namespace
+
+const char* ToString(TableHalf half) { return half == TableHalf::kLauncher ? "launcher" : "robot"; }
+
+TableHalf HalfAt(const TableGeometry& g, const Eigen::Vector3d& p_m) noexcept {
+  return p_m.y() > g.net_y_m ? TableHalf::kLauncher : TableHalf::kRobot;
+}
+
+BallState ApplyTableBounce(const PhysicsParams& ph, const BallState& before) noexcept {
+  BallState after = TableBounce(ph.table, ph.ball.radius_m, before).state;
+  const BounceCorrection& c = ph.bounce[static_cast<size_t>(HalfAt(ph.geometry, before.p_m))];
+  if (!c.active) return after;
+  const double r = ph.ball.radius_m;
+  Eigen::Matrix<double, 7, 1> u;
+  u << 1.0, before.v_mps, r * before.w_radps;
+  BallState corrected = after;
+  corrected.v_mps += c.coef * u;
+  // A correction that would not lift the ball off the table (far outside the states it was
+  // fitted on) is not applied: the propagation would meet the table again at once.
+  if (!(corrected.v_mps.z() > 0.25 * after.v_mps.z()) || !corrected.v_mps.allFinite())
+    return after;
+  return corrected;
+}
 
 BallState Advance(const PhysicsParams& ph, const BallState& start, double dt_ms, BounceMode mode,
                   double step_ms) noexcept {
@@ -48,7 +73,7 @@ BallState Advance(const PhysicsParams& ph, const BallState& start, double dt_ms,
     const BallState end = Rk4Step(ph.ball, s, h);
     double tb = 0.0;
     if (FindBounce(ph, s, end, h, mode, &tb)) {
-      s = TableBounce(ph.table, ph.ball.radius_m, Rk4Step(ph.ball, s, tb)).state;
+      s = ApplyTableBounce(ph, Rk4Step(ph.ball, s, tb));
       left -= tb;
       continue;
     }
@@ -106,7 +131,7 @@ PlaneCrossing PropagateToPlane(const PhysicsParams& ph, const BallState& start, 
       return out;
     }
     if (bounce) {
-      s = TableBounce(ph.table, ph.ball.radius_m, at_event).state;
+      s = ApplyTableBounce(ph, at_event);
       t += tb;
       if (out.bounces++ == 0) {
         out.t_bounce_ms = t_ms + SToMs(t);

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <map>
 #include <string>
@@ -177,6 +178,40 @@ Result<std::vector<SpinAxisNoise>> EstimateSpinAxisNoise(const std::vector<Logge
                                                          std::uint64_t seed);
 
 // ---------------------------------------------------------------------------------------
+// The rig's own table bounce (fit-regressors; docs/predict.md)
+
+// One table bounce seen in a throw's points: the states just before and just after the
+// impact at the time t_ms the pre-bounce flight reaches the table, from drag + Magnus fits
+// of the points on either side (the post-bounce fit integrated back to that time).
+struct MeasuredBounce {
+  int throw_id = 0;
+  TableHalf half = TableHalf::kRobot;
+  double t_ms = 0;
+  BallState before, after;  // SI
+  int points_before = 0, points_after = 0;
+  double contact_gap_cm = 0;  // post-bounce fit's ball bottom above the table at t_ms
+};
+
+// The bounces of one throw: a point lower than both neighbours within 6 cm of the table,
+// whose neighbours rise by 2 cm together, separates two flight segments; each bounce with
+// at least `min_points` points on both sides (at most 40 nearest used) whose fits meet
+// within 3 cm at the contact is measured. Points in time order; never fails (a throw
+// without a measurable bounce gives none).
+std::vector<MeasuredBounce> MeasureBounces(const PhysicsParams& physics, const EstimatorOptions& estimator,
+                                           int throw_id, const std::vector<WorldPoint>& points, int min_points = 5);
+
+// Fits (*corrections)[half] on `train` for each half with at least `min_bounces` bounces,
+// relative to the Nakashima bounce of `physics`: each component of the outgoing velocity
+// less Nakashima's is a ridge regression on u = [1, v, r w] before the impact, with the
+// penalty (or no correction, or a constant one) chosen by leave-one-out error. Halves with
+// fewer bounces stay inactive. Scores the outgoing velocity on `train` (leave-one-out) and
+// `test`. (The spin after the bounce stays Nakashima's: measured from the short flights
+// between bounces it is too noisy to learn; docs/predict.md.)
+std::array<BounceScores, kTableHalfCount> FitBounceCorrections(
+    const PhysicsParams& physics, const std::vector<MeasuredBounce>& train, const std::vector<MeasuredBounce>& test,
+    int min_bounces, std::array<BounceCorrection, kTableHalfCount>* corrections);
+
+// ---------------------------------------------------------------------------------------
 // fit-regressors
 
 struct RegressorFitOptions {
@@ -198,6 +233,10 @@ struct RegressorFitOptions {
   // this rig's points (kept as given when the column is missing).
   bool position_sd_from_data = false;
   RefineOptions refine;
+  // Learn the rig's table bounce from the training throws' points (FitBounceCorrections);
+  // false: Nakashima alone with the physics constants.
+  bool learn_bounce = true;
+  int min_bounces = 12;  // per table half
   Violations Validate() const;
 };
 

@@ -14,6 +14,7 @@
 // at start-up, never in the per-frame loop.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <map>
 #include <opencv2/core.hpp>
@@ -87,6 +88,16 @@ struct ModelScores {
   int folds = 0;
 };
 
+// What fitting one half's bounce correction found (fit-regressors): measured bounces of the
+// training and test throws, and the error of the outgoing velocity |v_after| (cm/s) with
+// Nakashima alone and with the correction (train: leave-one-out).
+struct BounceScores {
+  int train_n = 0, test_n = 0;
+  double train_nakashima_cm_s = 0, train_learned_cm_s = 0;  // rms, leave-one-out for learned
+  double test_nakashima_cm_s = 0, test_learned_cm_s = 0;    // rms (NaN without test bounces)
+  double contact_gap_cm = 0;  // median height of the post-bounce fit's ball bottom at contact
+};
+
 // A regressors.yml: the runtime parameters plus what made them.
 struct RegressorsFile {
   Regressors regs;
@@ -94,6 +105,8 @@ struct RegressorsFile {
   std::string dataset, dataset_hash;  // the fit's dataset and its fnv1a-64 hash
   std::string physics_source;         // where the physics constants came from
   std::string estimator_source;       // where estimator.position_sd_cm came from (the fit run's; not stored)
+  std::string bounce_source;          // how regs.physics.bounce was made
+  std::array<BounceScores, kTableHalfCount> bounce_scores;
   double test_fraction = 0;
   std::uint64_t seed = 0;
   int folds = 0;

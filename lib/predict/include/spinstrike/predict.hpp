@@ -84,11 +84,34 @@ const std::vector<Feature>& PaperFeatures();
 // ---------------------------------------------------------------------------------------
 // Physics parameters and the flight propagator
 
+// A rig's own table bounce, learned from its flights (fit-regressors, docs/predict.md): the
+// Nakashima outcome plus a linear correction of its outgoing velocity. With u = [1, v, r w]
+// just before the impact (m/s; r w: the spin as the speed of the ball's surface) the
+// correction adds coef * u to v just after it (the spin is Nakashima's). Inactive:
+// Nakashima alone.
+struct BounceCorrection {
+  bool active = false;
+  Eigen::Matrix<double, 3, 7> coef = Eigen::Matrix<double, 3, 7>::Zero();
+  int bounces = 0;  // training bounces it was fitted on
+};
+// The halves of the table a correction applies to: the robot's (y below the net) and the
+// launcher's (a served ball's first bounce).
+enum class TableHalf { kRobot = 0, kLauncher = 1 };
+inline constexpr int kTableHalfCount = 2;
+const char* ToString(TableHalf half);  // "robot", "launcher"
+
 struct PhysicsParams {
   BallModel ball;       // k_D, k_M, radius, gravity (SI)
   SurfaceModel table;   // e, mu
   TableGeometry geometry;
+  std::array<BounceCorrection, kTableHalfCount> bounce;  // indexed by TableHalf; inactive by default
 };
+
+// The table half under a ball at p_m.
+TableHalf HalfAt(const TableGeometry& geometry, const Eigen::Vector3d& p_m) noexcept;
+// The bounce the propagator applies: Nakashima's (TableBounce) with the correction of the
+// half it lands on when that one is active. Real-time safe.
+BallState ApplyTableBounce(const PhysicsParams& physics, const BallState& before) noexcept;
 
 // Where the propagated flight crosses y = y_hp moving toward -Y.
 struct PlaneCrossing {
@@ -101,13 +124,15 @@ struct PlaneCrossing {
   BallState at_plane;    // SI
 };
 
-// Which table contacts a propagation applies: none (a flight segment), inside the table
-// outline, or anywhere on the plane z = 0 (real logs whose table outline is uncertain, and
+// Which table contacts a propagation applies: none (a flight segment), on the table (the
+// ball's centre within one radius of the outline: an edge ball bounces), or anywhere on the
+// plane z = 0 (real logs whose table outline is uncertain, and
 // predictions, which assume the serve bounces: see PredictPhysics).
 enum class BounceMode { kNone, kTable, kInfinitePlane };
 
-// Propagates a ball state (SI, at time t_ms) through drag + Magnus flight and Nakashima
-// table bounces until it crosses y = y_hp_cm. The first bounce is applied as `first_bounce`
+// Propagates a ball state (SI, at time t_ms) through drag + Magnus flight and table bounces
+// (ApplyTableBounce: Nakashima's, corrected where physics.bounce is active) until it crosses
+// y = y_hp_cm. The first bounce is applied as `first_bounce`
 // says (inside the table outline by default; kInfinitePlane: wherever the ball meets the
 // table's plane), later ones inside the outline only; kNone is treated as kTable. Uses RK4
 // steps of at most step_ms with bounce and plane crossing located by bisection to 1e-7 s.
@@ -199,6 +224,10 @@ struct Regressors {
   PhysicsParams physics;
   EstimatorOptions estimator;
   RefineOptions refine;
+  // The rig's learned bounce (FitBounceCorrections), applied by the refinement only: it
+  // follows the spin of a whole pre-bounce flight, which 11 points do not pin down (at the
+  // feature point the hybrid's regression learns the bounce's effect; docs/predict.md).
+  std::array<BounceCorrection, kTableHalfCount> learned_bounce;
   // The class whose models serve `spin` (none -> none_uses when it has no models).
   SpinClass ModelClass(SpinClass spin) const;
   bool HasHybrid() const;
@@ -268,6 +297,7 @@ class RefiningPredictor {
  private:
   Update Predict() noexcept;
   const Regressors* regs_;
+  PhysicsParams physics_;  // regs_->physics with the learned bounce
   SpinClass spin_;
   std::array<WorldPoint, kMaxEstimatorPoints> points_{};
   int n_ = 0;
