@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "tuning_data.hpp"
 #include "spinstrike/tune.hpp"
@@ -17,16 +18,22 @@ TuningInputs MeasuredInputs() {
   };
 }
 
-TEST(TuneFuzzy, TuningReducesTheHeldOutTiltErrorOnSimulatedThrows) {
-  const auto data = test::SimulateDataset("tune-lib", 90, 21);
+// Tuning samples of 90 simulated throws (the truth's plane states, measured inputs).
+Result<std::vector<TuningSample>> SimulatedSamples(const std::string& name, std::uint64_t seed, const RobotParams& robot,
+                                                   const StrikeModel& model, SampleBuildSummary* built) {
+  const auto data = test::SimulateDataset(name, 90, seed);
   auto ds = ReadDataset(data.dataset_csv);
-  ASSERT_TRUE(ds.ok()) << ds.error().message;
-  const RobotParams robot = test::Robot();
+  if (!ds) return ds.error();
   auto states = ReadTruthPlaneStates(data.truth_csv, robot.hitting_plane_y_cm);
-  ASSERT_TRUE(states.ok()) << states.error().message;
+  if (!states) return states.error();
+  return BuildTuningSamples(*ds, *states, model, robot, IdealTiltOptions{}, MeasuredInputs(), built);
+}
+
+TEST(TuneFuzzy, TuningReducesTheHeldOutTiltErrorOnSimulatedThrows) {
+  const RobotParams robot = test::Robot();
   const StrikeModel model = test::ModelFor(test::PaperScenario());
   SampleBuildSummary built;
-  auto samples = BuildTuningSamples(*ds, *states, model, robot, IdealTiltOptions{}, MeasuredInputs(), &built);
+  auto samples = SimulatedSamples("tune-lib", 21, robot, model, &built);
   ASSERT_TRUE(samples.ok()) << samples.error().message;
   EXPECT_EQ(built.no_plane_state, 0);
   EXPECT_GE(built.used, 80);
@@ -88,6 +95,37 @@ TEST(TuneFuzzy, EveryLossReducesTheHeldOutErrorAndTheLandingTargetAimStillWorks)
     ASSERT_TRUE(TuneLossFromString(ToString(loss), &back));
     EXPECT_EQ(back, loss);
   }
+}
+
+// Restarts keep the lowest training cost of the margin stage: never above the start sets'
+// own, equal to it without restarts; deterministic for a seed.
+TEST(TuneFuzzy, RestartsNeverEndAboveTheStartSetsCost) {
+  const RobotParams robot = test::Robot();
+  const StrikeModel model = test::ModelFor(test::PaperScenario());
+  SampleBuildSummary built;
+  auto samples = SimulatedSamples("tune-restarts", 23, robot, model, &built);
+  ASSERT_TRUE(samples.ok()) << samples.error().message;
+  TuneOptions single;
+  single.restarts = 0;
+  auto one = TuneFuzzy(test::DefaultFuzzy(), *samples, model, robot, single);
+  ASSERT_TRUE(one.ok()) << one.error().message;
+  EXPECT_DOUBLE_EQ(one->margin_cost, one->margin_cost_from_start);
+  TuneOptions multi;
+  multi.restarts = 4;
+  auto many = TuneFuzzy(test::DefaultFuzzy(), *samples, model, robot, multi);
+  ASSERT_TRUE(many.ok()) << many.error().message;
+  std::printf("margin-stage cost: start sets %.2f, best of 5 starts %.2f\n", many->margin_cost_from_start,
+              many->margin_cost);
+  EXPECT_DOUBLE_EQ(many->margin_cost_from_start, one->margin_cost_from_start);
+  EXPECT_LE(many->margin_cost, many->margin_cost_from_start);
+  auto again = TuneFuzzy(test::DefaultFuzzy(), *samples, model, robot, multi);
+  ASSERT_TRUE(again.ok());
+  EXPECT_DOUBLE_EQ(again->margin_cost, many->margin_cost);
+  TuneOptions bad;
+  bad.restarts = -1;
+  auto b = TuneFuzzy(test::DefaultFuzzy(), *samples, model, robot, bad);
+  ASSERT_FALSE(b.ok());
+  EXPECT_NE(b.error().message.find("restarts"), std::string::npos) << b.error().message;
 }
 
 TEST(TuneFuzzy, TooFewThrowsOrBadOptionsAreClearErrors) {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <random>
 #include <sstream>
 
 #include "spinstrike/tune.hpp"
@@ -300,6 +301,7 @@ Violations TuneOptions::Validate() const {
   if (!(o.huber_deg > 0.0)) out.push_back("--huber-deg: expected > 0");
   if (!(o.prior_weight >= 0.0)) out.push_back("--prior-weight: expected >= 0");
   if (o.max_iterations < 1) out.push_back("--iterations: expected >= 1");
+  if (o.restarts < 0 || o.restarts > 50) out.push_back("restarts: expected 0..50");
   if (!(o.output_margin_deg >= 0.0)) out.push_back("output margin: expected >= 0");
   if (!(o.dead_fraction > 0.0 && o.dead_fraction < 1.0)) out.push_back("--dead-fraction: expected a fraction in (0, 1)");
   return out;
@@ -399,7 +401,36 @@ Result<TuneSummary> TuneFuzzy(const FuzzyParams& start, std::vector<TuningSample
   ceres::Solve(so, &problem, &cs);
   return cs.termination_type != ceres::FAILURE;
   };
-  if (!solve(0.0)) return Error{"Ceres failed: " + cs.message};
+  double margin_from_start = kNaN, margin_best = kNaN;
+  // The margin stage from the start sets and from `restarts` seeded perturbations of them
+  // (each logit + N(0, 0.5)), keeping the lowest training cost: the loss has local optima, and
+  // which one a single start lands in turned on small changes of the inputs (a refined
+  // predictor 0.05 cm more accurate moved the tuned topspin held-out success from 94 % to
+  // 85 %, margin-stage cost 1256 -> 1813; docs/fuzzy.md).
+  {
+    std::mt19937_64 rng(opt.seed * 7919ULL + 17ULL);
+    std::normal_distribution<double> jitter(0.0, 0.5);
+    Blocks best = b0;
+    ceres::Solver::Summary best_cs;
+    double best_cost = std::numeric_limits<double>::infinity();
+    margin_from_start = kNaN;
+    for (int r = 0; r <= opt.restarts; ++r) {
+      b = b0;
+      if (r > 0)
+        for (auto* block : {&b.z, &b.top_spin, &b.top_tilt, &b.back_spin, &b.back_tilt})
+          for (double& v : *block) v += jitter(rng);
+      if (!solve(0.0)) return Error{"Ceres failed: " + cs.message};
+      if (r == 0) margin_from_start = cs.final_cost;
+      if (cs.final_cost < best_cost) {
+        best_cost = cs.final_cost;
+        best = b;
+        best_cs = cs;
+      }
+    }
+    b = best;
+    cs = best_cs;
+    margin_best = best_cost;
+  }
   std::string stage1;
   if (opt.loss == TuneLoss::kWindow) {
     stage1 = cs.BriefReport();
@@ -412,6 +443,8 @@ Result<TuneSummary> TuneFuzzy(const FuzzyParams& start, std::vector<TuningSample
   sum.tuned = ParamsFrom(sum.tuned, b.z.data(), b.back_spin.data(), b.back_tilt.data(), SpinClass::kBack, b);
   sum.solver_report = stage1.empty() ? cs.BriefReport() : "margin stage: " + stage1 + "; window stage: " + cs.BriefReport();
   sum.iterations = static_cast<int>(cs.iterations.size());
+  sum.margin_cost = margin_best;
+  sum.margin_cost_from_start = margin_from_start;
   auto before = TiltController::Create(start);
   auto after = TiltController::Create(sum.tuned);
   if (!before) return before.error();

@@ -118,6 +118,7 @@ struct TuneOptions {
   double huber_deg = 2.0;         // robust loss scale
   double prior_weight = 0.05;     // deg per unit logit change, pulls toward the start
   int max_iterations = 100;
+  int restarts = 3;               // margin stage: seeded perturbed starts besides the start sets
   double output_margin_deg = 3.0; // output universes widened to cover the ideal tilts +- this
   // Every violated constraint, naming the option. Empty when valid.
   Violations Validate() const;
@@ -137,6 +138,9 @@ struct TuneSummary {
   ClassFigures top, back;
   std::string solver_report;  // ceres BriefReport
   int iterations = 0;
+  // Final training cost of the first (margin) stage: the best over the restarts, and the one
+  // the start sets alone reached.
+  double margin_cost = 0, margin_cost_from_start = 0;
   std::vector<double> err_before_top, err_after_top, err_before_back, err_after_back;  // held-out tilt errors
   std::string BriefReport() const;
   std::string FullReport() const;  // Markdown tables
