@@ -13,7 +13,7 @@ void RegisterFitRegressors(CLI::App& app, Runner& runner) {
     std::string dataset, out, report, physics, features, primary = "hybrid";
     double test_fraction = 0.23, y_hp = table::kDefaultHittingPlaneYCm, deadline_ms = 100.0, kw_along_sd = 0.0,
            kw_vertical_sd = 0.0;
-    std::string position_sd = "auto", bounce = "learned";
+    std::string position_sd = "auto", bounce = "learned", spin_prior = "estimator";
     long long seed = 1;
     int folds = 5, min_throws = 30, min_bounces = 12;
     bool robust = false, no_hybrid = false;
@@ -58,6 +58,11 @@ void RegisterFitRegressors(CLI::App& app, Runner& runner) {
                   "Table bounce of the physics predictors: learned (default: the Nakashima bounce corrected per table "
                   "half from the training throws' own bounces) or nakashima")
       ->check(CLI::IsMember({"learned", "nakashima"}));
+  sub->add_option("--spin-prior", args->spin_prior,
+                  "Spin prior of the physics estimator: estimator (default: zero mean, the --kw-prior-* sds) or "
+                  "learned (kw linear in the point-11 velocity, fitted on the training throws' whole pre-bounce "
+                  "flights; on real flights better T_h and x at point 11, worse z: docs/predict.md)")
+      ->check(CLI::IsMember({"learned", "estimator"}));
   sub->add_option("--min-bounces", args->min_bounces,
                   "Fewest training bounces on a table half for its learned correction (else Nakashima there)")
       ->check(CLI::Range(8, 1000000));
@@ -79,6 +84,7 @@ void RegisterFitRegressors(CLI::App& app, Runner& runner) {
       o.estimator.kw_prior_along_sd_per_s = args->kw_along_sd;
       o.estimator.kw_prior_vertical_sd_per_s = args->kw_vertical_sd;
       o.learn_bounce = args->bounce == "learned";
+      o.learn_spin_prior = args->spin_prior == "learned";
       o.min_bounces = args->min_bounces;
       o.position_sd_from_data = args->position_sd == "auto";
       if (!o.position_sd_from_data) o.estimator.position_sd_cm = std::stod(args->position_sd);
@@ -133,6 +139,7 @@ void RegisterFitRegressors(CLI::App& app, Runner& runner) {
           std::cout << "  " << key << ": test mean |error| " << s.test.mae << " (sd " << s.test.sd << ", n " << s.test.n
                     << ")\n";
       std::cout << "  bounce: " << file->bounce_source << "\n";
+      std::cout << "  spin prior: " << file->spin_prior_source << "\n";
       std::cout << "wrote: " << args->out << (args->report.empty() ? "" : " " + JoinPath(args->report, "fit-regressors.md"))
                 << std::endl;
       return kExitOk;

@@ -1,5 +1,5 @@
 find_package(Ceres REQUIRED)
-add_library(spinstrike_fit src/linear.cpp src/regressors.cpp src/physics_fit.cpp src/bounce_fit.cpp
+add_library(spinstrike_fit src/linear.cpp src/regressors.cpp src/physics_fit.cpp src/bounce_fit.cpp src/spin_prior_fit.cpp
   src/report.cpp)
 add_library(spinstrike::fit ALIAS spinstrike_fit)
 target_include_directories(spinstrike_fit PUBLIC

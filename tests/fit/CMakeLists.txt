@@ -1,4 +1,4 @@
-spinstrike_test(fit_test SOURCES linear_fit_test.cpp regressors_test.cpp physics_fit_test.cpp bounce_fit_test.cpp
+spinstrike_test(fit_test SOURCES linear_fit_test.cpp regressors_test.cpp physics_fit_test.cpp bounce_fit_test.cpp spin_prior_test.cpp
   LIBS spinstrike_fit spinstrike_evaluate spinstrike_test_fixtures)
 spinstrike_test(fit_cli_test SOURCES fit_cli_test.cpp LIBS spinstrike_fit spinstrike_evaluate spinstrike_test_fixtures LABELS cli)
 spinstrike_test(fit_accuracy_test SOURCES accuracy_test.cpp LIBS spinstrike_fit spinstrike_evaluate spinstrike_test_fixtures)

@@ -132,6 +132,20 @@ TEST(FitRegressorsCli, LearnsTheRealLaunchersBounceOnTheTrainingThrows) {
   file = spinstrike::LoadRegressors(regs);
   ASSERT_TRUE(file.ok()) << file.error().message;
   EXPECT_FALSE(file->regs.learned_bounce[0].active || file->regs.learned_bounce[1].active);
+  // The opt-in spin prior: fitted on the training throws, reported, in the file.
+  r = Spinstrike("fit-regressors --dataset " + real + " --y-hp 20 --min-throws 20 --spin-prior learned --out " + regs +
+                 " --report " + rep);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("spin prior: learned from"), std::string::npos) << r.out;
+  file = spinstrike::LoadRegressors(regs);
+  ASSERT_TRUE(file.ok()) << file.error().message;
+  EXPECT_TRUE(file->regs.spin_prior.active);
+  EXPECT_GE(file->regs.spin_prior.throws, 100);
+  EXPECT_GT(file->spin_prior_r2[0], 0.2) << "the launch velocity tells the top/backspin apart";
+  EXPECT_NE(ReadFile(rep + "/fit-regressors.md")->find("The spin prior of the physics fit"), std::string::npos);
+  r = Spinstrike("fit-regressors --dataset " + real + " --out " + Temp("never_b.yml") + " --spin-prior wheels");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--spin-prior"), std::string::npos) << r.err;
   r = Spinstrike("fit-regressors --dataset " + real + " --out " + Temp("never_b.yml") + " --bounce rubber");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--bounce"), std::string::npos) << r.err;

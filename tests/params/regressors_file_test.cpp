@@ -131,6 +131,37 @@ TEST(RegressorsFile, RejectsUnknownFeaturesWrongCoefficientCountsAndMissingClass
   ExpectLoadError(t, "typo.yml", "typo_key: unknown key");
 }
 
+TEST(RegressorsFile, RoundTripsTheSpinPriorAndRejectsABadOne) {
+  auto file = LoadRegressors(kPaperFile);
+  ASSERT_TRUE(file.ok());
+  LearnedSpinPrior& p = file->regs.spin_prior;
+  p.active = true;
+  p.throws = 150;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 4; ++j) p.coef(i, j) = 0.01 * (4 * i + j) - 0.05;
+  p.sd_per_s = {0.13, 0.2, 0.12};
+  file->spin_prior_r2 = {0.7, 0.6, 0.5};
+  const std::string path = Temp("spin_prior.yml");
+  ASSERT_TRUE(SaveRegressors(path, *file).ok());
+  auto back = LoadRegressors(path);
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_TRUE(back->regs.spin_prior.active);
+  EXPECT_EQ(back->regs.spin_prior.throws, 150);
+  EXPECT_TRUE(back->regs.spin_prior.coef.isApprox(p.coef, 1e-15));
+  EXPECT_TRUE(back->regs.spin_prior.sd_per_s.isApprox(p.sd_per_s, 1e-15));
+  EXPECT_DOUBLE_EQ(back->spin_prior_r2[1], 0.6);
+  // Bad files name the key.
+  std::string t = *ReadFile(path);
+  std::string bad = t;
+  bad.replace(bad.find("sd_per_s: ["), 11, "sd_per_s: [ -1.0, ");
+  ExpectLoadError(bad, "sp_sd.yml", "spin_prior.sd_per_s");
+  ExpectLoadError(PaperText() + "spin_prior:\n   active: 1\n   throws: 5\n   coef: [ 1.0 ]\n   sd_per_s: [ 0.1, 0.1, 0.1 ]\n",
+                  "sp_coef.yml", "spin_prior.coef: expected 12 numbers");
+  ExpectLoadError(PaperText() + "spin_prior:\n   active: 2\n", "sp_active.yml", "spin_prior.active: expected 0 or 1");
+  ExpectLoadError(PaperText() + "spin_prior:\n   active: 1\n", "sp_missing.yml", "spin_prior.coef");
+  ExpectLoadError(PaperText() + "spin_prior:\n   activ: 1\n", "sp_typo.yml", "spin_prior.activ: unknown key");
+}
+
 TEST(RegressorsFile, RejectsABadLearnedBounceNamingTheKey) {
   const std::string ok = "bounce:\n   robot:\n      active: 1\n      bounces: 20\n      coef: [ " +
                          [] {

@@ -2,6 +2,7 @@
 // train/test split, k-fold CV and error scores.
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <set>
 #include <sstream>
 
@@ -127,8 +128,9 @@ Result<RegressorsFile> FitRegressors(const Dataset& ds, const ThrowPoints* point
   // The rig's table bounce (used by the refinement), from the training throws of the fitted
   // classes.
   file.bounce_source = "nakashima (the physics constants' e and mu)";
-  if (o.hybrid && o.learn_bounce) {
-    std::vector<MeasuredBounce> train_b, test_b;
+  file.spin_prior_source = "the estimator's (kw_prior_sd_per_s around zero)";
+  std::vector<MeasuredBounce> train_b, test_b;
+  if (o.hybrid && (o.learn_bounce || o.learn_spin_prior)) {
     for (int c = 0; c < kSpinClassCount; ++c) {
       if (!fitted(c)) continue;
       for (int pass = 0; pass < 2; ++pass)
@@ -139,15 +141,50 @@ Result<RegressorsFile> FitRegressors(const Dataset& ds, const ThrowPoints* point
           (pass == 0 ? train_b : test_b).insert((pass == 0 ? train_b : test_b).end(), m.begin(), m.end());
         }
     }
+  }
+  if (o.hybrid && o.learn_bounce) {
     file.bounce_scores = FitBounceCorrections(regs.physics, train_b, test_b, o.min_bounces, &regs.learned_bounce);
     std::ostringstream ss;
     ss << "learned from the training throws' bounces";
     for (int h = 0; h < kTableHalfCount; ++h) {
       const BounceCorrection& b = regs.learned_bounce[static_cast<size_t>(h)];
       ss << (h ? ", " : ": ") << ToString(static_cast<TableHalf>(h)) << " half "
-         << (b.active ? std::to_string(b.bounces) + " bounces" : "nakashima (" + std::to_string(file.bounce_scores[static_cast<size_t>(h)].train_n) + " bounces, fewer than " + std::to_string(o.min_bounces) + " or no gain)");
+         << (b.active ? std::to_string(b.bounces) + " bounces"
+                      : "nakashima (" + std::to_string(file.bounce_scores[static_cast<size_t>(h)].train_n) +
+                            " bounces, fewer than " + std::to_string(o.min_bounces) + " or no gain)");
     }
     file.bounce_source = ss.str();
+  }
+  if (o.hybrid && o.learn_spin_prior) {
+    // Each training throw's spin as its whole flight to the first bounce shows it, against the
+    // velocity its feature-point fit finds.
+    std::map<int, const MeasuredBounce*> first;
+    for (const MeasuredBounce& b : train_b)
+      if (!first.count(b.throw_id) || b.t_ms < first[b.throw_id]->t_ms) first[b.throw_id] = &b;
+    std::vector<Eigen::Vector3d> v, kw;
+    const int k = regs.feature_point;
+    for (const auto& [id, b] : first) {
+      const std::vector<WorldPoint>& pts = points->at(id);
+      if (static_cast<int>(pts.size()) < k || !(b->t_ms > pts[static_cast<size_t>(k - 1)].t_ms)) continue;
+      const FlightEstimate e = EstimateFlight(regs.physics, pts.data(), k, regs.estimator);
+      if (!e.ok) continue;
+      v.push_back(e.state.v_mps);
+      kw.push_back(regs.physics.ball.k_magnus_per_rad * b->before.w_radps);
+    }
+    const SpinPriorScores sp = FitSpinPrior(v, kw, o.min_class_throws, &regs.spin_prior);
+    std::ostringstream ss;
+    ss.precision(2);
+    if (regs.spin_prior.active) {
+      ss << "learned from " << sp.throws << " training throws (kw against the point-" << k
+         << " velocity; R^2 x/y/z " << std::fixed << sp.r2.x() << " / " << sp.r2.y() << " / " << sp.r2.z()
+         << ", sd " << std::setprecision(3) << sp.sd_per_s.x() << " / " << sp.sd_per_s.y() << " / "
+         << sp.sd_per_s.z() << " 1/s)";
+      for (int a = 0; a < 3; ++a) file.spin_prior_r2[static_cast<size_t>(a)] = sp.r2(a);
+    } else {
+      ss << "the estimator's (" << sp.throws << " training throws with a measured first bounce, fewer than "
+         << std::max(o.min_class_throws, 8) << ")";
+    }
+    file.spin_prior_source = ss.str();
   }
 
   // Features of every throw.

@@ -77,6 +77,11 @@ Status WriteFitReport(const std::string& dir, const RegressorsFile& f, const Dat
   md.Table({"half", "used", "bounces train / test", "train nakashima / learned", "test nakashima / learned",
             "contact gap cm"},
            bounce_rows);
+  md.Heading(2, "The spin prior of the physics fit");
+  md.Paragraph("Spin prior: " + (f.spin_prior_source.empty() ? std::string("the estimator's") : f.spin_prior_source) +
+               ". The point-11 fit (and the refinement's pre-bounce fits) is done twice: the velocity of the first "
+               "fit sets the prior's mean kw = coef [1, v], its sd the regression's residual sd per axis "
+               "(docs/predict.md).");
   return md.Write(JoinPath(dir, "fit-regressors.md"));
 }
 

@@ -167,6 +167,18 @@ Status SaveRegressors(const std::string& path, const RegressorsFile& f) {
          << "test_learned_cm_s" << sc.test_learned_cm_s << "contact_gap_cm" << sc.contact_gap_cm << "}";
     }
     fs << "}";
+    fs << "spin_prior" << "{";
+    if (!f.spin_prior_source.empty()) fs << "source" << f.spin_prior_source;
+    fs << "active" << (r.spin_prior.active ? 1 : 0);
+    if (r.spin_prior.active) {
+      std::vector<double> coef;
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 4; ++j) coef.push_back(r.spin_prior.coef(i, j));
+      fs << "throws" << r.spin_prior.throws << "coef" << coef << "sd_per_s"
+         << std::vector<double>{r.spin_prior.sd_per_s.x(), r.spin_prior.sd_per_s.y(), r.spin_prior.sd_per_s.z()}
+         << "r2" << std::vector<double>(f.spin_prior_r2.begin(), f.spin_prior_r2.end());
+    }
+    fs << "}";
     fs << "refine" << "{" << "deadline_ms" << r.refine.deadline_ms << "min_post_bounce_points"
        << r.refine.min_post_bounce_points << "bounce_guard_ms" << r.refine.bounce_guard_ms << "}";
     fs << "settings" << "{" << "test_fraction" << f.test_fraction << "seed" << static_cast<double>(f.seed) << "folds"
@@ -211,8 +223,8 @@ Result<RegressorsFile> LoadRegressors(const std::string& path) {
   NodeReader rd(path);
   rd.RejectUnknownKeys(root, "",
                        {"format", "version", "description", "provenance", "dataset", "dataset_hash", "y_hp_cm",
-                        "feature_point", "primary", "none_uses", "physics", "bounce", "estimator", "refine", "settings",
-                        "counts", "split", "models"});
+                        "feature_point", "primary", "none_uses", "physics", "bounce", "spin_prior", "estimator", "refine",
+                        "settings", "counts", "split", "models"});
   RegressorsFile f;
   Regressors& r = f.regs;
   f.dataset = rd.Text(root, "dataset", "dataset", "");
@@ -272,6 +284,36 @@ Result<RegressorsFile> LoadRegressors(const std::string& path) {
           for (int j = 0; j < 7; ++j) c.coef(i, j) = coef[static_cast<size_t>(7 * i + j)];
         // A correction is small next to the bounce itself (a change of a few m/s at most).
         if (!(c.coef.cwiseAbs().maxCoeff() <= 20.0)) rd.Fail(key + ".coef", "expected |values| <= 20");
+      }
+    }
+  }
+  if (const cv::FileNode sp = root["spin_prior"]; !sp.empty() && !sp.isNone()) {
+    if (!sp.isMap()) {
+      rd.Fail("spin_prior", "expected a map (active, coef, sd_per_s, ...)");
+    } else {
+      rd.RejectUnknownKeys(sp, "spin_prior", {"source", "active", "throws", "coef", "sd_per_s", "r2"});
+      f.spin_prior_source = rd.Text(sp, "source", "spin_prior.source", "");
+      const int active = rd.Integer(sp, "active", "spin_prior.active", 0, true);
+      if (active != 0 && active != 1) rd.Fail("spin_prior.active", "expected 0 or 1");
+      LearnedSpinPrior& p = r.spin_prior;
+      p.active = active == 1;
+      if (p.active) {
+        p.throws = rd.Integer(sp, "throws", "spin_prior.throws", 0, true);
+        const std::vector<double> coef = rd.Numbers(sp, "coef", "spin_prior.coef", {}, true);
+        const std::vector<double> sd = rd.Numbers(sp, "sd_per_s", "spin_prior.sd_per_s", {}, true);
+        const std::vector<double> r2 = rd.Numbers(sp, "r2", "spin_prior.r2", {0, 0, 0});
+        if (coef.size() != 12) {
+          rd.Fail("spin_prior.coef", "expected 12 numbers (kw x, y, z x [1, v_x, v_y, v_z]), got " + std::to_string(coef.size()));
+        } else {
+          for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 4; ++j) p.coef(i, j) = coef[static_cast<size_t>(4 * i + j)];
+          if (!(p.coef.cwiseAbs().maxCoeff() <= 10.0)) rd.Fail("spin_prior.coef", "expected |values| <= 10");
+        }
+        if (sd.size() != 3 || !(sd[0] > 0 && sd[1] > 0 && sd[2] > 0 && sd[0] <= 10 && sd[1] <= 10 && sd[2] <= 10))
+          rd.Fail("spin_prior.sd_per_s", "expected 3 numbers in (0, 10] (1/s)");
+        else
+          p.sd_per_s = {sd[0], sd[1], sd[2]};
+        if (r2.size() == 3) f.spin_prior_r2 = {r2[0], r2[1], r2[2]};
       }
     }
   }

@@ -14,11 +14,44 @@ Violations RefineOptions::Validate() const {
   return v;
 }
 
+EstimatorOptions LearnedSpinPrior::Apply(const EstimatorOptions& base, const Eigen::Vector3d& v_mps) const noexcept {
+  if (!active || !v_mps.allFinite()) return base;
+  EstimatorOptions o = base;
+  Eigen::Vector4d u;
+  u << 1.0, v_mps;
+  o.kw_prior_per_s = coef * u;
+  // Axes as EstimateFlight's prior has them: isotropic (x, the top/backspin axis of a ball
+  // flying along -Y), along the horizontal heading (y), vertical (z).
+  o.kw_prior_sd_per_s = std::max(sd_per_s.x(), 0.01);
+  o.kw_prior_along_sd_per_s = std::max(sd_per_s.y(), 0.01);
+  o.kw_prior_vertical_sd_per_s = std::max(sd_per_s.z(), 0.01);
+  return o;
+}
+
+namespace {
+
+// The fit of points[0..k): with the learned spin prior, a second fit centred where the first
+// one's velocity puts the spin.
+FlightEstimate FitWithPrior(const Regressors& regs, const PhysicsParams& physics, const WorldPoint* points, int k,
+                            EstimatorOptions* used) noexcept {
+  FlightEstimate first = EstimateFlight(physics, points, k, regs.estimator);
+  *used = regs.estimator;
+  if (!first.ok || !regs.spin_prior.active) return first;
+  const EstimatorOptions o = regs.spin_prior.Apply(regs.estimator, first.state.v_mps);
+  const FlightEstimate second = EstimateFlight(physics, points, k, o);
+  if (!second.ok) return first;
+  *used = o;
+  return second;
+}
+
+}  // namespace
+
 PhysicsPrediction PredictPhysics(const Regressors& regs, const WorldPoint* points, int n) noexcept {
   PhysicsPrediction out;
   const int k = regs.feature_point;
   if (k < 3 || n < k) return out;
-  out.flight = EstimateFlight(regs.physics, points, k, regs.estimator);
+  EstimatorOptions used;
+  out.flight = FitWithPrior(regs, regs.physics, points, k, &used);
   if (!out.flight.ok) return out;
   out.crossing =
       PropagateToPlane(regs.physics, out.flight.state, out.flight.t_ms, regs.y_hp_cm, 1.0, 2000.0, kPredictionBounce);
@@ -31,7 +64,7 @@ PhysicsPrediction PredictPhysics(const Regressors& regs, const WorldPoint* point
 }
 
 RefiningPredictor::RefiningPredictor(const Regressors& regs, SpinClass spin) noexcept
-    : regs_(&regs), physics_(regs.physics), spin_(spin) {
+    : regs_(&regs), physics_(regs.physics), spin_(spin), pre_options_(regs.estimator) {
   physics_.bounce = regs.learned_bounce;
 }
 
@@ -40,6 +73,7 @@ void RefiningPredictor::Reset() noexcept {
   committed_ = false;
   have_feature_prediction_ = false;
   pre_ = FlightEstimate{};
+  pre_options_ = regs_->estimator;
   t_bounce_ms_.fill(0.0);
   segments_.fill(SegmentFit{});
   latest_ = Update{};
@@ -60,7 +94,14 @@ RefiningPredictor::Update RefiningPredictor::AddPoint(const WorldPoint& point) n
   if (n_ >= kMaxEstimatorPoints || (n_ > 0 && !(point.t_ms > points_[static_cast<size_t>(n_ - 1)].t_ms))) return latest_;
   points_[static_cast<size_t>(n_++)] = point;
   if (n_ < regs_->feature_point) return latest_;
-  if (n_ == regs_->feature_point) t_feature_ms_ = point.t_ms;
+  if (n_ == regs_->feature_point) {
+    t_feature_ms_ = point.t_ms;
+    pre_options_ = regs_->estimator;
+    if (regs_->spin_prior.active) {
+      const FlightEstimate first = EstimateFlight(physics_, points_.data(), n_, regs_->estimator);
+      if (first.ok) pre_options_ = regs_->spin_prior.Apply(regs_->estimator, first.state.v_mps);
+    }
+  }
   Update u = Predict();
   if (u.ok) {
     latest_ = u;
@@ -99,7 +140,7 @@ RefiningPredictor::Update RefiningPredictor::Predict() noexcept {
     PlaneCrossing c;
     if (seg == 0) {
       if (end >= 3 && (end != pre_.points || !pre_.ok)) {
-        const FlightEstimate fit = EstimateFlight(physics_, points_.data(), end, r.estimator);
+        const FlightEstimate fit = EstimateFlight(physics_, points_.data(), end, pre_options_);
         if (fit.ok) pre_ = fit;
       }
       if (!pre_.ok) return u;

@@ -211,6 +211,19 @@ std::array<BounceScores, kTableHalfCount> FitBounceCorrections(
     const PhysicsParams& physics, const std::vector<MeasuredBounce>& train, const std::vector<MeasuredBounce>& test,
     int min_bounces, std::array<BounceCorrection, kTableHalfCount>* corrections);
 
+// What fitting the spin prior found: per axis of kw, the share of its variance the
+// velocity explains (R^2) and the residual sd (1/s), over `throws`.
+struct SpinPriorScores {
+  int throws = 0;
+  Eigen::Vector3d r2 = Eigen::Vector3d::Zero(), sd_per_s = Eigen::Vector3d::Zero();
+};
+// Fits *prior (LearnedSpinPrior: kw linear in [1, v]) by least squares per axis on pairs of the
+// feature-point fit's velocity v_mps[i] and the spin term kw_per_s[i] the throw's whole
+// pre-bounce flight shows; its sd is the residual sd. Fewer than `min_throws` pairs, or a
+// singular design: inactive.
+SpinPriorScores FitSpinPrior(const std::vector<Eigen::Vector3d>& v_mps, const std::vector<Eigen::Vector3d>& kw_per_s,
+                             int min_throws, LearnedSpinPrior* prior);
+
 // ---------------------------------------------------------------------------------------
 // fit-regressors
 
@@ -237,6 +250,10 @@ struct RegressorFitOptions {
   // false: Nakashima alone with the physics constants.
   bool learn_bounce = true;
   int min_bounces = 12;  // per table half
+  // Learn the spin prior from the training throws (FitSpinPrior); false (the default): the
+  // estimator's. Opt-in: on the real flights it trades point-11 z for T_h and x
+  // (docs/predict.md).
+  bool learn_spin_prior = false;
   Violations Validate() const;
 };
 

@@ -105,7 +105,9 @@ struct RegressorsFile {
   std::string dataset, dataset_hash;  // the fit's dataset and its fnv1a-64 hash
   std::string physics_source;         // where the physics constants came from
   std::string estimator_source;       // where estimator.position_sd_cm came from (the fit run's; not stored)
-  std::string bounce_source;          // how regs.physics.bounce was made
+  std::string bounce_source;          // how regs.learned_bounce was made
+  std::string spin_prior_source;      // how regs.spin_prior was made
+  std::array<double, 3> spin_prior_r2{{0, 0, 0}};  // per axis of kw, on the training throws
   std::array<BounceScores, kTableHalfCount> bounce_scores;
   double test_fraction = 0;
   std::uint64_t seed = 0;

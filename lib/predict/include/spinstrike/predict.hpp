@@ -213,6 +213,21 @@ struct RefineOptions {
   Violations Validate() const;
 };
 
+// A spin prior learned from the throws (fit-regressors, docs/predict.md): the mean of
+// kw = k_M w is linear in the velocity a first fit finds at the feature point, kw = coef *
+// [1, v (m/s)], with per-axis sd (x: the top/backspin axis, y: spin along the flight, z:
+// sidespin) as the prior's; a launcher's wheel speeds set both. Inactive: the estimator's
+// fixed prior.
+struct LearnedSpinPrior {
+  bool active = false;
+  Eigen::Matrix<double, 3, 4> coef = Eigen::Matrix<double, 3, 4>::Zero();
+  Eigen::Vector3d sd_per_s = Eigen::Vector3d::Constant(0.5);
+  int throws = 0;  // training throws it was fitted on
+  // The estimator options with this prior for a flight whose first fit found v_mps (the
+  // estimator's own when inactive). Real-time safe.
+  EstimatorOptions Apply(const EstimatorOptions& base, const Eigen::Vector3d& v_mps) const noexcept;
+};
+
 // Everything a predictor needs (regressors.yml, docs/predict.md).
 struct Regressors {
   double y_hp_cm = table::kDefaultHittingPlaneYCm;
@@ -228,6 +243,7 @@ struct Regressors {
   // follows the spin of a whole pre-bounce flight, which 11 points do not pin down (at the
   // feature point the hybrid's regression learns the bounce's effect; docs/predict.md).
   std::array<BounceCorrection, kTableHalfCount> learned_bounce;
+  LearnedSpinPrior spin_prior;  // used by the physics fit at the feature point and the refinement's pre-bounce fits
   // The class whose models serve `spin` (none -> none_uses when it has no models).
   SpinClass ModelClass(SpinClass spin) const;
   bool HasHybrid() const;
@@ -307,6 +323,7 @@ class RefiningPredictor {
   Prediction feature_prediction_;
   static constexpr int kMaxSegments = 8;  // flight segments followed: up to 7 bounces
   FlightEstimate pre_;  // latest pre-bounce fit
+  EstimatorOptions pre_options_;  // its options: the spin prior set at the feature point
   // Bounce s as segment s's latest fit predicts it (0: none known).
   std::array<double, kMaxSegments> t_bounce_ms_{};
   // The latest fit of each later segment and its crossing, for its points [begin, end) and
