@@ -73,14 +73,7 @@ TEST(FitSpinPrior, TooFewThrowsOrOneVelocityLeaveItInactive) {
   EXPECT_FALSE(prior.active);
 }
 
-// With the prior, PredictPhysics fits twice and the second fit's spin sits nearer the prior's
-// mean when 11 points say little.
-TEST(PredictPhysics, ALearnedSpinPriorPullsThePointElevenSpin) {
-  Regressors regs;
-  BallState s;
-  s.p_m = {0.0, 3.0, 0.3};
-  s.v_mps = {0.0, -5.0, 1.0};
-  s.w_radps = {150.0, 0.0, 0.0};
+std::vector<WorldPoint> ElevenNoisyPoints(const Regressors& regs, const BallState& s) {
   FlightOptions fo;
   const FlightPath path = FlightPath::Integrate(regs.physics.ball, regs.physics.table, regs.physics.geometry, s, 0.0, fo);
   std::mt19937_64 rng(2);
@@ -90,17 +83,39 @@ TEST(PredictPhysics, ALearnedSpinPriorPullsThePointElevenSpin) {
     const Eigen::Vector3d q = MToCm(1.0) * path.StateAt(i / 60.0).p_m;
     pts.push_back({i * 1000.0 / 60.0, q.x() + n(rng), q.y() + n(rng), q.z() + n(rng)});
   }
-  const PhysicsPrediction plain = PredictPhysics(regs, pts.data(), 11);
-  ASSERT_TRUE(plain.prediction.ok);
-  regs.spin_prior.active = true;
-  regs.spin_prior.coef(0, 0) = regs.physics.ball.k_magnus_per_rad * 150.0;  // the true kw_x, whatever v is
-  regs.spin_prior.sd_per_s = Eigen::Vector3d::Constant(0.02);
-  const PhysicsPrediction with = PredictPhysics(regs, pts.data(), 11);
-  ASSERT_TRUE(with.prediction.ok);
+  return pts;
+}
+
+// With the prior, PredictPhysics fits twice and the second fit's spin sits nearer the prior's
+// mean when 11 points say little; a served ball (first bounce on the launcher's half) keeps
+// the estimator's prior.
+TEST(PredictPhysics, ALearnedSpinPriorPullsThePointElevenSpinOfBallsBouncingOnTheRobotsHalf) {
+  Regressors regs;
+  BallState s;
+  s.p_m = {0.0, 3.0, 0.3};
+  s.v_mps = {0.0, -6.0, 0.8};
+  s.w_radps = {150.0, 0.0, 0.0};
+  Regressors with_prior = regs;
+  with_prior.spin_prior.active = true;
   const double truth = regs.physics.ball.k_magnus_per_rad * 150.0;
+  with_prior.spin_prior.coef(0, 0) = truth;  // the true kw_x, whatever v is
+  with_prior.spin_prior.sd_per_s = Eigen::Vector3d::Constant(0.02);
+  const std::vector<WorldPoint> pts = ElevenNoisyPoints(regs, s);
+  const PhysicsPrediction plain = PredictPhysics(regs, pts.data(), 11);
+  const PhysicsPrediction with = PredictPhysics(with_prior, pts.data(), 11);
+  ASSERT_TRUE(plain.prediction.ok && with.prediction.ok);
+  ASSERT_LT(with.crossing.after_bounce.p_m.y(), regs.physics.geometry.net_y_m);
   std::printf("kw_x at point 11: plain %.3f, with the prior %.3f, true %.3f 1/s\n", plain.flight.kw_per_s.x(),
               with.flight.kw_per_s.x(), truth);
   EXPECT_LT(std::abs(with.flight.kw_per_s.x() - truth), 0.5 * std::abs(plain.flight.kw_per_s.x() - truth) + 0.01);
+
+  BallState served = s;
+  served.v_mps = {0.0, -4.0, 0.3};
+  const std::vector<WorldPoint> sp = ElevenNoisyPoints(regs, served);
+  const PhysicsPrediction a = PredictPhysics(regs, sp.data(), 11), b = PredictPhysics(with_prior, sp.data(), 11);
+  ASSERT_TRUE(a.prediction.ok && b.prediction.ok);
+  ASSERT_GT(a.crossing.after_bounce.p_m.y(), regs.physics.geometry.net_y_m) << "a served ball";
+  EXPECT_EQ(a.flight.kw_per_s, b.flight.kw_per_s);
 }
 
 }  // namespace

@@ -157,13 +157,15 @@ Result<RegressorsFile> FitRegressors(const Dataset& ds, const ThrowPoints* point
   }
   if (o.hybrid && o.learn_spin_prior) {
     // Each training throw's spin as its whole flight to the first bounce shows it, against the
-    // velocity its feature-point fit finds.
+    // velocity its feature-point fit finds; throws whose first bounce is on the robot's half
+    // (the prior applies to those only: see LearnedSpinPrior).
     std::map<int, const MeasuredBounce*> first;
     for (const MeasuredBounce& b : train_b)
       if (!first.count(b.throw_id) || b.t_ms < first[b.throw_id]->t_ms) first[b.throw_id] = &b;
     std::vector<Eigen::Vector3d> v, kw;
     const int k = regs.feature_point;
     for (const auto& [id, b] : first) {
+      if (b->half != TableHalf::kRobot) continue;  // served balls keep the estimator's prior
       const std::vector<WorldPoint>& pts = points->at(id);
       if (static_cast<int>(pts.size()) < k || !(b->t_ms > pts[static_cast<size_t>(k - 1)].t_ms)) continue;
       const FlightEstimate e = EstimateFlight(regs.physics, pts.data(), k, regs.estimator);

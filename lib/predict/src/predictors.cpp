@@ -30,18 +30,29 @@ EstimatorOptions LearnedSpinPrior::Apply(const EstimatorOptions& base, const Eig
 
 namespace {
 
+// The options of the second fit with the learned spin prior, after a first fit `first`:
+// true and the prior's for a flight whose first bounce (propagated from the first fit) is on
+// the robot's half; false and the estimator's own otherwise (served balls, no spin prior).
+bool PriorOptions(const Regressors& regs, const PhysicsParams& physics, const FlightEstimate& first,
+                  EstimatorOptions* options) noexcept {
+  *options = regs.estimator;
+  if (!first.ok || !regs.spin_prior.active) return false;
+  const PlaneCrossing c =
+      PropagateToPlane(physics, first.state, first.t_ms, regs.y_hp_cm, 1.0, 2000.0, kPredictionBounce);
+  if (c.bounces > 0 && HalfAt(physics.geometry, c.after_bounce.p_m) == TableHalf::kLauncher) return false;
+  *options = regs.spin_prior.Apply(regs.estimator, first.state.v_mps);
+  return true;
+}
+
 // The fit of points[0..k): with the learned spin prior, a second fit centred where the first
 // one's velocity puts the spin.
-FlightEstimate FitWithPrior(const Regressors& regs, const PhysicsParams& physics, const WorldPoint* points, int k,
-                            EstimatorOptions* used) noexcept {
-  FlightEstimate first = EstimateFlight(physics, points, k, regs.estimator);
-  *used = regs.estimator;
-  if (!first.ok || !regs.spin_prior.active) return first;
-  const EstimatorOptions o = regs.spin_prior.Apply(regs.estimator, first.state.v_mps);
+FlightEstimate FitWithPrior(const Regressors& regs, const PhysicsParams& physics, const WorldPoint* points,
+                            int k) noexcept {
+  const FlightEstimate first = EstimateFlight(physics, points, k, regs.estimator);
+  EstimatorOptions o;
+  if (!PriorOptions(regs, physics, first, &o)) return first;
   const FlightEstimate second = EstimateFlight(physics, points, k, o);
-  if (!second.ok) return first;
-  *used = o;
-  return second;
+  return second.ok ? second : first;
 }
 
 }  // namespace
@@ -50,8 +61,7 @@ PhysicsPrediction PredictPhysics(const Regressors& regs, const WorldPoint* point
   PhysicsPrediction out;
   const int k = regs.feature_point;
   if (k < 3 || n < k) return out;
-  EstimatorOptions used;
-  out.flight = FitWithPrior(regs, regs.physics, points, k, &used);
+  out.flight = FitWithPrior(regs, regs.physics, points, k);
   if (!out.flight.ok) return out;
   out.crossing =
       PropagateToPlane(regs.physics, out.flight.state, out.flight.t_ms, regs.y_hp_cm, 1.0, 2000.0, kPredictionBounce);
@@ -97,10 +107,8 @@ RefiningPredictor::Update RefiningPredictor::AddPoint(const WorldPoint& point) n
   if (n_ == regs_->feature_point) {
     t_feature_ms_ = point.t_ms;
     pre_options_ = regs_->estimator;
-    if (regs_->spin_prior.active) {
-      const FlightEstimate first = EstimateFlight(physics_, points_.data(), n_, regs_->estimator);
-      if (first.ok) pre_options_ = regs_->spin_prior.Apply(regs_->estimator, first.state.v_mps);
-    }
+    if (regs_->spin_prior.active)
+      PriorOptions(*regs_, regs_->physics, EstimateFlight(physics_, points_.data(), n_, regs_->estimator), &pre_options_);
   }
   Update u = Predict();
   if (u.ok) {

@@ -216,8 +216,9 @@ struct RefineOptions {
 // A spin prior learned from the throws (fit-regressors, docs/predict.md): the mean of
 // kw = k_M w is linear in the velocity a first fit finds at the feature point, kw = coef *
 // [1, v (m/s)], with per-axis sd (x: the top/backspin axis, y: spin along the flight, z:
-// sidespin) as the prior's; a launcher's wheel speeds set both. Inactive: the estimator's
-// fixed prior.
+// sidespin) as the prior's; a launcher's wheel speeds set both. It applies to flights whose
+// first bounce, propagated from the first fit, is on the robot's half (a served ball keeps the
+// estimator's prior; docs/predict.md). Inactive: the estimator's fixed prior.
 struct LearnedSpinPrior {
   bool active = false;
   Eigen::Matrix<double, 3, 4> coef = Eigen::Matrix<double, 3, 4>::Zero();
