@@ -235,23 +235,31 @@ TEST(FitRegressorsCli, BadInputsExitOneWithALineNamingFileAndField) {
 }
 
 TEST(FitPhysicsCli, FitsTheSimulatorsConstantsFromItsPositionsLog) {
-  Dataset();  // simulates into Temp("sim")
-  // The first ~30 throws of the log keep the test fast.
-  const std::string log = *ReadFile(Temp("sim") + "/positions.csv");
-  size_t cut = 0;
-  for (int lines = 0; lines < 3000 && cut != std::string::npos; ++lines) cut = log.find('\n', cut + 1);
-  const std::string head = Temp("positions_head.csv");
-  ASSERT_TRUE(spinstrike::WriteFileAtomically(head, log.substr(0, cut + 1)).ok());
+  // A scenario whose constants are not fit-physics's starting values (PHYSICS.md's, which
+  // configs/paper-scenario.yml also uses: a fit that never moved would pass on it).
+  std::string scenario = *ReadFile(std::string(SPINSTRIKE_SOURCE_DIR) + "/configs/paper-scenario.yml");
+  for (auto [from, to] : {std::pair<std::string, std::string>{"k_drag_per_m: 0.14", "k_drag_per_m: 0.155"},
+                          {"k_magnus_per_rad: 0.002", "k_magnus_per_rad: 0.0017"},
+                          {"restitution: 0.9\n", "restitution: 0.86\n"},
+                          {"friction: 0.25", "friction: 0.2"}}) {
+    const size_t at = scenario.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    scenario.replace(at, from.size(), to);
+  }
+  const std::string config = Temp("shifted-scenario.yml"), sim = Temp("shifted-sim");
+  ASSERT_TRUE(spinstrike::WriteFileAtomically(config, scenario).ok());
+  RunResult r = Spinstrike("simulate --config " + config + " --out " + sim + " --throws 40 --seed 3 --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
   const std::string out = Temp("physics.yml");
-  const RunResult r = Spinstrike("fit-physics --positions " + head + " --out " + out + " --quiet");
+  r = Spinstrike("fit-physics --positions " + sim + "/positions.csv --out " + out + " --quiet");
   ASSERT_EQ(r.code, 0) << r.err;
   auto f = spinstrike::LoadPhysics(out);
   ASSERT_TRUE(f.ok()) << f.error().message;
-  // configs/paper-scenario.yml: k_D 0.14, k_M 0.002, e 0.9, mu 0.25.
-  EXPECT_NEAR(f->physics.ball.k_drag_per_m, 0.14, 0.005);
-  EXPECT_NEAR(f->physics.ball.k_magnus_per_rad, 0.002, 0.0002);
-  EXPECT_NEAR(f->physics.table.restitution, 0.9, 0.01);
-  EXPECT_NEAR(f->physics.table.friction, 0.25, 0.02);
+  // 40 throws: k_D 0.156, k_M 0.00171, e 0.860, mu 0.197 when this test was written.
+  EXPECT_NEAR(f->physics.ball.k_drag_per_m, 0.155, 0.004);
+  EXPECT_NEAR(f->physics.ball.k_magnus_per_rad, 0.0017, 0.0001);
+  EXPECT_NEAR(f->physics.table.restitution, 0.86, 0.01);
+  EXPECT_NEAR(f->physics.table.friction, 0.20, 0.015);
   const RunResult missing = Spinstrike("fit-physics --positions /nonexistent.csv --out " + out);
   EXPECT_EQ(missing.code, 1);
   EXPECT_NE(missing.err.find("/nonexistent.csv"), std::string::npos);
