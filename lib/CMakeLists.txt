@@ -7,7 +7,8 @@
 #   OpenCV core (parameter files):       io, params (installed with the runtime)
 #   OpenCV (offline):                    vision, render, sim, dataset, report, evaluate,
 #                                        closed_loop, fuzzy_io
-#   Ceres + OpenCV (offline fitting):    calib, fit, tune
+#   OpenCV + yaml-cpp (offline):         rig_import (other tools' calibrations)
+#   Ceres + OpenCV (offline fitting):    calib, fit, tune, tracks (free-running cameras)
 # The executables list what they link in apps/*/CMakeLists.txt.
 file(GLOB SPINSTRIKE_LIB_DIRS CONFIGURE_DEPENDS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} *)
 list(SORT SPINSTRIKE_LIB_DIRS)

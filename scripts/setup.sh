@@ -11,6 +11,7 @@ PACKAGES=(
   libplplot-dev plplot-driver-cairo
   clang libclang-rt-14-dev
   libboost-dev
+  libyaml-cpp-dev
 )
 
 missing=()

@@ -65,9 +65,9 @@ void SetCommandLine(int argc, char** argv);
 
 // Subcommand registration. Each cmd_*.cpp defines a Register function and adds it with
 //   static const bool kRegistered = cli::AddCommand(30, RegisterExtractDataset);
-// `order` sets the position in --help (pipeline order: simulate 10, stereo-calibrate 20,
-// extract-dataset 30, fit-regressors 40, tune-fuzzy 50, evaluate-dataset 60,
-// export-fuzzy 70, replay 80).
+// `order` sets the position in --help (pipeline order: simulate 10, import-rig 15,
+// stereo-calibrate 20, extract-dataset 30, fit-regressors 40, tune-fuzzy 50,
+// evaluate-dataset 60, export-fuzzy 70, replay 80).
 using RegisterFn = void (*)(CLI::App& app, Runner& runner);
 bool AddCommand(int order, RegisterFn fn);
 // Calls every registered function in order.

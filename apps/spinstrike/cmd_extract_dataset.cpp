@@ -4,8 +4,15 @@
 #include <cstdio>
 #include <iostream>
 
+#include <algorithm>
+#include <filesystem>
+#include <optional>
+#include <sstream>
+
 #include "cli.hpp"
 #include "spinstrike/dataset.hpp"
+#include "spinstrike/params.hpp"
+#include "spinstrike/tracks.hpp"
 
 namespace spinstrike::cli {
 namespace {
@@ -23,9 +30,52 @@ long long CountLines(const std::string& path) {
   return lines;
 }
 
+// --camera-detections values: files, and folders standing for their *.csv files (sorted).
+Result<std::vector<std::string>> CameraLogPaths(const std::vector<std::string>& given) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> out;
+  for (const std::string& g : given) {
+    std::error_code ec;
+    if (!fs::is_directory(g, ec)) {
+      out.push_back(g);
+      continue;
+    }
+    std::vector<std::string> files;
+    for (const auto& e : fs::directory_iterator(g, ec))
+      if (e.path().extension() == ".csv") files.push_back(e.path().string());
+    if (files.empty()) return Error{g + ": no *.csv camera detection logs in the folder"};
+    std::sort(files.begin(), files.end());
+    out.insert(out.end(), files.begin(), files.end());
+  }
+  return out;
+}
+
+// --cameras a,b,c: rig indices; an Error names an unknown camera.
+Result<std::vector<int>> CameraIndices(const std::string& list, const RigGeometry& rig, const std::string& rig_path) {
+  std::vector<int> out;
+  if (list.empty()) return out;
+  std::stringstream ss(list);
+  std::string name;
+  while (std::getline(ss, name, ',')) {
+    const int i = rig.Find(name);
+    if (i < 0) {
+      std::string names;
+      for (const RigCamera& c : rig.cameras) names += (names.empty() ? "" : ", ") + c.name;
+      return Error{"--cameras: '" + name + "' is not a camera of " + rig_path + " (" + names + ")"};
+    }
+    out.push_back(i);
+  }
+  if (out.size() < 2) return Error{"--cameras: expected at least two cameras"};
+  return out;
+}
+
 void RegisterExtractDataset(CLI::App& app, Runner& runner) {
   struct Args {
     std::string detections, positions, left_video, right_video, timestamps, stereo, config, out, report, detector;
+    std::vector<std::string> camera_detections;
+    std::string rig, rig_out, cameras, clock_offsets = "estimate", positions_out;
+    bool refine_rig = false, leave_one_out = false;
+    int refine_logs = 6;
     double y_hp = table::kDefaultHittingPlaneYCm;
     double frame_rate = 0.0;
     double exposure_ms = 0.0;
@@ -54,7 +104,29 @@ void RegisterExtractDataset(CLI::App& app, Runner& runner) {
   sub->add_option("--exposure-ms", args->exposure_ms,
                   "Video: exposure time; timestamps are exposure starts, samples are taken at mid-exposure")
       ->check(CLI::Range(0.0, 1000.0));
+  auto* cam = sub->add_option("--camera-detections", args->camera_detections,
+                              "Camera detections CSV(s) of N >= 2 free-running cameras (camera,t_ms,u,v; raw\n"
+                              "pixels; each file a recording on its own clock) or folders of them; needs --rig")
+                  ->check(CLI::ExistingPath);
+  sub->add_option("--rig", args->rig, "rig.yml (spinstrike import-rig) or stereo.yml, for --camera-detections")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--cameras", args->cameras, "Use only these rig cameras (comma-separated names, >= 2)");
+  sub->add_option("--clock-offsets", args->clock_offsets,
+                  "estimate: each recording's camera clock offsets from its flights; rig: the rig's")
+      ->check(CLI::IsMember({"estimate", "rig"}));
+  sub->add_flag("--refine-rig", args->refine_rig,
+                "First refine the rig's extrinsics and clock offsets from the flights (a bundle adjustment\n"
+                "on up to --refine-logs recordings), then fit every recording with the refined rig");
+  sub->add_option("--refine-logs", args->refine_logs, "Recordings the refinement uses (spread over the list)")
+      ->check(CLI::Range(1, 1000));
+  sub->add_option("--rig-out", args->rig_out, "Write the rig as fitted (refined poses; median clock offsets)");
+  sub->add_flag("--leave-one-camera-out", args->leave_one_out,
+                "Report: fit without each camera in turn and compare with its own detections (slower)");
+  sub->add_option("--positions-out", args->positions_out,
+                  "Write the positions log the dataset is extracted from (positions CSV, world frame)");
   det->excludes(pos);
+  cam->excludes(det)->excludes(pos);
+  lv->excludes(cam);
   lv->excludes(det)->excludes(pos);
   lv->needs(rv);
   rv->needs(lv);
@@ -71,8 +143,11 @@ void RegisterExtractDataset(CLI::App& app, Runner& runner) {
   sub->add_option("--report", args->report, "Folder for extraction.md and its plots");
   AddCommonOptions(*sub, args->common);
   sub->callback([args, &runner, yhp, sub] {
-    if (args->detections.empty() && args->positions.empty() && args->left_video.empty())
-      throw CLI::RequiredError("one of --detections, --positions or --left-video/--right-video");
+    if (args->detections.empty() && args->positions.empty() && args->left_video.empty() &&
+        args->camera_detections.empty())
+      throw CLI::RequiredError("one of --detections, --positions, --camera-detections or --left-video/--right-video");
+    if (!args->camera_detections.empty() && args->rig.empty())
+      throw CLI::RequiredError("--rig (needed with --camera-detections)");
     if ((!args->detections.empty() || !args->left_video.empty()) && args->stereo.empty())
       throw CLI::RequiredError("--stereo (needed with --detections or video)");
     const bool y_given = yhp->count() > 0;
@@ -89,7 +164,34 @@ void RegisterExtractDataset(CLI::App& app, Runner& runner) {
       if (Violations v = options.Validate(); !v.empty()) return Fail(cmd, ViolationError("--y-hp/--config", v));
       std::unique_ptr<SampleSource> source;
       std::string input;
-      if (!args->positions.empty()) {
+      std::optional<RigTracking> tracking;
+      std::vector<std::string> log_paths;
+      if (!args->camera_detections.empty()) {
+        auto rig = LoadRig(args->rig);
+        if (!rig) return Fail(cmd, rig.error());
+        auto paths = CameraLogPaths(args->camera_detections);
+        if (!paths) return Fail(cmd, paths.error());
+        RigTrackingOptions to;
+        auto cams = CameraIndices(args->cameras, rig->rig, args->rig);
+        if (!cams) return Fail(cmd, cams.error());
+        to.track.cameras = *cams;
+        to.track.ball.k_drag_per_m = options.features.model.k_drag_per_m;
+        to.estimate_offsets = args->clock_offsets == "estimate";
+        to.refine_rig = args->refine_rig;
+        to.refine_logs = args->refine_logs;
+        to.leave_one_camera_out = args->leave_one_out;
+        Progress fitting("fitting tracks", args->common.quiet);
+        auto t = TrackCameraLogs(*paths, rig->rig, to, [&fitting](int done, int total) { fitting.Update(done, total); });
+        fitting.Done();
+        if (!t) return Fail(cmd, t.error());
+        std::vector<LogSample> samples;
+        samples.reserve(t->samples.size());
+        for (const TrackSample& ts : t->samples) samples.push_back({0, ts.t_ms, true, ts.p_cm});
+        input = paths->size() == 1 ? paths->front() : args->camera_detections.front();
+        source = SamplesFromMemory(input, std::move(samples));
+        tracking = std::move(*t);
+        log_paths = *paths;
+      } else if (!args->positions.empty()) {
         auto s = OpenPositionsLog(args->positions);
         if (!s) return Fail(cmd, s.error());
         source = std::move(*s);
@@ -121,6 +223,17 @@ void RegisterExtractDataset(CLI::App& app, Runner& runner) {
           input = args->detections;
         }
       }
+      PositionsTee* tee = nullptr;
+      if (!args->positions_out.empty()) {
+        const std::string parent = std::filesystem::path(args->positions_out).parent_path().string();
+        if (!parent.empty()) {
+          if (Status st = EnsureDirectory(parent); !st) return Fail(cmd, st.error());
+        }
+        auto t = PositionsTee::Open(std::move(source), args->positions_out);
+        if (!t) return Fail(cmd, t.error());
+        tee = t->get();
+        source = std::move(*t);
+      }
       if (args->frame_rate > 0) source = ResampleToFrameRate(std::move(source), args->frame_rate);
       Progress progress("extracting frames", args->common.quiet);
       const std::string counted = args->left_video.empty() ? input : args->timestamps;
@@ -130,13 +243,34 @@ void RegisterExtractDataset(CLI::App& app, Runner& runner) {
       progress.Done();
       if (!result) return Fail(cmd, result.error());
       if (Status st = WriteDataset(args->out, result->dataset); !st) return Fail(cmd, st.error());
+      if (tee != nullptr) {
+        if (Status st = tee->Commit(); !st) return Fail(cmd, st.error());
+      }
+      if (tracking && !args->rig_out.empty()) {
+        RigFile out;
+        out.rig = tracking->rig;
+        out.notes.push_back("fitted by extract-dataset from " + std::to_string(log_paths.size()) +
+                            " camera detection logs over " + args->rig);
+        out.notes.push_back(std::string("extrinsics ") + (args->refine_rig ? "refined" : "as given") + ", clock offsets " +
+                            (args->clock_offsets == "estimate" ? "the median of the recordings' estimates" : "as given"));
+        std::vector<std::string> inputs = {args->rig};
+        inputs.insert(inputs.end(), log_paths.begin(), log_paths.end());
+        out.provenance = MakeProvenance(CommandLine(), inputs);
+        if (Status st = SaveRig(args->rig_out, out); !st) return Fail(cmd, st.error());
+      }
       const std::string points_path = DatasetPointsPath(args->out);
       if (Status st = WriteThrowPoints(points_path, result->points); !st) return Fail(cmd, st.error());
       if (!args->report.empty()) {
         if (Status st = WriteExtractionReport(args->report, *result, options, input); !st) return Fail(cmd, st.error());
+        if (tracking) {
+          if (Status st = WriteTracksReport(args->report, *tracking); !st) return Fail(cmd, st.error());
+        }
       }
+      if (tracking) std::cout << tracking->FullReport();
       std::cout << result->summary.FullReport();
       std::cout << "wrote: " << args->out << " " << points_path;
+      if (!args->positions_out.empty()) std::cout << " " << args->positions_out;
+      if (!args->rig_out.empty() && tracking) std::cout << " " << args->rig_out;
       if (!args->report.empty()) std::cout << " " << JoinPath(args->report, "extraction.md");
       std::cout << std::endl;
       return kExitOk;

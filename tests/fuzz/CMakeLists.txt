@@ -46,7 +46,7 @@ target_link_libraries(fuzz_small_csv PUBLIC spinstrike_io PRIVATE Threads::Threa
 
 spinstrike_fuzzer(fuzz_csv SOURCES fuzz_csv.cpp LIBS fuzz_small_csv spinstrike_io CORPUS csv)
 spinstrike_fuzzer(fuzz_dataset SOURCES fuzz_dataset.cpp LIBS fuzz_small_csv spinstrike_io CORPUS dataset)
-spinstrike_fuzzer(fuzz_params SOURCES fuzz_params.cpp LIBS spinstrike_sim spinstrike_io spinstrike_params CORPUS params)
+spinstrike_fuzzer(fuzz_params SOURCES fuzz_params.cpp LIBS spinstrike_sim spinstrike_io spinstrike_params spinstrike_rig_import CORPUS params)
 spinstrike_fuzzer(fuzz_imagelist SOURCES fuzz_imagelist.cpp LIBS spinstrike_calib CORPUS imagelist)
 spinstrike_fuzzer(fuzz_models SOURCES fuzz_models.cpp
   LIBS spinstrike_fuzzy_io spinstrike_params spinstrike_fit CORPUS models)

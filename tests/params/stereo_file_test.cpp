@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <tuple>
 #include <opencv2/calib3d.hpp>
 
 #include "spinstrike/params.hpp"
@@ -62,6 +63,47 @@ TEST(StereoFile, ListsEveryProblemNamingFileAndKeys) {
   EXPECT_NE(m.find("K1: expected a 3x3 matrix, got 2x2"), std::string::npos) << m;
   EXPECT_NE(m.find("K2: missing"), std::string::npos) << m;
   EXPECT_NE(m.find("rms_px: expected a finite number"), std::string::npos) << m;
+}
+
+// A stereo.yml as another tool writes it: only the keys that do not follow from others.
+std::string WithoutDerivedKeys(const std::string& name, const StereoCalibration& c, bool with_rms = true,
+                               const cv::Mat& E = cv::Mat()) {
+  const std::string path = TempPath(name);
+  EXPECT_TRUE(WriteParamFile(path, "spinstrike-stereo", 1, [&](cv::FileStorage& fs) {
+                fs << "image_width" << c.image_width << "image_height" << c.image_height;
+                fs << "K1" << c.K1 << "D1" << c.D1 << "K2" << c.K2 << "D2" << c.D2 << "R" << c.R << "T" << c.T;
+                if (!E.empty()) fs << "E" << E;
+                if (with_rms) fs << "rms_px" << c.rms_px;
+                fs << "R_world" << c.R_world << "t_world_cm" << c.t_world_cm;
+              }).ok());
+  return path;
+}
+
+TEST(StereoFile, DerivesTheKeysThatFollowFromOthersWhenAFileLacksThem) {
+  const StereoCalibration written = Example();
+  auto c = LoadStereoCalibration(WithoutDerivedKeys("foreign.yml", written));
+  ASSERT_TRUE(c.ok()) << c.error().message;
+  for (auto [got, want, name] : {std::tuple{&c->E, &written.E, "E"}, {&c->F, &written.F, "F"}, {&c->R1, &written.R1, "R1"},
+                                 {&c->R2, &written.R2, "R2"}, {&c->P1, &written.P1, "P1"}, {&c->P2, &written.P2, "P2"},
+                                 {&c->Q, &written.Q, "Q"}}) {
+    ASSERT_EQ(got->size(), want->size()) << name;
+    EXPECT_LE(cv::norm(*got, *want, cv::NORM_INF), 1e-9) << name;
+  }
+}
+
+TEST(StereoFile, KeepsTheDerivedKeysAFileHasAndFillsTheRest) {
+  const StereoCalibration written = Example();
+  const cv::Mat E = 2.0 * written.E;  // not what K, R, T give: kept as written
+  auto c = LoadStereoCalibration(WithoutDerivedKeys("partial.yml", written, true, E));
+  ASSERT_TRUE(c.ok()) << c.error().message;
+  EXPECT_EQ(cv::norm(c->E, E, cv::NORM_INF), 0.0);
+  EXPECT_LE(cv::norm(c->Q, written.Q, cv::NORM_INF), 1e-9);
+}
+
+TEST(StereoFile, RmsIsRequiredNotDerived) {
+  auto c = LoadStereoCalibration(WithoutDerivedKeys("no-rms.yml", Example(), false));
+  ASSERT_FALSE(c.ok());
+  EXPECT_NE(c.error().message.find("rms_px: missing"), std::string::npos) << c.error().message;
 }
 
 }  // namespace

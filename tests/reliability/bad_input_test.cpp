@@ -118,6 +118,7 @@ std::string RowName(const ::testing::TestParamInfo<Row>& info) {
 }
 
 INSTANTIATE_TEST_SUITE_P(simulate, BadInput, ::testing::ValuesIn(RowsOf("simulate")), RowName);
+INSTANTIATE_TEST_SUITE_P(import_rig, BadInput, ::testing::ValuesIn(RowsOf("import-rig")), RowName);
 INSTANTIATE_TEST_SUITE_P(stereo_calibrate, BadInput, ::testing::ValuesIn(RowsOf("stereo-calibrate")), RowName);
 INSTANTIATE_TEST_SUITE_P(extract_dataset, BadInput, ::testing::ValuesIn(RowsOf("extract-dataset")), RowName);
 INSTANTIATE_TEST_SUITE_P(fit_physics, BadInput, ::testing::ValuesIn(RowsOf("fit-physics")), RowName);
@@ -129,9 +130,10 @@ INSTANTIATE_TEST_SUITE_P(replay, BadInput, ::testing::ValuesIn(RowsOf("replay"))
 
 // Every command has a table, names are unique, and the counts are printed for the docs.
 TEST(BadInputTables, EveryCommandHasItsCasesAndNamesAreUnique) {
-  const std::vector<std::string> commands = {"simulate",         "stereo-calibrate", "extract-dataset",
-                                             "fit-physics",      "fit-regressors",   "tune-fuzzy",
-                                             "evaluate-dataset", "export-fuzzy",     "replay"};
+  const std::vector<std::string> commands = {"simulate",       "import-rig",       "stereo-calibrate",
+                                             "extract-dataset", "fit-physics",      "fit-regressors",
+                                             "tune-fuzzy",      "evaluate-dataset", "export-fuzzy",
+                                             "replay"};
   size_t total = 0;
   for (const auto& cmd : commands) {
     const auto rows = RowsOf(cmd);

@@ -532,10 +532,56 @@ Table Replay() {
   return t;
 }
 
+Table ImportRig() {
+  Table t{"import-rig", "{C}/rig.yml", false, {}};
+  auto& r = t.cases;
+  const std::string cams = "{S}/data/real/lfg-launcher/cameras/";
+  const std::string two = " --camera a=" + cams + "22276213_calibration.yaml --camera b=" + cams + "22276209_calibration.yaml";
+  // The third camera from a broken copy of the bundled ROS calibration.
+  auto ros = [&](const std::string& name, Make make, std::vector<std::string> expect, int code = 1) {
+    r.push_back({name, "import-rig --out {OUT}" + two + " --camera c={C}/c.yaml", {{"c.yaml", make}}, expect, code});
+  };
+  const std::string calib = "data/real/lfg-launcher/cameras/22276216_calibration.yaml";
+  auto edit = [calib](const std::string& from, const std::string& to) {
+    return Yml(calib, [=](const std::string& s) { return Replace(s, from, to); });
+  };
+  ros("camera_empty", Text(""), {"{C}/c.yaml", "empty file"});
+  ros("camera_binary", Binary(), {"{C}/c.yaml"});
+  ros("camera_csv_instead", Text("frame,t_ms,x_cm,y_cm,z_cm\n1,0,1,2,3\n"), {"{C}/c.yaml"});
+  ros("camera_truncated", Yml(calib, [](const std::string& s) { return s.substr(0, s.find("distortion_coefficients")); }),
+      {"{C}/c.yaml", "distortion_coefficients: missing"});
+  ros("camera_no_camera_matrix", edit("camera_matrix:", "kamera_matrix:"), {"{C}/c.yaml", "camera_matrix: missing"});
+  ros("camera_matrix_short", edit("camera_matrix:\n  cols: 3", "camera_matrix:\n  cols: 2"), {"{C}/c.yaml", "camera_matrix"});
+  ros("camera_text_in_number", edit("- 1292.87465", "- twelve"), {"{C}/c.yaml", "camera_matrix.data"});
+  ros("camera_nan", edit("- 1292.87465", "- .nan"), {"{C}/c.yaml", "camera_matrix.data"});
+  ros("camera_image_width_text", edit("image_width: 1280", "image_width: wide"), {"{C}/c.yaml", "image_width"});
+  ros("camera_not_rotation", edit("- -0.6259404727743123", "- -1.6259404727743123"),
+      {"{C}/c.yaml", "rotation_matrix"});
+  ros("camera_no_translation", edit("translation:", "translation_typo:"), {"{C}/c.yaml", "translation: missing"});
+  ros("camera_fisheye", Yml(calib, [](const std::string& s) { return SetYaml(s, "distortion_model", "equidistant"); }),
+      {"{C}/c.yaml", "distortion_model"});
+  ros("camera_crlf_accepted", Yml(calib, Crlf), {}, 0);
+  r.push_back({"camera_missing", "import-rig --out {OUT}" + two + " --camera c={C}/none.yaml", {}, {"{C}/none.yaml"}});
+  r.push_back({"one_camera", "import-rig --out {OUT} --camera a=" + cams + "22276213_calibration.yaml", {}, {"--camera"}});
+  r.push_back({"name_twice", "import-rig --out {OUT}" + two + " --camera a=" + cams + "22276216_calibration.yaml", {},
+               {"--camera", "'a'"}});
+  r.push_back({"camera_at_one_place", "import-rig --out {OUT}" + two + " --camera c=" + cams + "22276213_calibration.yaml",
+               {}, {"22276213_calibration.yaml", "within 1 cm"}});
+  r.push_back({"world_from_source_reflection",
+               "import-rig --out {OUT}" + two + " --world-from-source=\"-1 0 0 0 1 0 0 0 1 0 0 0\"", {}, {"--world-from-source"}});
+  r.push_back({"world_from_source_eleven", "import-rig --out {OUT}" + two + " --world-from-source=\"1 0 0 0 1 0 0 0 1 0 0\"", {},
+               {"--world-from-source", "12 numbers"}});
+  r.push_back({"source_unit_unknown", "import-rig --out {OUT}" + two + " --source-unit furlong", {}, {"--source-unit"}});
+  r.push_back({"time_offset_unknown_camera", "import-rig --out {OUT}" + two + " --time-offset z=3", {}, {"--time-offset", "'z'"}});
+  r.push_back({"time_offset_nan", "import-rig --out {OUT}" + two + " --time-offset a=nan", {}, {"--time-offset", "a=nan"}});
+  r.push_back(Unwritable("out_unwritable", "import-rig" + two + " --out " + std::string(kUnwritableFile) + ".yml"));
+  return t;
+}
+
 }  // namespace
 
 std::vector<Table> AllTables() {
-  return {Simulate(), StereoCalibrate(), ExtractDataset(), FitPhysics(), FitRegressors(),
+  return {Simulate(), ImportRig(), StereoCalibrate(), ExtractDataset(), FitPhysics(), FitRegressors(),
           TuneFuzzy(), EvaluateDataset(), ExportFuzzy(), Replay()};
 }
 

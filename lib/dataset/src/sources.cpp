@@ -151,6 +151,47 @@ Result<std::unique_ptr<SampleSource>> OpenPositionsLog(const std::string& path) 
 
 namespace {
 
+class MemorySource : public SampleSource {
+ public:
+  MemorySource(std::string name, std::vector<LogSample> samples) : name_(std::move(name)), samples_(std::move(samples)) {}
+  Result<bool> Next(LogSample* out) override {
+    if (next_ >= samples_.size()) return false;
+    *out = samples_[next_++];
+    out->frame = static_cast<long long>(next_);
+    ++stats_.frames;
+    stats_.measured += out->valid;
+    return true;
+  }
+  const SourceStats& stats() const override { return stats_; }
+  std::string name() const override { return name_; }
+
+ private:
+  std::string name_;
+  std::vector<LogSample> samples_;
+  size_t next_ = 0;
+  SourceStats stats_;
+};
+
+}  // namespace
+
+Result<std::unique_ptr<PositionsTee>> PositionsTee::Open(std::unique_ptr<SampleSource> in, const std::string& path) {
+  auto w = CsvWriter::Open(path, {"frame", "t_ms", "x_cm", "y_cm", "z_cm"}, 12);
+  if (!w) return w.error();
+  return std::unique_ptr<PositionsTee>(new PositionsTee(std::move(in), std::move(*w)));
+}
+
+Result<bool> PositionsTee::Next(LogSample* s) {
+  auto more = in_->Next(s);
+  if (more && *more && s->valid) out_.Row({s->frame, s->t_ms, s->p_cm.x(), s->p_cm.y(), s->p_cm.z()});
+  return more;
+}
+
+std::unique_ptr<SampleSource> SamplesFromMemory(std::string name, std::vector<LogSample> samples) {
+  return std::make_unique<MemorySource>(std::move(name), std::move(samples));
+}
+
+namespace {
+
 // What a camera at `hz` would have seen of a faster log: frame times t_first + k / hz; each
 // frame keeps the measured sample nearest its time within half a frame, with that sample's
 // own time and position (the noise of the log stays as it was; nothing is interpolated).

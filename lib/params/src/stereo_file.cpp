@@ -1,4 +1,5 @@
-// stereo.yml load/save and its derived keys (spinstrike_params).
+// stereo.yml load/save and its derived keys (spinstrike_params). E, F, R1, R2, P1, P2 and Q
+// follow from the others: written always, derived on load when a file lacks them.
 #include <opencv2/calib3d.hpp>
 
 #include "spinstrike/params.hpp"
@@ -69,14 +70,21 @@ Result<StereoCalibration> LoadStereoCalibration(const std::string& path) {
     if (c.T.total() != 3) r.Fail("T", "expected 3 values");
     else c.T = c.T.reshape(1, 3);
   }
-  c.E = r.Matrix(root, "E", "E", 3, 3);
-  c.F = r.Matrix(root, "F", "F", 3, 3);
-  c.R1 = r.Matrix(root, "R1", "R1", 3, 3);
-  c.R2 = r.Matrix(root, "R2", "R2", 3, 3);
-  c.P1 = r.Matrix(root, "P1", "P1", 3, 4);
-  c.P2 = r.Matrix(root, "P2", "P2", 3, 4);
-  c.Q = r.Matrix(root, "Q", "Q", 4, 4);
-  c.rms_px = r.Number(root, "rms_px", "rms_px", 0.0, true);
+  // Keys that follow from K1, D1, K2, D2, R, T and the image size (INTERFACES.md): read when
+  // present, derived below when missing (files written by other tools), never required.
+  c.E = r.Matrix(root, "E", "E", 3, 3, false);
+  c.F = r.Matrix(root, "F", "F", 3, 3, false);
+  c.R1 = r.Matrix(root, "R1", "R1", 3, 3, false);
+  c.R2 = r.Matrix(root, "R2", "R2", 3, 3, false);
+  c.P1 = r.Matrix(root, "P1", "P1", 3, 4, false);
+  c.P2 = r.Matrix(root, "P2", "P2", 3, 4, false);
+  c.Q = r.Matrix(root, "Q", "Q", 4, 4, false);
+  // Not derivable, and a default would claim a quality nobody measured: required.
+  if (const cv::FileNode n = root["rms_px"]; n.empty() || n.isNone())
+    r.Fail("rms_px", "missing, expected the calibration's RMS reprojection error in px (it is not derived from the "
+                     "other keys)");
+  else
+    c.rms_px = r.Number(root, "rms_px", "rms_px", 0.0, true);
   c.R_world = r.Matrix(root, "R_world", "R_world", 3, 3);
   c.t_world_cm = r.Matrix(root, "t_world_cm", "t_world_cm", -1, -1);
   if (!c.t_world_cm.empty()) {
@@ -97,6 +105,28 @@ Result<StereoCalibration> LoadStereoCalibration(const std::string& path) {
   c.rvec_sd_deg = r.Matrix(root, "rvec_sd_deg", "rvec_sd_deg", -1, -1, false);
   c.T_sd_cm = r.Matrix(root, "T_sd_cm", "T_sd_cm", -1, -1, false);
   if (!r.ok()) return r.ToError();
+  if (c.E.empty() || c.F.empty() || c.R1.empty() || c.R2.empty() || c.P1.empty() || c.P2.empty() || c.Q.empty()) {
+    // Only the missing keys are filled: the ones in the file are kept as written. (Fresh
+    // matrices: OpenCV writes into an output's buffer when it has the right size.)
+    StereoCalibration derived;
+    derived.image_width = c.image_width;
+    derived.image_height = c.image_height;
+    derived.K1 = c.K1.clone();
+    derived.D1 = c.D1.clone();
+    derived.K2 = c.K2.clone();
+    derived.D2 = c.D2.clone();
+    derived.R = c.R.clone();
+    derived.T = c.T.clone();
+    try {
+      CompleteStereoCalibration(derived);
+    } catch (const cv::Exception& e) {
+      return Error{path + ": E, F, R1, R2, P1, P2, Q: missing and cannot be derived from K1, D1, K2, D2, R, T (" +
+                   e.err + ")"};
+    }
+    for (auto [mine, from] : {std::pair{&c.E, &derived.E}, {&c.F, &derived.F}, {&c.R1, &derived.R1},
+                              {&c.R2, &derived.R2}, {&c.P1, &derived.P1}, {&c.P2, &derived.P2}, {&c.Q, &derived.Q}})
+      if (mine->empty()) *mine = *from;
+  }
   return c;
 }
 

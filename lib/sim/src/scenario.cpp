@@ -63,14 +63,20 @@ Eigen::Vector3d ReadVec3(NodeReader& r, const cv::FileNode& parent, const std::s
   return {v[0], v[1], v[2]};
 }
 
-CameraConfig ReadCamera(NodeReader& r, const cv::FileNode& n, const std::string& path, const CameraConfig& d) {
+const std::vector<std::string> kCameraKeys = {"fx", "fy", "cx", "cy", "distortion", "position_cm", "look_at_cm", "roll_deg"};
+
+// `more_keys`: keys the caller reads from the same map (free-running cameras).
+CameraConfig ReadCamera(NodeReader& r, const cv::FileNode& n, const std::string& path, const CameraConfig& d,
+                        const std::vector<std::string>& more_keys = {}) {
   CameraConfig c = d;
   if (n.empty() || n.isNone()) return c;
   if (!n.isMap()) {
     r.Fail(path, "expected a map");
     return c;
   }
-  r.RejectUnknownKeys(n, path, {"fx", "fy", "cx", "cy", "distortion", "position_cm", "look_at_cm", "roll_deg"});
+  std::vector<std::string> known = kCameraKeys;
+  known.insert(known.end(), more_keys.begin(), more_keys.end());
+  r.RejectUnknownKeys(n, path, known);
   c.fx = r.Number(n, "fx", path + ".fx", d.fx);
   c.fy = r.Number(n, "fy", path + ".fy", d.fy);
   c.cx = r.Number(n, "cx", path + ".cx", d.cx);
@@ -80,6 +86,45 @@ CameraConfig ReadCamera(NodeReader& r, const cv::FileNode& n, const std::string&
   c.look_at_cm = ReadVec3(r, n, "look_at_cm", path + ".look_at_cm", d.look_at_cm);
   c.roll_deg = r.Number(n, "roll_deg", path + ".roll_deg", d.roll_deg);
   return c;
+}
+
+// The `free_running_cameras` list (FreeRunningCameraConfig); an absent section is none.
+std::vector<FreeRunningCameraConfig> ReadFreeRunningCameras(NodeReader& r, const cv::FileNode& root, int width,
+                                                            int height) {
+  std::vector<FreeRunningCameraConfig> out;
+  const cv::FileNode list = root["free_running_cameras"];
+  if (list.empty() || list.isNone()) return out;
+  if (!list.isSeq()) {
+    r.Fail("free_running_cameras", "expected a list of 2 to 4 cameras (- name: ..., fps: ..., position_cm: ...)");
+    return out;
+  }
+  for (int i = 0; i < static_cast<int>(list.size()); ++i) {
+    const std::string at = "free_running_cameras[" + std::to_string(i) + "]";
+    const cv::FileNode n = list[i];
+    FreeRunningCameraConfig c;
+    if (!n.isMap()) {
+      r.Fail(at, "expected a map (name, fps, position_cm, look_at_cm, ...)");
+      out.push_back(c);
+      continue;
+    }
+    const cv::FileNode name = n["name"];
+    c.name = name.isInt() ? std::to_string(static_cast<int>(name)) : r.Text(n, "name", at + ".name", "", true);
+    c.image_width = r.Integer(n, "image_width", at + ".image_width", width);
+    c.image_height = r.Integer(n, "image_height", at + ".image_height", height);
+    c.fps = r.Number(n, "fps", at + ".fps", 0.0, true);
+    c.time_offset_ms = r.Number(n, "time_offset_ms", at + ".time_offset_ms", 0.0);
+    c.jitter_ms = r.Number(n, "jitter_ms", at + ".jitter_ms", 0.0);
+    c.phase_ms = r.Number(n, "phase_ms", at + ".phase_ms", 0.0);
+    for (const char* key : {"position_cm", "look_at_cm"})
+      if (n[key].empty() || n[key].isNone()) r.Fail(at + "." + key, "missing, expected [x, y, z] in cm (table frame)");
+    CameraConfig d;  // the principal point defaults to the image centre
+    d.cx = 0.5 * c.image_width;
+    d.cy = 0.5 * c.image_height;
+    c.camera = ReadCamera(r, n, at, d,
+                          {"name", "image_width", "image_height", "fps", "time_offset_ms", "jitter_ms", "phase_ms"});
+    out.push_back(c);
+  }
+  return out;
 }
 
 void CheckDistribution(std::vector<std::string>& bad, const Distribution& d, const std::string& path, double lo,
@@ -156,6 +201,34 @@ Status ValidateScenario(const Scenario& s) {
   }
   need((rig.left.position_cm - rig.right.position_cm).norm() > 1.0, "cameras.right.position_cm",
        "expected a baseline of more than 1 cm");
+  const std::vector<FreeRunningCameraConfig>& free = s.free_running_cameras;
+  need(free.empty() || (free.size() >= 2 && free.size() <= 4), "free_running_cameras",
+       "expected 2 to 4 cameras, got " + std::to_string(free.size()));
+  for (size_t i = 0; i < free.size(); ++i) {
+    const FreeRunningCameraConfig& c = free[i];
+    const std::string at = "free_running_cameras[" + std::to_string(i) + "]";
+    need(!c.name.empty() && c.name.find_first_of(",\"\r\n") == std::string::npos &&
+             c.name.find_first_not_of(" \t") == 0 && c.name.find_last_not_of(" \t") == c.name.size() - 1,
+         at + ".name", "expected a name without commas, quotes or surrounding blanks (it is a CSV field)");
+    for (size_t j = 0; j < i; ++j)
+      need(c.name != free[j].name, at + ".name",
+           "'" + c.name + "' is also free_running_cameras[" + std::to_string(j) + "]'s name");
+    need(c.image_width > 0 && c.image_height > 0, at + ".image_width", "expected a positive image size");
+    const bool fps_ok = c.fps > 0 && c.fps <= 10000;
+    need(fps_ok, at + ".fps", "expected 0 < fps <= 10000");
+    need(std::abs(c.time_offset_ms) < 1000, at + ".time_offset_ms", "expected |offset| < 1000 ms");
+    if (fps_ok) {
+      need(c.jitter_ms >= 0 && c.jitter_ms <= 0.1 * c.period_ms(), at + ".jitter_ms",
+           "expected 0 <= jitter <= a tenth of the frame period (" + std::to_string(0.1 * c.period_ms()) +
+               " ms), so frames keep their order");
+      need(c.phase_ms >= 0 && c.phase_ms < c.period_ms(), at + ".phase_ms",
+           "expected 0 <= phase < the frame period (" + std::to_string(c.period_ms()) + " ms)");
+    }
+    need(c.camera.fx > 0 && c.camera.fy > 0, at + ".fx", "expected positive focal lengths");
+    const size_t nd = c.camera.distortion.size();
+    need(nd == 0 || nd == 4 || nd == 5 || nd == 8, at + ".distortion", "expected 0, 4, 5 or 8 coefficients");
+    need((c.camera.look_at_cm - c.camera.position_cm).norm() > 1.0, at + ".look_at_cm", "must differ from position_cm");
+  }
   const NoiseConfig& n = s.noise;
   need(n.pixel_sd_px >= 0 && n.pixel_sd_px < 50, "noise.pixel_sd_px", "expected 0..50 px");
   need(n.radius_sd_px >= 0 && n.radius_sd_px < 50, "noise.radius_sd_px", "expected 0..50 px");
@@ -178,7 +251,7 @@ Result<Scenario> LoadScenario(const std::string& path) {
   r.RejectUnknownKeys(root, "", {"format", "version", "seed", "throws", "ball", "table", "integrator",
                                   "hitting_plane_y_cm", "after_plane_ms", "gap_ms", "max_attempts_per_throw",
                                   "min_visible_frames", "launcher", "cameras", "noise", "description",
-                                  "ball_to_ball", "serve"});
+                                  "ball_to_ball", "serve", "free_running_cameras"});
   s.seed = static_cast<std::uint64_t>(std::max(0, r.Integer(root, "seed", "seed", 1)));
   s.throws = r.Integer(root, "throws", "throws", s.throws);
   s.hitting_plane_y_cm = r.Number(root, "hitting_plane_y_cm", "hitting_plane_y_cm", s.hitting_plane_y_cm);
@@ -268,6 +341,8 @@ Result<Scenario> LoadScenario(const std::string& path) {
   right_default.look_at_cm = {0, 160, 0};
   s.rig.left = ReadCamera(r, cams.isMap() ? cams["left"] : cv::FileNode(), "cameras.left", left_default);
   s.rig.right = ReadCamera(r, cams.isMap() ? cams["right"] : cv::FileNode(), "cameras.right", right_default);
+
+  s.free_running_cameras = ReadFreeRunningCameras(r, root, s.rig.image_width, s.rig.image_height);
 
   const cv::FileNode noise = root["noise"];
   r.RejectUnknownKeys(noise, "noise", {"pixel_sd_px", "radius_sd_px", "dropout_prob", "false_detection_prob"});

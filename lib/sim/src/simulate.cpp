@@ -4,19 +4,13 @@
 #include <opencv2/calib3d.hpp>
 #include <sstream>
 
+#include "internal.hpp"
 #include "spinstrike/sim.hpp"
 
 namespace spinstrike {
-namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+namespace internal {
 
-struct Detection {
-  bool valid = false;
-  double u = kNaN, v = kNaN, r = kNaN;
-};
-
-// What one camera's detector reports in one frame.
 Detection Detect(const PinholeCamera& cam, const Eigen::Vector3d* ball_cm, double radius_cm, const NoiseConfig& noise,
                  Rng& rng, bool* is_false) {
   Detection d;
@@ -43,6 +37,15 @@ Detection Detect(const PinholeCamera& cam, const Eigen::Vector3d* ball_cm, doubl
   d.r = std::max(0.5, cam.ApparentRadiusPx(*ball_cm, radius_cm) + noise.radius_sd_px * n_r);
   return d;
 }
+
+}  // namespace internal
+
+namespace {
+
+using internal::Detect;
+using internal::Detection;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Linear (DLT) triangulation of undistorted detections into world cm, using the rig's
 // true calibration. Used only to write the positions log a robot would record.
@@ -106,6 +109,15 @@ std::string SimulationSummary::FullReport() const {
   }
   ss << "detections: left " << left_detections << ", right " << right_detections << ", false " << false_detections
      << "\n";
+  if (!free_running.empty()) {
+    ss << "free-running cameras (frames, with a ball in flight, detections, false):";
+    for (size_t i = 0; i < free_running.size(); ++i) {
+      const FreeRunningCameraSummary& c = free_running[i];
+      ss << (i ? ";" : "") << " " << c.name << " " << c.frames << ", " << c.ball_frames << ", " << c.detections << ", "
+         << c.false_detections;
+    }
+    ss << "\n";
+  }
   return ss.str();
 }
 
@@ -133,6 +145,7 @@ Result<SimulationSummary> RunSimulation(const Scenario& scenario_in, const Simul
   auto truth_csv = CsvWriter::Open(JoinPath(out, "truth.csv"), TruthColumns());
   if (!truth_csv) return truth_csv.error();
 
+  internal::FreeRunningLog free_log(scenario, scenario.seed);
   Rng launch_rng(scenario.seed);
   Rng noise_rng(scenario.seed ^ 0x9E3779B97F4A7C15ULL);
   const double period_ms = 1000.0 / scenario.rig.fps;
@@ -236,6 +249,8 @@ Result<SimulationSummary> RunSimulation(const Scenario& scenario_in, const Simul
         if (Status st = write_frames(first, nullptr); !st) return st.error();
         observed.clear();
         if (Status st = write_frames(last + 1, &th); !st) return st.error();
+        free_log.Advance(t_launch, false, nullptr);
+        free_log.Advance(th.t_end_ms(), true, &th);
         if (options.on_throw) {
           if (Status st = options.on_throw(th, observed); !st) return st.error();
         }
@@ -268,6 +283,8 @@ Result<SimulationSummary> RunSimulation(const Scenario& scenario_in, const Simul
   // A short idle tail so the last throw is followed by empty frames, like a real log.
   if (Status st = write_frames(frame + static_cast<long long>(std::ceil(500.0 / period_ms)), nullptr); !st)
     return st.error();
+  free_log.Advance(frame_time(frame - 1), true, nullptr);  // the free-running cameras until the last stereo frame
+  summary.free_running = free_log.Summaries();
 
   for (auto* w : {&*det_csv, &*pos_csv, &*frames_csv, &*truth_csv})
     if (Status st = w->Commit(); !st) return st.error();
@@ -277,6 +294,8 @@ Result<SimulationSummary> RunSimulation(const Scenario& scenario_in, const Simul
     return st.error();
   summary.files = {"detections.csv", "positions.csv", "truth.csv", "truth_frames.csv", "stereo.yml", "summary.md"};
   for (auto& f : summary.files) f = JoinPath(out, f);
+  if (!free_log.empty())
+    if (Status st = free_log.Write(out, calib.provenance, &summary.files); !st) return st.error();
   return summary;
 }
 

@@ -1,6 +1,7 @@
 // The truth files of a simulation run: their columns (RunSimulation writes them with these)
 // and their one reader.
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <set>
 
@@ -23,6 +24,18 @@ const std::vector<std::string>& TruthFrameColumns() {
   static const std::vector<std::string> cols = {"frame",   "t_ms",    "throw", "x_cm", "y_cm", "z_cm",
                                                 "vx_cm_s", "vy_cm_s", "vz_cm_s", "lu", "lv",   "lr",
                                                 "ru",      "rv",      "rr",    "after_bounce"};
+  return cols;
+}
+
+const std::vector<std::string>& CameraTruthColumns() {
+  static const std::vector<std::string> cols = {"camera", "fps", "time_offset_ms", "jitter_ms", "phase_ms",
+                                                "frames", "ball_frames", "detections", "false_detections"};
+  return cols;
+}
+
+const std::vector<std::string>& CameraTruthPositionColumns() {
+  static const std::vector<std::string> cols = {"camera", "frame", "t_true_ms", "t_ms", "throw", "x_cm",
+                                                "y_cm",   "z_cm",  "u",         "v",    "r"};
   return cols;
 }
 
@@ -57,7 +70,75 @@ Status Integer(const CsvReader& csv, const std::string& column, double v, long l
   return Status::Ok();
 }
 
+Status CameraName(const CsvReader& csv, std::string* name) {
+  *name = csv.Text(csv.Column("camera"));
+  if (name->empty()) return Error{At(csv, "camera") + "empty camera name"};
+  return Status::Ok();
+}
+
 }  // namespace
+
+Result<std::vector<CameraTruth>> ReadCameraTruthCsv(const std::string& path) {
+  const std::vector<std::string>& cols = CameraTruthColumns();
+  auto csv = CsvReader::Open(path, cols);
+  if (!csv) return csv.error();
+  const std::vector<std::string> numeric(cols.begin() + 1, cols.end());
+  std::vector<CameraTruth> out;
+  std::set<std::string> names;
+  std::vector<double> v;
+  while (true) {
+    auto more = csv->Next();
+    if (!more) return more.error();
+    if (!*more) break;
+    CameraTruth c;
+    if (Status s = CameraName(*csv, &c.camera); !s) return s.error();
+    if (!names.insert(c.camera).second) return Error{At(*csv, "camera") + "camera '" + c.camera + "' appears twice"};
+    if (Status s = Numbers(*csv, numeric, &v); !s) return s.error();
+    c.fps = v[0];
+    c.time_offset_ms = v[1];
+    c.jitter_ms = v[2];
+    c.phase_ms = v[3];
+    long long* counts[] = {&c.frames, &c.ball_frames, &c.detections, &c.false_detections};
+    for (size_t k = 0; k < 4; ++k)
+      if (Status s = Integer(*csv, numeric[4 + k], v[4 + k], 0, counts[k]); !s) return s.error();
+    out.push_back(c);
+  }
+  if (out.empty()) return Error{path + ": no cameras"};
+  return out;
+}
+
+Result<std::vector<CameraTruthPosition>> ReadCameraTruthPositionsCsv(const std::string& path) {
+  const std::vector<std::string>& cols = CameraTruthPositionColumns();
+  auto csv = CsvReader::Open(path, cols);
+  if (!csv) return csv.error();
+  const std::vector<std::string> finite = {"frame", "t_true_ms", "t_ms", "throw", "x_cm", "y_cm", "z_cm"};
+  std::vector<CameraTruthPosition> out;
+  std::vector<double> v;
+  while (true) {
+    auto more = csv->Next();
+    if (!more) return more.error();
+    if (!*more) break;
+    CameraTruthPosition p;
+    if (Status s = CameraName(*csv, &p.camera); !s) return s.error();
+    if (Status s = Numbers(*csv, finite, &v); !s) return s.error();
+    long long id = 0;
+    if (Status s = Integer(*csv, "frame", v[0], 0, &p.frame); !s) return s.error();
+    if (Status s = Integer(*csv, "throw", v[3], 1, &id); !s) return s.error();
+    p.throw_id = static_cast<int>(id);
+    p.t_true_ms = v[1];
+    p.t_ms = v[2];
+    p.p_cm = {v[4], v[5], v[6]};
+    for (int k = 0; k < 3; ++k) {
+      const char* name = k == 0 ? "u" : k == 1 ? "v" : "r";
+      auto n = csv->Number(csv->Column(name));  // empty: not in the image
+      if (!n) return n.error();
+      if (std::isinf(*n)) return Error{At(*csv, name) + "expected a finite number or an empty field"};
+      p.uvr_px[k] = *n;
+    }
+    out.push_back(p);
+  }
+  return out;
+}
 
 Result<std::vector<TruthThrow>> ReadTruthCsv(const std::string& path) {
   const std::vector<std::string>& cols = TruthColumns();

@@ -236,4 +236,82 @@ StereoPoint StereoTriangulator::Triangulate(double lu, double lv, double ru, dou
   return out;
 }
 
+int RigGeometry::Find(const std::string& name) const {
+  for (size_t i = 0; i < cameras.size(); ++i)
+    if (cameras[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+Violations ValidateRig(const RigGeometry& rig) {
+  Violations v;
+  if (rig.cameras.size() < 2)
+    v.push_back("cameras: expected at least 2 cameras, got " + std::to_string(rig.cameras.size()));
+  for (size_t i = 0; i < rig.cameras.size(); ++i) {
+    const RigCamera& c = rig.cameras[i];
+    const std::string at = "cameras[" + std::to_string(i) + "].";
+    if (c.name.empty()) v.push_back(at + "name: expected a name");
+    for (size_t j = 0; j < i; ++j)
+      if (!c.name.empty() && rig.cameras[j].name == c.name) v.push_back(at + "name: '" + c.name + "' repeated");
+    if (c.image_width <= 0 || c.image_height <= 0) v.push_back(at + "image_width: expected a positive image size");
+    if (auto lens = LensModel::Create(c.K, c.D, "K", "D"); !lens) {
+      std::string m = lens.error().message;
+      const std::string prefix = "stereo calibration: ";
+      if (m.rfind(prefix, 0) == 0) m = m.substr(prefix.size());
+      v.push_back(at + m);
+    } else if (c.K(2, 2) != 1.0 || c.K(1, 0) != 0.0 || c.K(2, 0) != 0.0 || c.K(2, 1) != 0.0) {
+      v.push_back(at + "K: expected a camera matrix [fx s cx; 0 fy cy; 0 0 1]");
+    }
+    const Matrix3d R = c.cam_from_world.linear();
+    if (!R.allFinite() || !c.cam_from_world.translation().allFinite()) {
+      v.push_back(at + "R_cam_from_world: expected a finite pose");
+    } else if ((R * R.transpose() - Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-6 || R.determinant() <= 0) {
+      v.push_back(at + "R_cam_from_world: expected a rotation matrix (orthonormal, det +1)");
+    }
+    if (!std::isfinite(c.time_offset_ms)) v.push_back(at + "time_offset_ms: expected a finite number");
+  }
+  return v;
+}
+
+StereoGeometry PairGeometry(const RigGeometry& rig, int a, int b) {
+  const RigCamera& l = rig.cameras[static_cast<size_t>(a)];
+  const RigCamera& r = rig.cameras[static_cast<size_t>(b)];
+  StereoGeometry g;
+  g.K1 = l.K;
+  g.K2 = r.K;
+  g.D1 = l.D;
+  g.D2 = r.D;
+  g.world_from_left = l.cam_from_world.inverse(Eigen::Isometry);
+  g.right_from_left = r.cam_from_world * g.world_from_left;
+  g.image_width = l.image_width;
+  g.image_height = l.image_height;
+  return g;
+}
+
+RigGeometry RigFromStereo(const StereoGeometry& s, const std::string& left_name, const std::string& right_name) {
+  RigGeometry rig;
+  RigCamera l, r;
+  l.name = left_name;
+  r.name = right_name;
+  l.image_width = r.image_width = s.image_width;
+  l.image_height = r.image_height = s.image_height;
+  l.K = s.K1;
+  r.K = s.K2;
+  l.D = s.D1;
+  r.D = s.D2;
+  l.cam_from_world = s.world_from_left.inverse(Eigen::Isometry);
+  r.cam_from_world = s.right_from_left * l.cam_from_world;
+  rig.cameras = {l, r};
+  return rig;
+}
+
+bool ProjectWorld(const RigCamera& camera, const LensModel& lens, const Eigen::Vector3d& p_world_cm,
+                  Eigen::Vector2d* uv) {
+  const Vector3d pc = camera.cam_from_world * p_world_cm;
+  if (!(pc.z() > 0)) return false;
+  double out[2];
+  ProjectToRaw(lens, pc.data(), out);
+  *uv = {out[0], out[1]};
+  return std::isfinite(out[0]) && std::isfinite(out[1]);
+}
+
 }  // namespace spinstrike

@@ -57,6 +57,27 @@ class SampleSource {
 // is "not measured".
 Result<std::unique_ptr<SampleSource>> OpenPositionsLog(const std::string& path);
 
+// Samples already in memory (time order), e.g. tracks fitted to free-running cameras'
+// detections (spinstrike/tracks.hpp). Frame numbers count the samples from 1.
+std::unique_ptr<SampleSource> SamplesFromMemory(std::string name, std::vector<LogSample> samples);
+
+// Passes a source through and writes its measured samples as a positions CSV
+// (frame,t_ms,x_cm,y_cm,z_cm; extract-dataset --positions-out). The file appears only on
+// Commit() (after a successful extraction); otherwise nothing is written.
+class PositionsTee : public SampleSource {
+ public:
+  static Result<std::unique_ptr<PositionsTee>> Open(std::unique_ptr<SampleSource> in, const std::string& path);
+  Result<bool> Next(LogSample* sample) override;
+  const SourceStats& stats() const override { return in_->stats(); }
+  std::string name() const override { return in_->name(); }
+  Status Commit() { return out_.Commit(); }
+
+ private:
+  PositionsTee(std::unique_ptr<SampleSource> in, CsvWriter out) : in_(std::move(in)), out_(std::move(out)) {}
+  std::unique_ptr<SampleSource> in_;
+  CsvWriter out_;
+};
+
 // What a camera at `hz` frames per second would have seen of a faster log (real recordings
 // at ~180-380 Hz against the paper's 60 fps cameras): frame times t_first + k / hz, each with
 // the measured sample nearest it within half a frame, with that sample's own time and

@@ -1,17 +1,18 @@
 // spinstrike/params.hpp — every parameter file of spinstrike and the parameter folder, in
-// one place: stereo.yml, regressors.yml, physics.yml, fuzzy.yml, robot.yml, strike.yml and
-// extract.yml (OpenCV FileStorage YAML with `format` and `version`, INTERFACES.md), each
-// with its loader and writer, and LoadParamFolder, which loads a folder of them for the
-// runtime controller. The one owner of these formats: nothing else reads or writes them.
+// one place: stereo.yml, regressors.yml, physics.yml, fuzzy.yml, robot.yml, strike.yml,
+// extract.yml and rig.yml (OpenCV FileStorage YAML with `format` and `version`,
+// INTERFACES.md), each with its loader and writer, and LoadParamFolder, which loads a folder
+// of them for the runtime controller. The one owner of these formats: nothing else reads or writes them.
 //
 // Loaders validate completely: a missing file, an unknown format or version, a missing or
 // unknown key, a wrong matrix size or a non-finite value — every problem is listed in one
 // Error naming the file and the key. Writers write a temporary file and rename it.
 //
 // Target spinstrike_params: OpenCV core (FileStorage) and calib3d (stereo.yml's derived
-// keys), the runtime's value types; no optimiser. Installed with the runtime, so a robot
-// program can load a folder (find_package(spinstrike), spinstrike::params). Offline: load
-// at start-up, never in the per-frame loop.
+// keys), yaml-cpp (foreign YAML in ImportCameraCalibration), the runtime's value types; no
+// optimiser. Installed with the runtime, so a robot program can load a folder
+// (find_package(spinstrike), spinstrike::params). Offline: load at start-up, never in the
+// per-frame loop.
 #pragma once
 
 #include <array>
@@ -54,7 +55,8 @@ inline constexpr int kStereoVersion = 1;
 void CompleteStereoCalibration(StereoCalibration& calib);
 Status SaveStereoCalibration(const std::string& path, const StereoCalibration& calib);
 // Validates everything (format, version, sizes, finiteness, R orthonormal) and lists all
-// problems in one Error.
+// problems in one Error. E, F, R1, R2, P1, P2, Q are optional: the missing ones are derived
+// (CompleteStereoCalibration), the present ones kept as written. rms_px is required.
 Result<StereoCalibration> LoadStereoCalibration(const std::string& path);
 
 // stereo.yml's matrices as the Eigen StereoGeometry of spinstrike/triangulation.hpp, checked
@@ -194,6 +196,32 @@ Result<ExtractionOptions> LoadExtractionOptions(const std::string& path, Extract
 // The controller's share of the extraction settings: features, the spin classifier (with
 // the features' drag model, as ExtractDataset uses it), segmentation, stereo gate.
 void UseExtractionOptions(const ExtractionOptions& extract, RuntimeParams* params);
+
+// ---------------------------------------------------------------------------------------
+// rig.yml (format spinstrike-rig, version 1; INTERFACES.md, docs/rig.md): N >= 2 cameras,
+// each `name, image_width, image_height, K, D, R_cam_from_world, t_cam_from_world_cm` and
+// optionally `time_offset_ms` (added to that camera's timestamps), under `cameras`.
+
+inline constexpr const char* kRigFormat = "spinstrike-rig";
+inline constexpr int kRigVersion = 1;
+
+struct RigFile {
+  RigGeometry rig;
+  // What made it (import-rig: the sources; a refinement: what changed), free text.
+  std::vector<std::string> notes;
+  Provenance provenance;
+};
+
+// Reads a rig.yml, or a stereo.yml as the two-camera rig "left", "right" (its world frame
+// from R_world, t_world_cm). Validates everything (ValidateRig, every key); all problems
+// listed in one Error naming the file and the key ("rig.yml: cameras[2].K: ...").
+Result<RigFile> LoadRig(const std::string& path);
+// Refuses a rig that ValidateRig rejects (the Error names `path`; nothing is written).
+Status SaveRig(const std::string& path, const RigFile& file);
+
+// Re-poses every camera of a rig from the source frame into the table frame:
+// X_table = world_from_source * x_source (cm): cam_from_world = cam_from_source * source_from_world.
+void TransformRig(RigGeometry& rig, const Eigen::Isometry3d& world_from_source);
 
 // ---------------------------------------------------------------------------------------
 // The parameter folder (`--params DIR`, INTERFACES.md)

@@ -1,7 +1,8 @@
 // spinstrike/sim.hpp — the simulator of the paper's rig: a ball launcher at the far end,
 // drag + Magnus flight with Nakashima table bounces (spinstrike/physics.hpp), a 60 fps
-// stereo pair with OpenCV distortion, and the logs a robot would record (detections,
-// triangulated positions) with the ground truth next to them.
+// stereo pair with OpenCV distortion (optionally 2..4 free-running cameras besides it, each on
+// its own clock, as a real rig), and the logs a robot would record (detections, triangulated
+// positions, camera detections) with the ground truth next to them.
 //
 // Units follow INTERFACES.md in everything a person reads or writes (cm, cm/s, ms, deg,
 // pixels); spin rates are in rev/s (`_rev_s`). Internally the flight runs in SI.
@@ -11,6 +12,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <limits>
 #include <map>
 #include <opencv2/core.hpp>
 #include <random>
@@ -103,6 +105,24 @@ struct RigConfig {
   CameraConfig left, right;
 };
 
+// A camera that is not triggered with the others, as in a real multi-camera rig (the
+// `free_running_cameras` section, docs/simulator.md). Clock convention (rig.yml's,
+// INTERFACES.md: time_offset_ms is added to that camera's timestamps): frame k's exposure is
+// centred at the true time t_true = phase_ms + k * 1000 / fps on the log's common clock (the
+// stereo pair's), and the camera stamps it t_ms = t_true - time_offset_ms + N(0, jitter_ms);
+// so t_true = t_ms + time_offset_ms up to the jitter. The frame shows the ball where it truly
+// is at t_true.
+struct FreeRunningCameraConfig {
+  std::string name;                   // as in camera_detections.csv and rig.yml
+  int image_width = 1280, image_height = 1024;
+  CameraConfig camera;                // intrinsics, distortion and pose, as cameras.left's
+  double fps = 0.0;                   // required, 0 < fps <= 10000
+  double time_offset_ms = 0.0;        // |offset| < 1000 ms
+  double jitter_ms = 0.0;             // sd of the timestamp noise, 0 <= jitter <= period / 10
+  double phase_ms = 0.0;              // true time of frame 0, 0 <= phase < period
+  double period_ms() const { return 1000.0 / fps; }
+};
+
 struct NoiseConfig {
   double pixel_sd_px = 0.3;           // detector centre noise per axis
   double radius_sd_px = 0.2;
@@ -142,6 +162,9 @@ struct Scenario {
   LauncherConfig launcher;
   RigConfig rig;
   NoiseConfig noise;
+  // Empty (no section), or 2..4 cameras logged besides the stereo pair into
+  // camera_detections.csv with rig.yml and the camera truth files (RunSimulation).
+  std::vector<FreeRunningCameraConfig> free_running_cameras;
 };
 
 inline constexpr const char* kScenarioFormat = "spinstrike-scenario";
@@ -244,11 +267,21 @@ struct SpinSummary {
   double speed_hit_min_cm_s = 1e300, speed_hit_max_cm_s = -1e300;
 };
 
+// One free-running camera's share of a run (camera_truth.csv holds the same counts).
+struct FreeRunningCameraSummary {
+  std::string name;
+  long long frames = 0;            // frames over the whole log
+  long long ball_frames = 0;       // of them, with a throw in flight (camera_truth_positions.csv rows)
+  long long detections = 0;        // rows in camera_detections.csv, false ones included
+  long long false_detections = 0;
+};
+
 struct SimulationSummary {
   int attempted = 0, kept = 0;
   std::map<std::string, int> rejected;   // by ServeOutcome name
   std::map<std::string, SpinSummary> per_spin;
   long long frames = 0, left_detections = 0, right_detections = 0, false_detections = 0;
+  std::vector<FreeRunningCameraSummary> free_running;  // in the scenario's order; empty without the section
   std::vector<std::string> files;
   std::string BriefReport() const;  // one line
   std::string FullReport() const;   // a few lines per spin type
@@ -256,7 +289,12 @@ struct SimulationSummary {
 
 // Runs the scenario and writes into options.out_dir: detections.csv, positions.csv,
 // truth.csv (per throw), truth_frames.csv (per frame in flight), stereo.yml (the true rig)
-// and summary.md. All files are written atomically.
+// and summary.md; with free-running cameras also camera_detections.csv (`camera,t_ms,u,v,r`,
+// time order), rig.yml (their true poses and lenses, every time_offset_ms 0),
+// camera_truth.csv (their true clocks) and camera_truth_positions.csv (the true ball at
+// every camera frame with a throw in flight). All files are written atomically. The
+// free-running cameras draw from their own random streams: the stereo outputs are the same
+// bytes with or without them.
 Result<SimulationSummary> RunSimulation(const Scenario& scenario, const SimulationOptions& options);
 
 // ---------------------------------------------------------------------------------------
@@ -311,6 +349,35 @@ struct SimTruth {
   // The frames of one throw, in frame order (empty when the frames were not read).
   std::vector<const TruthFrame*> FramesOf(int throw_id) const;
 };
+
+// camera_truth.csv, one row per free-running camera: its true clock (FreeRunningCameraConfig)
+// and counts. Columns in file order.
+const std::vector<std::string>& CameraTruthColumns();
+// camera_truth_positions.csv, one row per free-running camera frame with a throw in flight,
+// rows by t_true_ms: the camera's frame index, the frame's true time and timestamp, the
+// throw, the ball's true position at t_true_ms and its true (noise-free, distorted) pixel
+// u, v and apparent radius r (empty when the ball's disc is not inside the image).
+const std::vector<std::string>& CameraTruthPositionColumns();
+
+struct CameraTruth {
+  std::string camera;
+  double fps = 0, time_offset_ms = 0, jitter_ms = 0, phase_ms = 0;
+  long long frames = 0, ball_frames = 0, detections = 0, false_detections = 0;
+};
+
+struct CameraTruthPosition {
+  std::string camera;
+  long long frame = 0;              // the camera's own frame index, from 0
+  double t_true_ms = 0, t_ms = 0;   // mid-exposure on the common clock; the camera's timestamp
+  int throw_id = 0;
+  Eigen::Vector3d p_cm = Eigen::Vector3d::Zero();
+  Eigen::Vector3d uvr_px = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());  // NaN: not in the image
+};
+
+// Errors name the file, line and column (missing file or column, text or a non-finite
+// number where a number belongs, an empty camera name, a repeated camera in camera_truth.csv).
+Result<std::vector<CameraTruth>> ReadCameraTruthCsv(const std::string& path);
+Result<std::vector<CameraTruthPosition>> ReadCameraTruthPositionsCsv(const std::string& path);
 
 // `path` is a simulate output folder or its truth.csv; with_frames reads truth_frames.csv
 // from the same folder. Errors: the readers', frames of a throw truth.csv does not have,

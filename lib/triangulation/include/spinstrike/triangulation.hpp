@@ -136,4 +136,60 @@ class StereoTriangulator {
   double threshold_px_ = 1.5;
 };
 
+// ---------------------------------------------------------------------------------------
+// Rigs of N >= 2 cameras (rig.yml, INTERFACES.md), each on its own clock.
+
+// The raw (distorted) pixel of a point in a camera's coordinates (z > 0): OpenCV's
+// projection (cv::projectPoints) with the lens's 14-coefficient model, sensor tilt included.
+// A template so Ceres can differentiate it (T = double or a Jet).
+template <typename T>
+void ProjectToRaw(const LensModel& lens, const T p_cam[3], T uv[2]) {
+  const T x = p_cam[0] / p_cam[2], y = p_cam[1] / p_cam[2];
+  const std::array<double, 14>& k = lens.k;
+  const T r2 = x * x + y * y, r4 = r2 * r2, r6 = r4 * r2;
+  const T radial = (1.0 + k[0] * r2 + k[1] * r4 + k[4] * r6) / (1.0 + k[5] * r2 + k[6] * r4 + k[7] * r6);
+  T xd = x * radial + 2.0 * k[2] * x * y + k[3] * (r2 + 2.0 * x * x) + k[8] * r2 + k[9] * r4;
+  T yd = y * radial + k[2] * (r2 + 2.0 * y * y) + 2.0 * k[3] * x * y + k[10] * r2 + k[11] * r4;
+  if (k[12] != 0.0 || k[13] != 0.0) {
+    const Eigen::Matrix3d& t = lens.tilt;
+    const T w = t(2, 0) * xd + t(2, 1) * yd + t(2, 2);
+    const T xt = (t(0, 0) * xd + t(0, 1) * yd + t(0, 2)) / w;
+    const T yt = (t(1, 0) * xd + t(1, 1) * yd + t(1, 2)) / w;
+    xd = xt;
+    yd = yt;
+  }
+  uv[0] = lens.K(0, 0) * xd + lens.K(0, 1) * yd + lens.K(0, 2);
+  uv[1] = lens.K(1, 1) * yd + lens.K(1, 2);
+}
+
+// One camera of a rig: x_cam_cm = cam_from_world * x_world_cm (OpenCV camera axes), its
+// timestamps plus time_offset_ms on the rig's common clock.
+struct RigCamera {
+  std::string name;  // as in camera-detection logs
+  int image_width = 0, image_height = 0;
+  Eigen::Matrix3d K = Eigen::Matrix3d::Identity();
+  std::vector<double> D;  // OpenCV distortion coefficients (empty: none)
+  Eigen::Isometry3d cam_from_world = Eigen::Isometry3d::Identity();
+  double time_offset_ms = 0.0;
+};
+
+struct RigGeometry {
+  std::vector<RigCamera> cameras;
+  // The index of the camera called `name`, or -1.
+  int Find(const std::string& name) const;
+};
+
+// Every problem of a rig ("cameras[1].K: expected positive focal lengths"): fewer than two
+// cameras, empty or repeated names, a non-positive image size, a bad K or D (as
+// LensModel::Create), a non-finite pose, a rotation that is not one, a non-finite offset.
+Violations ValidateRig(const RigGeometry& rig);
+// Cameras a and b of a rig as a stereo pair, a the left camera (world_from_left its pose).
+StereoGeometry PairGeometry(const RigGeometry& rig, int a, int b);
+// A stereo pair as a two-camera rig (the cameras called `left_name` and `right_name`).
+RigGeometry RigFromStereo(const StereoGeometry& stereo, const std::string& left_name = "left",
+                          const std::string& right_name = "right");
+// The raw pixel where camera c of the rig sees a world point; false behind the camera.
+bool ProjectWorld(const RigCamera& camera, const LensModel& lens, const Eigen::Vector3d& p_world_cm,
+                  Eigen::Vector2d* uv);
+
 }  // namespace spinstrike

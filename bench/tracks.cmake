@@ -1,0 +1,5 @@
+# The real rig study (a CLI that prints figures, not a Google Benchmark): docs/rig.md.
+add_executable(real_rig_study ${CMAKE_CURRENT_SOURCE_DIR}/real_rig_study.cpp)
+target_link_libraries(real_rig_study PRIVATE spinstrike_tracks spinstrike_params spinstrike_io spinstrike_warnings)
+target_compile_definitions(real_rig_study PRIVATE SPINSTRIKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(real_rig_study PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)

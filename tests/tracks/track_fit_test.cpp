@@ -1,0 +1,160 @@
+// The continuous-time fit against synthetic truth the code does not see: flights of the
+// project's ball model through four free-running cameras with their own rates, phases,
+// clock offsets, timing jitter, pixel noise and stray detections.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+
+#include "synthetic_rig.hpp"
+
+namespace spinstrike {
+namespace {
+
+const std::vector<test::SyntheticCamera> kCameras = {
+    {170.0, 0.3, 0.0, 0.05}, {165.0, 2.1, -4.5, 0.05}, {175.0, 4.4, 2.0, 0.05}, {160.0, 1.0, 1.2, 0.05}};
+
+// RMS and max distance (cm) between the fitted tracks and the truth at their inlier times.
+struct TruthError {
+  double rms_cm = 0, max_cm = 0;
+  int tracks_matched = 0;
+};
+// The fit's clock is the reference camera's: truth time = fit time + its true offset.
+TruthError CompareWithTruth(const TrackFit& fit, const test::SyntheticLog& s, double ref_offset_ms = 0.0) {
+  TruthError e;
+  double sum = 0;
+  long n = 0;
+  for (const FittedTrack& t : fit.tracks) {
+    for (const test::SyntheticFlight& f : s.flights) {
+      const double overlap = std::min(t.t_last_ms, f.t_ms.back()) - std::max(t.t_first_ms, f.t_ms.front());
+      if (overlap < 0.5 * (t.t_last_ms - t.t_first_ms)) continue;
+      ++e.tracks_matched;
+      for (double tm : t.inlier_t_ms) {
+        if (!t.Covers(tm)) return {INFINITY, INFINITY, 0};  // every inlier lies on the fitted span
+        const double d = (t.Position(tm) - f.Position(tm + ref_offset_ms)).norm();
+        sum += d * d;
+        ++n;
+        e.max_cm = std::max(e.max_cm, d);
+      }
+    }
+  }
+  e.rms_cm = n ? std::sqrt(sum / static_cast<double>(n)) : INFINITY;
+  return e;
+}
+
+TEST(TrackFit, RecoversFlightsAndClockOffsetsOfThreeFreeRunningCameras) {
+  const RigGeometry rig = test::LfgLikeRig(3);
+  const test::SyntheticLog s = test::MakeLog(rig, kCameras, test::FourFlights(), 0.5, 30);
+  auto fit = FitTracks(s.log, rig, TrackOptions{});
+  ASSERT_TRUE(fit) << fit.error().message;
+  ASSERT_EQ(fit->tracks.size(), 4u) << fit->summary.BriefReport();
+  const TruthError e = CompareWithTruth(*fit, s);
+  EXPECT_EQ(e.tracks_matched, 4);
+  EXPECT_LT(e.rms_cm, 0.2) << fit->summary.BriefReport();
+  // Offsets relative to the first camera (fixed at the rig's 0, its true offset).
+  EXPECT_NEAR(fit->summary.time_offset_ms[1], -4.5, 0.1);
+  EXPECT_NEAR(fit->summary.time_offset_ms[2], 2.0, 0.1);
+  // The serve bounces twice on the table, the others once.
+  int two = 0;
+  for (const FittedTrack& t : fit->tracks) two += t.bounce_t_ms.size() == 2;
+  EXPECT_GE(two, 1);
+  for (size_t c = 0; c < 3; ++c) {
+    EXPECT_LT(fit->summary.median_residual_px[c], 0.7);  // 0.5 px noise per axis: median 0.59 px
+    EXPECT_GE(fit->summary.outliers[c], 10);  // the strays inside the throws' spans
+  }
+}
+
+TEST(TrackFit, WorksWithEveryPairAndWithFourCameras) {
+  const RigGeometry rig4 = test::LfgLikeRig(4);
+  const test::SyntheticLog s = test::MakeLog(rig4, kCameras, test::FourFlights(), 0.5, 10, 11);
+  for (std::vector<int> cams : {std::vector<int>{0, 1}, {0, 2}, {1, 2}, {0, 1, 2, 3}}) {
+    TrackOptions o;
+    o.cameras = cams;
+    auto fit = FitTracks(s.log, rig4, o);
+    ASSERT_TRUE(fit) << fit.error().message;
+    EXPECT_EQ(fit->tracks.size(), 4u) << cams.size() << " cameras from " << cams[0] << ": "
+                                      << fit->summary.BriefReport();
+    // Relative to the first camera used (fixed at the rig's 0).
+    const double ref = kCameras[static_cast<size_t>(cams[0])].offset_ms;
+    EXPECT_LT(CompareWithTruth(*fit, s, ref).rms_cm, cams.size() == 2 ? 0.4 : 0.2) << fit->summary.BriefReport();
+    for (int c : cams) {
+      EXPECT_NEAR(fit->summary.time_offset_ms[static_cast<size_t>(c)], kCameras[static_cast<size_t>(c)].offset_ms - ref,
+                  0.15);
+    }
+  }
+}
+
+TEST(TrackFit, BundleAdjustmentUndoesAPerturbedCameraPose) {
+  const RigGeometry truth = test::LfgLikeRig(3);
+  const test::SyntheticLog s = test::MakeLog(truth, kCameras, test::FourFlights(), 0.5, 0, 5);
+  RigGeometry given = truth;
+  Eigen::Isometry3d delta = Eigen::Isometry3d::Identity();
+  delta.linear() = Eigen::AngleAxisd(0.3 * M_PI / 180.0, Eigen::Vector3d(0.3, 1, 0.2).normalized()).toRotationMatrix();
+  delta.translation() = Eigen::Vector3d(0.8, -0.5, 0.4);
+  given.cameras[2].cam_from_world = delta * given.cameras[2].cam_from_world;
+  TrackOptions o;
+  auto plain = FitTracks(s.log, given, o);
+  ASSERT_TRUE(plain) << plain.error().message;
+  o.refine_extrinsics = true;
+  auto refined = FitTracks(s.log, given, o);
+  ASSERT_TRUE(refined) << refined.error().message;
+  EXPECT_GT(plain->summary.median_residual_px[2], 1.5) << plain->summary.BriefReport();
+  EXPECT_LT(refined->summary.median_residual_px[2], 0.7) << refined->summary.BriefReport();
+  // The priors share the perturbation among the cameras (the frame's gauge), so the tracks
+  // move a little with it: within 0.6 cm of the truth against 2 cm without the refinement.
+  EXPECT_LT(CompareWithTruth(*refined, s).rms_cm, 0.6);
+  EXPECT_GT(CompareWithTruth(*plain, s).rms_cm, CompareWithTruth(*refined, s).rms_cm);
+  std::cout << "perturbed camera: " << plain->summary.BriefReport() << "\nrefined: " << refined->summary.BriefReport()
+            << "\ntruth rms " << CompareWithTruth(*plain, s).rms_cm << " -> " << CompareWithTruth(*refined, s).rms_cm
+            << " cm\n";
+  EXPECT_GT(refined->summary.pose_change_deg[2], 0.1);
+}
+
+TEST(TrackFit, LeaveOneCameraOutLandsOnTheLeftOutCamerasDetections) {
+  const RigGeometry rig = test::LfgLikeRig(3);
+  const test::SyntheticLog s = test::MakeLog(rig, kCameras, test::FourFlights(), 0.5, 10, 3);
+  for (int c = 0; c < 3; ++c) {
+    auto l = LeaveOneCameraOut(s.log, rig, TrackOptions{}, c);
+    ASSERT_TRUE(l) << l.error().message;
+    EXPECT_EQ(l->tracks, 4);
+    EXPECT_LT(l->median_px, 1.0) << "camera " << c;
+    // The left-out camera's clock against the first of the others (the fit's reference).
+    const double ref = kCameras[c == 0 ? 1 : 0].offset_ms;
+    EXPECT_NEAR(l->offset_ms, kCameras[static_cast<size_t>(c)].offset_ms - ref, 0.3);
+    EXPECT_GT(l->detections, 300);
+  }
+}
+
+TEST(TrackFit, ALogWithoutFlightsIsAnEmptyResultWithItsReasons) {
+  const RigGeometry rig = test::LfgLikeRig(2);
+  CameraLog log;
+  log.file = "still";
+  log.per_camera = {50, 50};
+  for (int i = 0; i < 50; ++i) {
+    log.detections.push_back({0, i * 6.0, 600.0, 500.0, NAN});
+    log.detections.push_back({1, i * 6.0 + 1.0, 640.0, 480.0, NAN});
+  }
+  auto fit = FitTracks(log, rig, TrackOptions{});
+  ASSERT_TRUE(fit) << fit.error().message;
+  EXPECT_TRUE(fit->tracks.empty());
+}
+
+TEST(TrackFit, InvalidOptionsAndRigsAreErrorsNamingTheField) {
+  const RigGeometry rig = test::LfgLikeRig(2);
+  CameraLog log;
+  log.per_camera = {1, 1};
+  log.detections = {{0, 0, 1, 1, NAN}, {1, 1, 1, 1, NAN}};
+  TrackOptions o;
+  o.pixel_sd_px = 0;
+  auto bad = FitTracks(log, rig, o);
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message.find("pixel_sd_px"), std::string::npos);
+  RigGeometry one = rig;
+  one.cameras.resize(1);
+  auto small = FitTracks(log, one, TrackOptions{});
+  ASSERT_FALSE(small);
+  EXPECT_NE(small.error().message.find("cameras"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace spinstrike
