@@ -7,8 +7,8 @@
 // The recordings (sorted by name) are split in two: the even positions refine the rig
 // (extrinsics + clock offsets, one joint fit), the odd ones are judged, with the published
 // rig and with the refined one, for all three cameras and each pair: throws fitted, the
-// source's flights recovered (our track within 5 cm median of the source's samples over 90 %
-// of them, after the best time shift), per-camera residuals and offsets, and for three
+// source's flights recovered (our track within 5 cm median of the source's samples over at
+// least half of them, after the best time shift; the share covered is reported), per-camera residuals and offsets, and for three
 // cameras leave-one-camera-out. Writes DIR/README.md (default reports/real-rig).
 #include <algorithm>
 #include <cmath>
@@ -104,10 +104,14 @@ Eigen::Vector3d At(const std::vector<TrackSample>& s, size_t b, size_t e, double
 // (the refined rig reconstructs the ball a few cm from the source's triangulation, which
 // was made with the published extrinsics; the median distance is reported beside).
 constexpr double kFoundCm = 5.0;
+// ... over at least this share of its samples (a pair of cameras does not see all of a flight
+// that three cameras see; the mean share is reported).
+constexpr double kMinCover = 0.5;
 
 struct Recovery {
   int flights = 0, recovered = 0;
   std::vector<double> median_cm;  // recovered flights
+  std::vector<double> cover;      // share of the source's samples our track spans
 };
 
 // Each source flight against our tracks of its recording (a segment of `samples`).
@@ -135,7 +139,7 @@ Recovery Compare(const RigTracking& t, const std::vector<SourceFlight>& source) 
       double best = INFINITY, best_cover = 0, best_any = INFINITY;
       for (auto [sb, se] : segs) {
         std::vector<double> cands;
-        for (size_t k = 0; k < 30; k += 5) {
+        for (size_t k = 0; k < f.t_ms.size(); k += std::max<size_t>(1, f.t_ms.size() / 12)) {
           double dmin = INFINITY, tc = 0;
           for (size_t i = sb; i < se; ++i) {
             const double d = (s[i].p_cm - f.p_cm[k]).norm();
@@ -155,7 +159,7 @@ Recovery Compare(const RigTracking& t, const std::vector<SourceFlight>& source) 
             }
             const double cover = static_cast<double>(d.size()) / static_cast<double>(f.t_ms.size());
             if (cover >= 0.3) best_any = std::min(best_any, Quantile(d, 0.5));
-            if (cover < 0.9) continue;
+            if (cover < kMinCover) continue;
             const double m = Quantile(d, 0.5);
             if (m < best) {
               best = m;
@@ -170,6 +174,7 @@ Recovery Compare(const RigTracking& t, const std::vector<SourceFlight>& source) 
       if (best < kFoundCm) {
         ++r.recovered;
         r.median_cm.push_back(best);
+        r.cover.push_back(best_cover);
       }
     }
   }
@@ -215,7 +220,7 @@ int Main(int argc, char** argv) {
      << "Written by `build/bench/real_rig_study` (bench/real_rig_study.cpp; docs/rig.md). " << all.size()
      << " recordings sorted by name: the " << half_a.size() << " at even positions refine the rig, the "
      << half_b.size() << " at odd positions are judged. Recovered: the source's own triangulated flight is within "
-     << "5 cm (median) of our track over 90 % of its samples, after the best time shift; the median distance of the "
+     << "5 cm (median) of our track over at least half of its samples, after the best time shift; the median distance of the "
      << "recovered flights to the source's samples is given beside (the source's own scatter is 0.5-1 cm).\n\n";
 
   // The refinement: one joint fit of the first refine_logs of half A (spread over it).
@@ -246,9 +251,9 @@ int Main(int argc, char** argv) {
   md << "\n## Judged recordings: flights recovered, residuals, offsets\n\n"
      << "Offsets: the median over the recordings of each one's own estimate (first camera of the set fixed). "
         "Residual: median over throws of the per-throw median pixel distance of a camera's inlier detections.\n\n"
-     << "| rig | cameras | throws fitted | source flights | recovered | median distance cm | p90 cm | residual px "
+     << "| rig | cameras | throws fitted | source flights | recovered | covered | median distance cm | p90 cm | residual px "
         "(per camera) | offsets ms | left out median px | left out p90 px | s |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   const std::vector<std::vector<int>> sets = {{0, 1, 2}, {0, 1}, {0, 2}, {1, 2}};
   std::map<std::string, long long> anomalies;
   for (const auto& [rig_name, r] : {std::pair{"published", rig->rig}, std::pair{"refined", refined_rig}}) {
@@ -276,6 +281,7 @@ int Main(int argc, char** argv) {
       }
       md << "| " << rig_name << " | " << names << " | " << t->tracks << " | " << rec.flights << " | " << rec.recovered
          << " (" << Fixed(100.0 * rec.recovered / std::max(1, rec.flights), 1) << " %) | "
+         << Fixed(100.0 * Quantile(rec.cover, 0.5), 0) << " % | "
          << Fixed(Quantile(rec.median_cm, 0.5), 2) << " | " << Fixed(Quantile(rec.median_cm, 0.9), 2) << " | " << res
          << " | " << off << " | " << (set.size() == 3 ? loo : "-") << " | " << (set.size() == 3 ? loo90 : "-")
          << " | " << Fixed(t->seconds, 0) << " |\n";

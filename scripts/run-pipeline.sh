@@ -5,6 +5,8 @@
 #   -> tune-fuzzy -> evaluate-dataset -> closed-loop strikes
 # and on the bundled real launcher flights (data/real/lfg-launcher, reports/real-flights/):
 #   fit-physics -> extract-dataset at 60 fps -> fit-regressors with those constants -> evaluate-dataset
+# and on the same recordings' raw camera detections (three free-running cameras, reports/real-rig/):
+#   import-rig -> extract-dataset --camera-detections (rig refined, tracks) -> fit-regressors -> evaluate-dataset
 # Data go to out/ (or $SPINSTRIKE_OUT), reports to reports/ (or $SPINSTRIKE_REPORTS).
 # SPINSTRIKE_THROWS (training serves, default 600) and SPINSTRIKE_STRIKE_THROWS (closed-loop
 # serves per run, default 300) make a short run of the same stages (.ci/run uses one).
@@ -58,6 +60,24 @@ step "real flights: fit-regressors with the constants fit-physics just fitted on
 step "real flights: evaluate-dataset (every predictor, per spin class)"
 "$BIN" evaluate-dataset --dataset "$REAL/dataset.csv" --regressors "$REAL/regressors.yml" --robot configs/robot-real-flights.yml \
   --predictions "$REAL/predictions.csv" --report "$REAL_REP/evaluation" --quiet
+
+RIG="$OUT/real-rig"
+RIG_REP="$REP/real-rig"
+mkdir -p "$RIG" "$RIG_REP"
+LFG=data/real/lfg-launcher
+step "real rig: import-rig, the three lfg cameras' published calibrations (ROS-style YAML) into the table frame"
+"$BIN" import-rig --camera 22276213=$LFG/cameras/22276213_calibration.yaml \
+  --camera 22276209=$LFG/cameras/22276209_calibration.yaml --camera 22276216=$LFG/cameras/22276216_calibration.yaml \
+  --world-from-source="-1 0 0 0 -1 0 0 0 1 39.6 36.6 0" --source-unit m --out "$RIG/rig.yml" --quiet
+step "real rig: extract-dataset from the three free-running cameras' detections (rig refined on 6 recordings, continuous-time tracks; 60 fps, plane 20 cm inside the end line)"
+"$BIN" extract-dataset --camera-detections $LFG/camera-detections --rig "$RIG/rig.yml" --refine-rig --refine-logs 6 \
+  --rig-out "$RIG/rig-refined.yml" --positions-out "$RIG/positions.csv" --frame-rate 60 --y-hp 20 \
+  --out "$RIG/dataset.csv" --report "$RIG_REP/extraction" --quiet
+step "real rig: fit-regressors and evaluate-dataset on the dataset from our own tracks (constants from fit-physics on the flights)"
+"$BIN" fit-regressors --dataset "$RIG/dataset.csv" --physics "$REAL/physics.yml" --y-hp 20 --min-throws 20 \
+  --out "$RIG/regressors.yml" --report "$RIG_REP/fit" --quiet
+"$BIN" evaluate-dataset --dataset "$RIG/dataset.csv" --regressors "$RIG/regressors.yml" --robot configs/robot-real-flights.yml \
+  --predictions "$RIG/predictions.csv" --report "$RIG_REP/evaluation" --quiet
 
 step "fit-regressors: the paper's Eq. 6-8 per spin class, physics and hybrid predictors"
 "$BIN" fit-regressors --dataset "$OUT/dataset.csv" --out "$OUT/params/regressors.yml" --report "$REP/fit" --quiet

@@ -186,21 +186,34 @@ std::vector<SeedThrow> SegmentThrows(const std::vector<SeedPoint>& all, const Tr
         last_bounce = tc;
       }
     }
-    // Starting values per arc: a robust quadratic over the arc's first 120 ms.
-    bool ok = true;
-    for (size_t a = 0; a <= t.bounce_t_ms.size() && ok; ++a) {
-      const double t0 = a == 0 ? t.t_first_ms : t.bounce_t_ms[a - 1];
-      const double t1 = a < t.bounce_t_ms.size() ? t.bounce_t_ms[a] : t.t_last_ms;
-      const double lo = a == 0 ? t0 : t0 + 4.0, hi = std::min(t1 - 4.0, lo + 120.0);
-      size_t i0 = 0, i1 = 0;
-      while (i0 < seg.size() && seg[i0].t_ms < lo) ++i0;
-      i1 = i0;
-      while (i1 < seg.size() && seg[i1].t_ms <= hi) ++i1;
-      Eigen::Vector3d p, v;
-      ok = FitQuadratic(seg, i0, i1, t0, 5.0, &p, &v);
-      if (a > 0) p.z() = radius_cm;
-      t.arc_p_cm.push_back(p);
-      t.arc_v_cm_s.push_back(v);
+    // Starting values per arc: a robust quadratic over the arc's first 120 ms. A bounce whose
+    // next arc has too few points for one (a bounce at the end of the data, a false one) is
+    // dropped and the arcs around it merged.
+    bool ok = false;
+    while (!ok) {
+      ok = true;
+      t.arc_p_cm.clear();
+      t.arc_v_cm_s.clear();
+      for (size_t a = 0; a <= t.bounce_t_ms.size() && ok; ++a) {
+        const double t0 = a == 0 ? t.t_first_ms : t.bounce_t_ms[a - 1];
+        const double t1 = a < t.bounce_t_ms.size() ? t.bounce_t_ms[a] : t.t_last_ms;
+        const double lo = a == 0 ? t0 : t0 + 4.0, hi = std::min(t1 - 4.0, lo + 120.0);
+        size_t i0 = 0, i1 = 0;
+        while (i0 < seg.size() && seg[i0].t_ms < lo) ++i0;
+        i1 = i0;
+        while (i1 < seg.size() && seg[i1].t_ms <= hi) ++i1;
+        Eigen::Vector3d p, v;
+        if (!FitQuadratic(seg, i0, i1, t0, 5.0, &p, &v)) {
+          ok = false;
+          if (a == 0) break;
+          t.bounce_t_ms.erase(t.bounce_t_ms.begin() + static_cast<long>(a) - 1);
+          break;
+        }
+        if (a > 0) p.z() = radius_cm;
+        t.arc_p_cm.push_back(p);
+        t.arc_v_cm_s.push_back(v);
+      }
+      if (!ok && t.arc_p_cm.empty()) break;  // the first arc itself has no start
     }
     if (!ok) {
       ++(*dropped)["no_start_state"];

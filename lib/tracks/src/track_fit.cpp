@@ -38,6 +38,7 @@ Violations TrackOptions::Validate() const {
   positive(max_gap_ms, "max_gap_ms");
   positive(min_duration_ms, "min_duration_ms");
   positive(step_ms, "step_ms");
+  if (!(extend_ms >= 0) || !std::isfinite(extend_ms)) v.push_back("extend_ms: expected >= 0");
   positive(pose_prior_deg, "pose_prior_deg");
   positive(pose_prior_cm, "pose_prior_cm");
   if (!(min_travel_cm >= 0)) v.push_back("min_travel_cm: expected >= 0");
@@ -91,6 +92,7 @@ struct Observation {
   double t_s;    // camera timestamp + input offset - t_ref
   double u, v;
   double sqrt_w = 1.0;
+  bool core = true;  // inside the seeds' span; else an extension, used only while it fits
 };
 
 // One throw's parameters (what the Ceres blocks point at).
@@ -319,24 +321,33 @@ Result<TrackFit> FitTracks(const CameraLog& log, const RigGeometry& rig_in, cons
   po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
   ceres::Problem problem(po);
   std::vector<std::unique_ptr<ThrowFit>> fits;
-  for (SeedThrow& st : seed_throws) {
+  for (size_t ti = 0; ti < seed_throws.size(); ++ti) {
+    SeedThrow& st = seed_throws[ti];
+    // Detections beyond the seeds (seen by one camera only) extend the throw, up to halfway
+    // to the neighbouring throws.
+    const double before = std::min(o.extend_ms, ti > 0 ? 0.5 * (st.t_first_ms - seed_throws[ti - 1].t_last_ms) : INFINITY);
+    const double after =
+        std::min(o.extend_ms, ti + 1 < seed_throws.size() ? 0.5 * (seed_throws[ti + 1].t_first_ms - st.t_last_ms) : INFINITY);
     auto f = std::make_unique<ThrowFit>();
     // The grid reaches well past the observations: the clock offsets may move them.
-    f->t_ref_ms = st.t_first_ms - 40.0;
-    const double t_stop_ms = st.t_last_ms + 40.0;
+    f->t_ref_ms = st.t_first_ms - before - 25.0;
+    const double t_stop_ms = st.t_last_ms + after + 25.0;
     f->t_end_s = (t_stop_ms - f->t_ref_ms) * 1e-3;
     for (const CameraDetection& d : log.detections) {
       const int slot = camera_slot[static_cast<size_t>(d.camera)];
       if (slot < 0) continue;
       const double t = d.t_ms + rig_in.cameras[static_cast<size_t>(d.camera)].time_offset_ms;
-      if (t < st.t_first_ms - 15.0 || t > st.t_last_ms + 15.0) continue;
-      f->obs.push_back({d.camera, slot, (t - f->t_ref_ms) * 1e-3, d.u, d.v, 1.0});
+      if (t < st.t_first_ms - before || t > st.t_last_ms + after) continue;
+      const bool core = t >= st.t_first_ms - 15.0 && t <= st.t_last_ms + 15.0;
+      f->obs.push_back({d.camera, slot, (t - f->t_ref_ms) * 1e-3, d.u, d.v, core ? 1.0 : 0.0, core});
     }
     const int arcs = static_cast<int>(st.bounce_t_ms.size()) + 1;
-    const Eigen::Vector3d p0 = st.arc_p_cm[0] - 0.04 * st.arc_v_cm_s[0];
+    const double lead_s = (st.t_first_ms - f->t_ref_ms) * 1e-3;
+    const Eigen::Vector3d p0 = st.arc_p_cm[0] - lead_s * st.arc_v_cm_s[0] - 0.5 * lead_s * lead_s * Eigen::Vector3d(0, 0, -981.0);
+    const Eigen::Vector3d v0 = st.arc_v_cm_s[0] - lead_s * Eigen::Vector3d(0, 0, -981.0);
     for (int k = 0; k < 3; ++k) {
       f->params.state[k] = p0[k] * 1e-2;
-      f->params.state[3 + k] = st.arc_v_cm_s[0][k] * 1e-2;
+      f->params.state[3 + k] = v0[k] * 1e-2;
     }
     f->params.k_drag[0] = o.ball.k_drag_per_m;
     f->params.spin.assign(static_cast<size_t>(arcs), {0, 0, 0});
@@ -418,10 +429,17 @@ Result<TrackFit> FitTracks(const CameraLog& log, const RigGeometry& rig_in, cons
     for (size_t i = 0; i < f.obs.size(); ++i) e[i] = std::hypot(r[2 * i], r[2 * i + 1]);
     return e;
   };
-  auto reweight = [&](double scale) {
+  // Cauchy weights at the loss's current scale; the extensions beyond the seeds only once the
+  // scale is final and only while the track reaches them (within the outlier gate), so the
+  // track grows along the ball round by round and stops where the model no longer follows
+  // it (an unseen bounce, another ball).
+  auto reweight = [&](double scale, bool extend) {
     for (auto& f : fits) {
       const std::vector<double> e = errors(*f);
-      for (size_t i = 0; i < f->obs.size(); ++i) f->obs[i].sqrt_w = 1.0 / std::sqrt(1.0 + std::pow(e[i] / scale, 2));
+      for (size_t i = 0; i < f->obs.size(); ++i) {
+        const bool use = f->obs[i].core || (extend && e[i] <= o.outlier_px);
+        f->obs[i].sqrt_w = use ? 1.0 / std::sqrt(1.0 + std::pow(e[i] / scale, 2)) : 0.0;
+      }
     }
   };
   ceres::Solver::Options so;
@@ -440,21 +458,21 @@ Result<TrackFit> FitTracks(const CameraLog& log, const RigGeometry& rig_in, cons
   std::vector<double> scales = {30.0, 10.0};
   for (int i = 0; i < o.irls_rounds; ++i) scales.push_back(o.robust_scale_px);
   for (double s : scales) {
-    reweight(s);
+    reweight(s, s == o.robust_scale_px);
     solve();
   }
   // Stage 2: the clock offsets; stage 3: the extrinsics.
   if (o.estimate_offsets && slot_camera.size() >= 2) {
     set_cameras(true, false);
     for (int i = 0; i < o.irls_rounds; ++i) {
-      reweight(o.robust_scale_px);
+      reweight(o.robust_scale_px, true);
       solve();
     }
   }
   if (o.refine_extrinsics) {
     set_cameras(o.estimate_offsets, true);
     for (int i = 0; i < o.irls_rounds; ++i) {
-      reweight(o.robust_scale_px);
+      reweight(o.robust_scale_px, true);
       solve();
     }
   }
@@ -496,6 +514,7 @@ Result<TrackFit> FitTracks(const CameraLog& log, const RigGeometry& rig_in, cons
     for (size_t i = 0; i < f->obs.size(); ++i) {
       const Observation& ob = f->obs[i];
       const size_t c = static_cast<size_t>(ob.camera);
+      if (!ob.core && !(ob.sqrt_w > 0 && e[i] <= o.outlier_px)) continue;  // not part of this throw
       if (e[i] <= o.outlier_px) {
         ++tr.inliers[c];
         res[c].push_back(e[i]);

@@ -82,6 +82,9 @@ struct TrackOptions {
   // robot's end line) or below min_z_cm (off the table, falling to the floor).
   double end_y_cm = -100.0;
   double min_z_cm = -5.0;
+  // Detections up to this long before the first and after the last seed point (where one
+  // camera alone sees the ball) belong to the throw (up to halfway to the next one).
+  double extend_ms = 150.0;
   double step_ms = 2.0;           // integration step of the flight model
   bool estimate_offsets = true;   // each camera's clock offset (the first used camera fixed)
   bool refine_extrinsics = false;  // bundle adjustment of the cameras' poses
