@@ -112,6 +112,8 @@ struct Recovery {
   int flights = 0, recovered = 0;
   std::vector<double> median_cm;  // recovered flights
   std::vector<double> cover;      // share of the source's samples our track spans
+  Eigen::Vector3d mean_diff_cm = Eigen::Vector3d::Zero();  // ours - source, over recovered flights' samples
+  long diff_n = 0;
 };
 
 // Each source flight against our tracks of its recording (a segment of `samples`).
@@ -136,7 +138,8 @@ Recovery Compare(const RigTracking& t, const std::vector<SourceFlight>& source) 
     for (const SourceFlight& f : source) {
       if (f.file != name || f.t_ms.size() < 30) continue;
       ++r.flights;
-      double best = INFINITY, best_cover = 0, best_any = INFINITY;
+      double best = INFINITY, best_cover = 0, best_any = INFINITY, best_shift = 0;
+      size_t best_b = 0, best_e = 0;
       for (auto [sb, se] : segs) {
         std::vector<double> cands;
         for (size_t k = 0; k < f.t_ms.size(); k += std::max<size_t>(1, f.t_ms.size() / 12)) {
@@ -164,6 +167,9 @@ Recovery Compare(const RigTracking& t, const std::vector<SourceFlight>& source) 
             if (m < best) {
               best = m;
               best_cover = cover;
+              best_shift = c + dd;
+              best_b = sb;
+              best_e = se;
             }
           }
       }
@@ -175,10 +181,22 @@ Recovery Compare(const RigTracking& t, const std::vector<SourceFlight>& source) 
         ++r.recovered;
         r.median_cm.push_back(best);
         r.cover.push_back(best_cover);
+        for (size_t k = 0; k < f.t_ms.size(); ++k) {
+          const double tt = f.t_ms[k] + best_shift;
+          if (tt < s[best_b].t_ms || tt > s[best_e - 1].t_ms) continue;
+          r.mean_diff_cm += At(s, best_b, best_e, tt) - f.p_cm[k];
+          ++r.diff_n;
+        }
       }
     }
   }
   return r;
+}
+
+std::string Mean3(const Recovery& r) {
+  if (r.diff_n == 0) return "-";
+  const Eigen::Vector3d m = r.mean_diff_cm / static_cast<double>(r.diff_n);
+  return Fixed(m.x(), 2) + ", " + Fixed(m.y(), 2) + ", " + Fixed(m.z(), 2);
 }
 
 int Main(int argc, char** argv) {
@@ -251,9 +269,9 @@ int Main(int argc, char** argv) {
   md << "\n## Judged recordings: flights recovered, residuals, offsets\n\n"
      << "Offsets: the median over the recordings of each one's own estimate (first camera of the set fixed). "
         "Residual: median over throws of the per-throw median pixel distance of a camera's inlier detections.\n\n"
-     << "| rig | cameras | throws fitted | source flights | recovered | covered | median distance cm | p90 cm | residual px "
+     << "| rig | cameras | throws fitted | source flights | recovered | covered | median distance cm | p90 cm | mean ours - source x, y, z cm | residual px "
         "(per camera) | offsets ms | left out median px | left out p90 px | s |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   const std::vector<std::vector<int>> sets = {{0, 1, 2}, {0, 1}, {0, 2}, {1, 2}};
   std::map<std::string, long long> anomalies;
   for (const auto& [rig_name, r] : {std::pair{"published", rig->rig}, std::pair{"refined", refined_rig}}) {
@@ -282,7 +300,8 @@ int Main(int argc, char** argv) {
       md << "| " << rig_name << " | " << names << " | " << t->tracks << " | " << rec.flights << " | " << rec.recovered
          << " (" << Fixed(100.0 * rec.recovered / std::max(1, rec.flights), 1) << " %) | "
          << Fixed(100.0 * Quantile(rec.cover, 0.5), 0) << " % | "
-         << Fixed(Quantile(rec.median_cm, 0.5), 2) << " | " << Fixed(Quantile(rec.median_cm, 0.9), 2) << " | " << res
+         << Fixed(Quantile(rec.median_cm, 0.5), 2) << " | " << Fixed(Quantile(rec.median_cm, 0.9), 2) << " | "
+         << Mean3(rec) << " | " << res
          << " | " << off << " | " << (set.size() == 3 ? loo : "-") << " | " << (set.size() == 3 ? loo90 : "-")
          << " | " << Fixed(t->seconds, 0) << " |\n";
       std::cout << rig_name << " " << names << ": " << t->tracks << " throws, recovered " << rec.recovered << "/"

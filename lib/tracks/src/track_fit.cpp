@@ -33,6 +33,7 @@ Violations TrackOptions::Validate() const {
   positive(robust_scale_px, "robust_scale_px");
   positive(outlier_px, "outlier_px");
   positive(contact_sd_cm, "contact_sd_cm");
+  positive(refine_contact_sd_cm, "refine_contact_sd_cm");
   positive(seed_max_gap_ms, "seed_max_gap_ms");
   positive(seed_epipolar_px, "seed_epipolar_px");
   positive(max_gap_ms, "max_gap_ms");
@@ -221,7 +222,7 @@ class ThrowCost {
     const double radius_cm = o_->ball.radius_m * 100.0;
     for (int b = 0; b < B; ++b) {
       const Node& end = arcs[static_cast<size_t>(b)].back();
-      r[out++] = (100.0 * end.p[2] - radius_cm) / o_->contact_sd_cm;
+      r[out++] = (100.0 * end.p[2] - radius_cm) / (o_->refine_extrinsics ? o_->refine_contact_sd_cm : o_->contact_sd_cm);
     }
     r[out++] = (kd - o_->ball.k_drag_per_m) / o_->k_drag_prior_sd;
     for (int a = 0; a < arcs_; ++a)

@@ -69,6 +69,9 @@ struct TrackOptions {
   double robust_scale_px = 3.0;   // Cauchy scale of the pixel residuals
   double outlier_px = 8.0;        // after the fit: farther detections are not the ball
   double contact_sd_cm = 1.0;     // prior: the ball's bottom touches z = 0 at a bounce
+  // ... while the extrinsics are refined: the table plane is what holds the frame's height
+  // and tilt (the cameras' gauge holds only their mean placement).
+  double refine_contact_sd_cm = 0.2;
   // Seeds: pairs of detections from two cameras within this time (ms) of each other after
   // interpolation, and within this epipolar distance (px; loose, the clocks are unknown).
   double seed_max_gap_ms = 12.0;
