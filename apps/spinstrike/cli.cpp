@@ -58,11 +58,27 @@ void Progress::Done() {
   enabled_ = false;
 }
 
+namespace {
+// A shell word for one argument: as is when it is plain, else double-quoted (with \ before
+// " $ ` \), so a recorded command line can be pasted back into a shell. Double, not single,
+// quotes: provenance is written into YAML, where \" is an escape and \' is not.
+std::string ShellWord(const std::string& arg) {
+  const bool plain = !arg.empty() && arg.find_first_of(" \t\n'\"$`\\!*?;&|<>(){}[]#~") == std::string::npos;
+  if (plain) return arg;
+  std::string out = "\"";
+  for (char c : arg) {
+    if (c == '"' || c == '$' || c == '`' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+}  // namespace
+
 void SetCommandLine(int argc, char** argv) {
   g_command_line.clear();
   for (int i = 0; i < argc; ++i) {
     if (i) g_command_line += ' ';
-    g_command_line += i == 0 ? std::string("spinstrike") : std::string(argv[i]);
+    g_command_line += i == 0 ? std::string("spinstrike") : ShellWord(argv[i]);
   }
 }
 

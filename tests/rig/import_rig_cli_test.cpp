@@ -73,6 +73,26 @@ TEST(ImportRigCli, BundledLfgCalibrationsMakeTheShippedThreeCameraRig) {
   }
 }
 
+TEST(ImportRigCli, ProvenanceRecordsACommandThatPastesBackIntoAShell) {
+  const std::string out = Temp("rig-provenance.yml"), again = Temp("rig-provenance-again.yml");
+  fs::remove(out);
+  fs::remove(again);
+  const test::CliResult r = Spinstrike("import-rig" + LfgCameras() + " " + kLfgTransform + " --source-unit m --out " + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto rig = LoadRig(out);
+  ASSERT_TRUE(rig.ok()) << rig.error().message;
+  const std::string& cmd = rig->provenance.command;
+  EXPECT_NE(cmd.find("\"--world-from-source=-1 0 0 0 -1 0 0 0 1 39.6 36.6 0\""), std::string::npos) << cmd;
+  // The recorded words, run again by a shell (the executable's path for "spinstrike"), make the same rig.
+  std::string words = cmd.substr(std::string("spinstrike ").size());
+  words.replace(words.find(out), out.size(), again);
+  ASSERT_EQ(Spinstrike(words).code, 0);
+  auto rerun = LoadRig(again);
+  ASSERT_TRUE(rerun.ok()) << rerun.error().message;
+  for (size_t i = 0; i < 3; ++i)
+    EXPECT_EQ(rerun->rig.cameras[i].cam_from_world.matrix(), rig->rig.cameras[i].cam_from_world.matrix());
+}
+
 TEST(ImportRigCli, TimeOffsetsAndAStereoYmlAsTwoCameras) {
   StereoCalibration c;
   c.image_width = 1280;
