@@ -110,9 +110,9 @@ notes:
    - "22276209 (ros): data/real/lfg-launcher/cameras/22276209_calibration.yaml: ROS camera_info YAML (camera_matrix, distortion_coefficients), pose rotation_matrix, translation, lengths x 100 cm"
    - "22276216 (ros): data/real/lfg-launcher/cameras/22276216_calibration.yaml: ROS camera_info YAML (camera_matrix, distortion_coefficients), pose rotation_matrix, translation, lengths x 100 cm"
 provenance:
-   command: "spinstrike import-rig --camera 22276213=data/real/lfg-launcher/cameras/22276213_calibration.yaml --camera 22276209=data/real/lfg-launcher/cameras/22276209_calibration.yaml --camera 22276216=data/real/lfg-launcher/cameras/22276216_calibration.yaml --world-from-source=-1 0 0 0 -1 0 0 0 1 39.6 36.6 0 --source-unit m --out configs/rig-lfg.yml"
+   command: "spinstrike import-rig --camera 22276213=data/real/lfg-launcher/cameras/22276213_calibration.yaml --camera 22276209=data/real/lfg-launcher/cameras/22276209_calibration.yaml --camera 22276216=data/real/lfg-launcher/cameras/22276216_calibration.yaml \"--world-from-source=-1 0 0 0 -1 0 0 0 1 39.6 36.6 0\" --source-unit m --out configs/rig-lfg.yml --quiet"
    project_version: "0.1.0"
-   created_utc: "2026-12-24T01:37:05Z"
+   created_utc: "2026-12-24T03:03:47Z"
    inputs:
       -
          path: "data/real/lfg-launcher/cameras/22276213_calibration.yaml"
