@@ -88,7 +88,10 @@ void RegisterExtractDataset(CLI::App& app, Runner& runner) {
       "drag-only model), point-11 features (x2..z2, x11..vz11, az11, az_vy11) and the hitting-plane labels\n"
       "(x_hit, z_hit, t_hit_ms from point 11). Prints found/kept/dropped counts and the spin classes.\n"
       "Example: spinstrike extract-dataset --detections out/sim/detections.csv --stereo out/sim/stereo.yml\n"
-      "         --out out/dataset.csv --report reports/extraction");
+      "         --out out/dataset.csv --report reports/extraction\n"
+      "Free-running cameras (a continuous-time fit of each throw to every camera's pixels, docs/rig.md):\n"
+      "         spinstrike extract-dataset --camera-detections data/real/lfg-launcher/camera-detections\n"
+      "         --rig configs/rig-lfg.yml --refine-rig --rig-out out/rig.yml --y-hp 20 --out out/rig-dataset.csv");
   auto* det = sub->add_option("--detections", args->detections, "Detections CSV (frame,t_ms,lu,lv,ru,rv; raw pixels)")
                   ->check(CLI::ExistingFile);
   auto* pos = sub->add_option("--positions", args->positions, "Positions CSV (frame,t_ms,x_cm,y_cm,z_cm; world frame)")
