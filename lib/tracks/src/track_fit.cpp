@@ -282,36 +282,16 @@ double Median(const std::vector<double>& v) { return tracks_internal::Quantile(v
 
 }  // namespace
 
-Result<TrackFit> FitTracks(const CameraLog& log, const RigGeometry& rig_in, const TrackOptions& o) {
-  const auto started = std::chrono::steady_clock::now();
-  if (Violations v = o.Validate(); !v.empty()) return ViolationError("track options", v);
-  if (Violations v = ValidateRig(rig_in); !v.empty()) return ViolationError("rig", v);
-  std::vector<int> cameras = o.cameras;
-  if (cameras.empty())
-    for (size_t c = 0; c < rig_in.cameras.size(); ++c) cameras.push_back(static_cast<int>(c));
-  for (int c : cameras)
-    if (c < 0 || c >= static_cast<int>(rig_in.cameras.size()))
-      return Error{"track options: cameras: no camera " + std::to_string(c) + " in the rig"};
-  std::vector<int> usable;
-  for (int c : cameras)
-    if (log.per_camera.size() == rig_in.cameras.size() && log.per_camera[static_cast<size_t>(c)] > 0) usable.push_back(c);
-  if (usable.size() < 2)
-    return Error{log.file + ": camera: fewer than two of the chosen cameras have detections"};
-  cameras = usable;
-  std::vector<LensModel> lenses;
-  for (const RigCamera& c : rig_in.cameras) {
-    auto lens = LensModel::Create(c.K, c.D, "K", "D");
-    if (!lens) return lens.error();
-    lenses.push_back(*lens);
-  }
+namespace {
 
-  TrackFit result;
+// Fits the seed throws (the body of FitTracks after the seeds): one problem for the log's
+// throws with the cameras' offsets (and poses) shared. `result` holds the summary's seed
+// counts; its tracks and the rest of the summary are filled here.
+void FitSeeds(const CameraLog& log, const RigGeometry& rig_in, const TrackOptions& o, const std::vector<int>& cameras,
+              const std::vector<LensModel>& lenses, std::vector<SeedThrow>& seed_throws, TrackFit& result,
+              std::chrono::steady_clock::time_point started) {
   TrackSummary& sum = result.summary;
-  sum.rig = rig_in;
   const size_t N = rig_in.cameras.size();
-  const std::vector<tracks_internal::SeedPoint> seeds = tracks_internal::SeedPoints(log, rig_in, cameras, o);
-  sum.seed_points = static_cast<long long>(seeds.size());
-  std::vector<SeedThrow> seed_throws = tracks_internal::SegmentThrows(seeds, o, &sum.segments, &sum.dropped);
 
   std::vector<CameraBlocks> cam(N);
   std::vector<int> slot_camera = cameras;  // slot -> rig camera
@@ -382,7 +362,7 @@ Result<TrackFit> FitTracks(const CameraLog& log, const RigGeometry& rig_in, cons
     dyn->SetNumResiduals(f->cost->NumResiduals());
     problem.AddResidualBlock(dyn, nullptr, f->blocks);
     problem.SetParameterLowerBound(f->params.k_drag, 0, 0.0);
-    f->seed = std::move(st);
+    f->seed = st;  // a copy: the caller may fit the seeds again
     fits.push_back(std::move(f));
   }
   if (fits.empty()) {
@@ -393,7 +373,7 @@ Result<TrackFit> FitTracks(const CameraLog& log, const RigGeometry& rig_in, cons
     sum.outliers.assign(N, 0);
     sum.pose_change_deg.assign(N, 0);
     sum.pose_change_cm.assign(N, 0);
-    return result;
+    return;
   }
   for (int c : slot_camera) {
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PosePrior, 6, 6>(
@@ -569,6 +549,98 @@ Result<TrackFit> FitTracks(const CameraLog& log, const RigGeometry& rig_in, cons
   sum.median_residual_px.clear();
   for (size_t c = 0; c < N; ++c) sum.median_residual_px.push_back(Median(all_res[c]));
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  }
+
+// A bounce the seeds did not see: the fitted flight goes through the table (its bottom more
+// than 1.5 cm below z = 0 over the table) where the log still has detections after it. The
+// first such time of each throw, or NaN.
+double MissedBounce(const FittedTrack& t, const CameraLog& log, const TrackOptions& o) {
+  const double r_cm = o.ball.radius_m * 100.0;
+  for (const auto& arc : t.arcs) {
+    for (size_t k = 1; k < arc.size(); ++k) {
+      const FittedTrack::Node& n = arc[k];
+      if (n.t_ms - arc.front().t_ms < 20.0) continue;
+      const bool over = n.p_cm.y() > 0 && n.p_cm.y() < 274.0 && std::abs(n.p_cm.x()) < 76.25;
+      if (!over || !(n.p_cm.z() < r_cm - 1.5) || !(arc[k - 1].p_cm.z() >= r_cm - 1.5)) continue;
+      auto it = std::lower_bound(log.detections.begin(), log.detections.end(), n.t_ms,
+                                 [](const CameraDetection& d, double v) { return d.t_ms < v; });
+      int after = 0;
+      for (; it != log.detections.end() && it->t_ms < n.t_ms + 100.0; ++it) ++after;
+      if (after >= 10) return n.t_ms;
+    }
+  }
+  return NAN;
+}
+
+}  // namespace
+
+Result<TrackFit> FitTracks(const CameraLog& log, const RigGeometry& rig_in, const TrackOptions& o) {
+  const auto started = std::chrono::steady_clock::now();
+  if (Violations v = o.Validate(); !v.empty()) return ViolationError("track options", v);
+  if (Violations v = ValidateRig(rig_in); !v.empty()) return ViolationError("rig", v);
+  std::vector<int> cameras = o.cameras;
+  if (cameras.empty())
+    for (size_t c = 0; c < rig_in.cameras.size(); ++c) cameras.push_back(static_cast<int>(c));
+  for (int c : cameras)
+    if (c < 0 || c >= static_cast<int>(rig_in.cameras.size()))
+      return Error{"track options: cameras: no camera " + std::to_string(c) + " in the rig"};
+  std::vector<int> usable;
+  for (int c : cameras)
+    if (log.per_camera.size() == rig_in.cameras.size() && log.per_camera[static_cast<size_t>(c)] > 0) usable.push_back(c);
+  if (usable.size() < 2)
+    return Error{log.file + ": camera: fewer than two of the chosen cameras have detections"};
+  cameras = usable;
+  std::vector<LensModel> lenses;
+  for (const RigCamera& c : rig_in.cameras) {
+    auto lens = LensModel::Create(c.K, c.D, "K", "D");
+    if (!lens) return lens.error();
+    lenses.push_back(*lens);
+  }
+
+  TrackFit result;
+  TrackSummary& sum = result.summary;
+  sum.rig = rig_in;
+  const std::vector<tracks_internal::SeedPoint> seeds = tracks_internal::SeedPoints(log, rig_in, cameras, o);
+  sum.seed_points = static_cast<long long>(seeds.size());
+  std::vector<SeedThrow> seed_throws = tracks_internal::SegmentThrows(seeds, o, &sum.segments, &sum.dropped);
+  const std::map<std::string, int> seed_dropped = result.summary.dropped;
+  FitSeeds(log, rig_in, o, cameras, lenses, seed_throws, result, started);
+  // Bounces the seeds missed (a pair of cameras sees less of the table): added where the
+  // fitted flight goes through the table, and the throws fitted again, once.
+  bool added = false;
+  for (const FittedTrack& t : result.tracks) {
+    const double tb = MissedBounce(t, log, o);
+    if (!std::isfinite(tb)) continue;
+    for (SeedThrow& st : seed_throws) {
+      if (st.t_first_ms > t.t_last_ms || st.t_last_ms < t.t_first_ms) continue;
+      size_t a = 0;
+      while (a < st.bounce_t_ms.size() && st.bounce_t_ms[a] < tb) ++a;
+      const Eigen::Vector3d p = t.Position(tb);
+      const double h = 1.0;
+      Eigen::Vector3d v = (t.Position(tb) - t.Position(tb - h)) / (h * 1e-3);
+      v.z() = -0.8 * v.z();
+      if (st.arc_p_cm.size() != st.bounce_t_ms.size() + 1) break;
+      st.bounce_t_ms.insert(st.bounce_t_ms.begin() + static_cast<long>(a), tb);
+      st.arc_p_cm.insert(st.arc_p_cm.begin() + static_cast<long>(a) + 1, Eigen::Vector3d(p.x(), p.y(), o.ball.radius_m * 100.0));
+      st.arc_v_cm_s.insert(st.arc_v_cm_s.begin() + static_cast<long>(a) + 1, v);
+      st.t_last_ms = std::max(st.t_last_ms, tb + 30.0);
+      added = true;
+      break;
+    }
+  }
+  if (added) {
+    const int segments = result.summary.segments;
+    const long long seed_points = result.summary.seed_points;
+    const std::map<std::string, int> dropped = seed_dropped;
+    const int iterations = result.summary.ceres_iterations;
+    result = TrackFit{};
+    result.summary.rig = rig_in;
+    result.summary.segments = segments;
+    result.summary.seed_points = seed_points;
+    result.summary.dropped = dropped;
+    result.summary.ceres_iterations = iterations;
+    FitSeeds(log, rig_in, o, cameras, lenses, seed_throws, result, started);
+  }
   return result;
 }
 
