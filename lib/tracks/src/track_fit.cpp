@@ -82,6 +82,19 @@ namespace {
 using tracks_internal::SeedThrow;
 
 inline double Val(double x) { return x; }
+inline bool Finite(double x) { return std::isfinite(x); }
+template <typename J>
+bool Finite(const J& j) {
+  return ceres::isfinite(j);
+}
+// A step that makes the flight non-finite (a bounce pushed past its neighbour, a ball at
+// rest) is refused: the evaluation fails and the solver shortens its step.
+template <typename T>
+bool AllFinite(const T* r, int n) {
+  for (int i = 0; i < n; ++i)
+    if (!Finite(r[i])) return false;
+  return true;
+}
 template <typename J>
 double Val(const J& j) {
   return j.a;
@@ -218,7 +231,7 @@ class ThrowCost {
       r[out++] = (uv[0] - ob.u) * scale;
       r[out++] = (uv[1] - ob.v) * scale;
     }
-    if (raw) return true;
+    if (raw) return AllFinite(r, out);
     const double radius_cm = o_->ball.radius_m * 100.0;
     for (int b = 0; b < B; ++b) {
       const Node& end = arcs[static_cast<size_t>(b)].back();
@@ -227,7 +240,7 @@ class ThrowCost {
     r[out++] = (kd - o_->ball.k_drag_per_m) / o_->k_drag_prior_sd;
     for (int a = 0; a < arcs_; ++a)
       for (int k = 0; k < 3; ++k) r[out++] = x[2 + a][k] / 2000.0;  // keeps the unseen spin axis finite
-    return true;
+    return AllFinite(r, out);
   }
 
   std::vector<Observation>* observations() const { return obs_; }
@@ -418,7 +431,7 @@ void FitSeeds(const CameraLog& log, const RigGeometry& rig_in, const TrackOption
     for (auto& f : fits) {
       const std::vector<double> e = errors(*f);
       for (size_t i = 0; i < f->obs.size(); ++i) {
-        const bool use = f->obs[i].core || (extend && e[i] <= o.outlier_px);
+        const bool use = std::isfinite(e[i]) && (f->obs[i].core || (extend && e[i] <= o.outlier_px));
         f->obs[i].sqrt_w = use ? 1.0 / std::sqrt(1.0 + std::pow(e[i] / scale, 2)) : 0.0;
       }
     }
