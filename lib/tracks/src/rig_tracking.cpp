@@ -152,7 +152,7 @@ Result<RigTracking> TrackCameraLogs(const std::vector<std::string>& paths, const
     lt.summary = fit->summary;
     lt.tracks = static_cast<int>(fit->tracks.size());
     out.tracks += lt.tracks;
-    for (const TrackSample& s : SampleTracks(*fit, log)) out.samples.push_back({s.t_ms + shifts[i], s.p_cm});
+    for (const TrackSample& s : SampleTracks(*fit)) out.samples.push_back({s.t_ms + shifts[i], s.p_cm});
     for (int c : out.cameras) {
       const size_t ci = static_cast<size_t>(c);
       if (lt.tracks > 0 && lt.summary.inliers[ci] > 0) offsets[ci].push_back(lt.summary.time_offset_ms[ci]);

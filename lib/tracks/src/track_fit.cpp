@@ -243,8 +243,6 @@ class ThrowCost {
     return AllFinite(r, out);
   }
 
-  std::vector<Observation>* observations() const { return obs_; }
-
  private:
   std::vector<Observation>* obs_;
   int arcs_;
@@ -657,7 +655,7 @@ Result<TrackFit> FitTracks(const CameraLog& log, const RigGeometry& rig_in, cons
   return result;
 }
 
-std::vector<TrackSample> SampleTracks(const TrackFit& fit, const CameraLog& /*log*/) {
+std::vector<TrackSample> SampleTracks(const TrackFit& fit) {
   std::vector<TrackSample> out;
   for (const FittedTrack& t : fit.tracks) {
     double last = -INFINITY;

@@ -147,7 +147,7 @@ struct TrackSample {
   double t_ms;
   Eigen::Vector3d p_cm;
 };
-std::vector<TrackSample> SampleTracks(const TrackFit& fit, const CameraLog& log);
+std::vector<TrackSample> SampleTracks(const TrackFit& fit);
 
 // Leave one camera out: the tracks fitted without camera `left_out`, sampled at its
 // detection times with its clock offset estimated (1-D, robust) and projected through its
