@@ -22,6 +22,11 @@ stereo:
   pixel_sd_px: 0.3           # detector centre noise per axis
   epipolar_sigmas: 5         # reject pairs whose Sampson distance exceeds 5 sigma
   epipolar_threshold_px: 0   # > 0 overrides the threshold in px
+rig_points:                  # --camera-method causal and the runtime's UpdateCamera (docs/rig.md)
+  point_rate_hz: 60          # the points' grid on the rig clock (the predictors' frame rate)
+  max_gap_ms: 12             # a camera's two frames around a grid time at most this far apart
+  max_wait_ms: 10            # a grid time is decided at the latest this long after it
+  gate_px: 6                 # a camera farther than this from the point is not used
 segmentation:
   max_gap_ms: 100
   gate_cm: 10

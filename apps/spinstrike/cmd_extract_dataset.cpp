@@ -73,7 +73,7 @@ void RegisterExtractDataset(CLI::App& app, Runner& runner) {
   struct Args {
     std::string detections, positions, left_video, right_video, timestamps, stereo, config, out, report, detector;
     std::vector<std::string> camera_detections;
-    std::string rig, rig_out, cameras, clock_offsets = "estimate", positions_out;
+    std::string rig, rig_out, cameras, clock_offsets = "estimate", positions_out, camera_method = "fit";
     bool refine_rig = false, leave_one_out = false;
     int refine_logs = 6;
     double y_hp = table::kDefaultHittingPlaneYCm;
@@ -114,16 +114,22 @@ void RegisterExtractDataset(CLI::App& app, Runner& runner) {
   sub->add_option("--rig", args->rig, "rig.yml (spinstrike import-rig) or stereo.yml, for --camera-detections")
       ->check(CLI::ExistingFile);
   sub->add_option("--cameras", args->cameras, "Use only these rig cameras (comma-separated names, >= 2)");
-  sub->add_option("--clock-offsets", args->clock_offsets,
+  auto* method = sub->add_option("--camera-method", args->camera_method,
+                  "fit: each throw's trajectory fitted to every camera's pixels (offline, best accuracy);\n"
+                  "causal: the runtime's causal triangulation (Controller::UpdateCamera) on a grid of\n"
+                  "--frame-rate (default 60) points per second, with the rig's clock offsets; replay\n"
+                  "--camera-detections decides alike on the dataset it gives")
+      ->check(CLI::IsMember({"fit", "causal"}));
+  auto* offsets = sub->add_option("--clock-offsets", args->clock_offsets,
                   "estimate: each recording's camera clock offsets from its flights; rig: the rig's")
       ->check(CLI::IsMember({"estimate", "rig"}));
-  sub->add_flag("--refine-rig", args->refine_rig,
+  auto* refine = sub->add_flag("--refine-rig", args->refine_rig,
                 "First refine the rig's extrinsics and clock offsets from the flights (a bundle adjustment\n"
                 "on up to --refine-logs recordings), then fit every recording with the refined rig");
   sub->add_option("--refine-logs", args->refine_logs, "Recordings the refinement uses (spread over the list)")
       ->check(CLI::Range(1, 1000));
-  sub->add_option("--rig-out", args->rig_out, "Write the rig as fitted (refined poses; median clock offsets)");
-  sub->add_flag("--leave-one-camera-out", args->leave_one_out,
+  auto* rig_out = sub->add_option("--rig-out", args->rig_out, "Write the rig as fitted (refined poses; median clock offsets)");
+  auto* loco = sub->add_flag("--leave-one-camera-out", args->leave_one_out,
                 "Report: fit without each camera in turn and compare with its own detections (slower)");
   sub->add_option("--positions-out", args->positions_out,
                   "Write the positions log the dataset is extracted from (positions CSV, world frame)");
@@ -145,7 +151,7 @@ void RegisterExtractDataset(CLI::App& app, Runner& runner) {
   sub->add_option("--out", args->out, "Dataset CSV to write")->required();
   sub->add_option("--report", args->report, "Folder for extraction.md and its plots");
   AddCommonOptions(*sub, args->common);
-  sub->callback([args, &runner, yhp, sub] {
+  sub->callback([args, &runner, yhp, sub, method, offsets, refine, rig_out, loco] {
     if (args->detections.empty() && args->positions.empty() && args->left_video.empty() &&
         args->camera_detections.empty())
       throw CLI::RequiredError("one of --detections, --positions, --camera-detections or --left-video/--right-video");
@@ -155,6 +161,12 @@ void RegisterExtractDataset(CLI::App& app, Runner& runner) {
       throw CLI::RequiredError("--stereo (needed with --detections or video)");
     const bool y_given = yhp->count() > 0;
     (void)sub;
+    (void)method;
+    if (args->camera_method == "causal") {
+      // The causal path has no fit: nothing to estimate, refine or leave out.
+      for (const CLI::Option* o : {offsets, refine, rig_out, loco})
+        if (o->count() > 0) throw CLI::ValidationError(o->get_name(), "only with --camera-method fit");
+    }
     runner = [args, y_given]() -> int {
       const char* cmd = "extract-dataset";
       ExtractionOptions options;
@@ -174,26 +186,43 @@ void RegisterExtractDataset(CLI::App& app, Runner& runner) {
         if (!rig) return Fail(cmd, rig.error());
         auto paths = CameraLogPaths(args->camera_detections);
         if (!paths) return Fail(cmd, paths.error());
-        RigTrackingOptions to;
         auto cams = CameraIndices(args->cameras, rig->rig, args->rig);
         if (!cams) return Fail(cmd, cams.error());
-        to.track.cameras = *cams;
-        to.track.ball.k_drag_per_m = options.features.model.k_drag_per_m;
-        to.estimate_offsets = args->clock_offsets == "estimate";
-        to.refine_rig = args->refine_rig;
-        to.refine_logs = args->refine_logs;
-        to.leave_one_camera_out = args->leave_one_out;
-        Progress fitting("fitting tracks", args->common.quiet);
-        auto t = TrackCameraLogs(*paths, rig->rig, to, [&fitting](int done, int total) { fitting.Update(done, total); });
-        fitting.Done();
-        if (!t) return Fail(cmd, t.error());
-        std::vector<LogSample> samples;
-        samples.reserve(t->samples.size());
-        for (const TrackSample& ts : t->samples) samples.push_back({0, ts.t_ms, true, ts.p_cm});
         input = paths->size() == 1 ? paths->front() : args->camera_detections.front();
-        source = SamplesFromMemory(input, std::move(samples));
-        tracking = std::move(*t);
         log_paths = *paths;
+        if (args->camera_method == "causal") {
+          // The grid is the frame rate: no resampling afterwards.
+          if (args->frame_rate > 0) options.rig_points.point_rate_hz = args->frame_rate;
+          args->frame_rate = 0;
+          Progress reading("triangulating (causal)", args->common.quiet);
+          auto c = TriangulateCameraLogsCausally(log_paths, rig->rig, *cams, options.rig_points,
+                                                 [&reading](int done, int total) { reading.Update(done, total); });
+          reading.Done();
+          if (!c) return Fail(cmd, c.error());
+          if (!args->common.quiet) std::cout << "causal triangulation: " << c->BriefReport() << "\n";
+          std::vector<LogSample> samples;
+          samples.reserve(c->points.size());
+          for (const RigPoint& p : c->points) samples.push_back({0, p.t_ms, p.ok, p.ok ? p.world_cm : Eigen::Vector3d::Zero()});
+          source = SamplesFromMemory(input, std::move(samples));
+        } else {
+          RigTrackingOptions to;
+          to.track.cameras = *cams;
+          to.track.ball.k_drag_per_m = options.features.model.k_drag_per_m;
+          to.estimate_offsets = args->clock_offsets == "estimate";
+          to.refine_rig = args->refine_rig;
+          to.refine_logs = args->refine_logs;
+          to.leave_one_camera_out = args->leave_one_out;
+          Progress fitting("fitting tracks", args->common.quiet);
+          auto t = TrackCameraLogs(log_paths, rig->rig, to,
+                                   [&fitting](int done, int total) { fitting.Update(done, total); });
+          fitting.Done();
+          if (!t) return Fail(cmd, t.error());
+          std::vector<LogSample> samples;
+          samples.reserve(t->samples.size());
+          for (const TrackSample& ts : t->samples) samples.push_back({0, ts.t_ms, true, ts.p_cm});
+          source = SamplesFromMemory(input, std::move(samples));
+          tracking = std::move(*t);
+        }
       } else if (!args->positions.empty()) {
         auto s = OpenPositionsLog(args->positions);
         if (!s) return Fail(cmd, s.error());

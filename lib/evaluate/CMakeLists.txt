@@ -7,4 +7,5 @@ add_library(spinstrike::evaluate ALIAS spinstrike_evaluate)
 target_include_directories(spinstrike_evaluate PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(spinstrike_evaluate PUBLIC spinstrike_runtime spinstrike_params spinstrike_dataset spinstrike_sim
+  spinstrike_tracks
   PRIVATE spinstrike_report spinstrike_warnings)

@@ -3,7 +3,7 @@
 # and optional extrinsics refinement, leave-one-camera-out checks. Offline: Ceres + the
 # runtime's Eigen lens and triangulation code; CSV through spinstrike_io.
 find_package(Ceres REQUIRED)
-add_library(spinstrike_tracks src/camera_log.cpp src/seed.cpp src/track_fit.cpp src/leave_one_out.cpp
+add_library(spinstrike_tracks src/camera_log.cpp src/causal.cpp src/seed.cpp src/track_fit.cpp src/leave_one_out.cpp
   src/rig_tracking.cpp)
 add_library(spinstrike::tracks ALIAS spinstrike_tracks)
 target_include_directories(spinstrike_tracks PUBLIC

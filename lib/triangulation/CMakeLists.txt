@@ -2,7 +2,7 @@
 # optimal (Lindstrom) triangulation, world frame. Runtime: Eigen only, allocation-free per
 # call; the runtime controller takes pixel detections through it. spinstrike_params builds
 # it from stereo.yml's OpenCV matrices.
-add_library(spinstrike_triangulation src/triangulation.cpp)
+add_library(spinstrike_triangulation src/triangulation.cpp src/rig_triangulator.cpp)
 add_library(spinstrike::triangulation ALIAS spinstrike_triangulation)
 target_include_directories(spinstrike_triangulation PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

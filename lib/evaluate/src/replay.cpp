@@ -20,34 +20,61 @@ std::string ReplaySummary::BriefReport() const {
   return ss.str();
 }
 
+namespace {
+
+// One ThrowDecision per ended throw that reached its feature point, from the controller's
+// events after each call.
+class DecisionCollector {
+ public:
+  DecisionCollector(Controller& controller, ReplaySummary* sum, std::vector<ThrowDecision>* rows)
+      : controller_(controller), sum_(sum), rows_(rows) {}
+  void AfterCall() {
+    const unsigned ev = controller_.events();
+    if (ev & kEventPlanned) {
+      first_ = controller_.command();
+      planned_ = true;
+    }
+    if (ev & kEventThrowEnded) {
+      ++sum_->throws;
+      if (ev & kEventTrackLost) ++sum_->lost;
+      if (planned_) {
+        ThrowDecision d;
+        d.throw_id = controller_.last_throw_id();
+        d.planned = true;
+        d.first = first_;
+        d.last = controller_.last_throw();
+        d.tracks = 1;
+        ++sum_->planned;
+        if (d.last.committed) ++sum_->committed;
+        rows_->push_back(d);
+      }
+      planned_ = false;
+    }
+  }
+  void Count(FrameStatus status) {
+    switch (status) {
+      case FrameStatus::kAccepted: ++sum_->accepted; break;
+      case FrameStatus::kNotFinite: ++sum_->not_finite; break;
+      case FrameStatus::kTimeBackwards: ++sum_->time_backwards; break;
+      case FrameStatus::kImpossibleJump: ++sum_->jumps; break;
+      default: break;
+    }
+  }
+
+ private:
+  Controller& controller_;
+  ReplaySummary* sum_;
+  std::vector<ThrowDecision>* rows_;
+  StrikeCommand first_;
+  bool planned_ = false;
+};
+
+}  // namespace
+
 Result<ReplaySummary> Replay(SampleSource& source, Controller& controller, std::vector<ThrowDecision>* rows,
                              const std::function<void(long long)>& progress) {
   ReplaySummary sum;
-  StrikeCommand first;
-  bool planned = false;
-  auto after = [&] {
-    const unsigned ev = controller.events();
-    if (ev & kEventPlanned) {
-      first = controller.command();
-      planned = true;
-    }
-    if (ev & kEventThrowEnded) {
-      ++sum.throws;
-      if (ev & kEventTrackLost) ++sum.lost;
-      if (planned) {
-        ThrowDecision d;
-        d.throw_id = controller.last_throw_id();
-        d.planned = true;
-        d.first = first;
-        d.last = controller.last_throw();
-        d.tracks = 1;
-        ++sum.planned;
-        if (d.last.committed) ++sum.committed;
-        rows->push_back(d);
-      }
-      planned = false;
-    }
-  };
+  DecisionCollector collect(controller, &sum, rows);
   LogSample s;
   while (true) {
     auto more = source.Next(&s);
@@ -58,18 +85,31 @@ Result<ReplaySummary> Replay(SampleSource& source, Controller& controller, std::
     f.t_ms = s.t_ms;
     f.valid = s.valid;
     f.x_cm = s.p_cm.x(), f.y_cm = s.p_cm.y(), f.z_cm = s.p_cm.z();
-    switch (controller.Update(f)) {
-      case FrameStatus::kAccepted: ++sum.accepted; break;
-      case FrameStatus::kNotFinite: ++sum.not_finite; break;
-      case FrameStatus::kTimeBackwards: ++sum.time_backwards; break;
-      case FrameStatus::kImpossibleJump: ++sum.jumps; break;
-      default: break;
-    }
-    after();
+    collect.Count(controller.Update(f));
+    collect.AfterCall();
     if (progress && (sum.frames & 4095) == 0) progress(sum.frames);
   }
   controller.Finish();
-  after();
+  collect.AfterCall();
+  return sum;
+}
+
+Result<ReplaySummary> ReplayCameraLog(const CameraLog& log, Controller& controller, std::vector<ThrowDecision>* rows,
+                                      const std::function<void(long long)>& progress) {
+  if (!controller.params().rig) return Error{log.file + ": the controller has no rig (rig.yml) for camera detections"};
+  ReplaySummary sum;
+  DecisionCollector collect(controller, &sum, rows);
+  long long detections = 0;
+  for (const CameraDetection& d : log.detections) {
+    // The log's camera indices are into the rig it was read with: the controller's.
+    collect.Count(controller.UpdateCamera(d.camera, d.t_ms, d.u, d.v));
+    sum.frames += controller.rig_point_count();
+    collect.AfterCall();
+    if (progress && (++detections & 4095) == 0) progress(detections);
+  }
+  controller.Finish();
+  sum.frames += controller.rig_point_count();
+  collect.AfterCall();
   return sum;
 }
 

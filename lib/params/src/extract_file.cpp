@@ -15,6 +15,7 @@ Violations ExtractionOptions::Validate() const {
   Append(&v, "features.", features.Validate());
   Append(&v, "spin.", spin.Validate());
   Append(&v, "stereo.", stereo.Validate());
+  Append(&v, "rig_points.", rig_points.Validate());
   if (plot_throws < 0 || plot_throws > 20) v.push_back("report.plot_throws: expected 0..20");
   return v;
 }
@@ -25,6 +26,7 @@ void UseExtractionOptions(const ExtractionOptions& extract, RuntimeParams* param
   params->spin.model = extract.features.model;  // as ExtractDataset does
   params->tracker = extract.segmentation;        // the segmentation rules, bounce height included
   params->triangulation = extract.stereo;
+  params->rig_triangulation = extract.rig_points;
 }
 
 Result<ExtractionOptions> LoadExtractionOptions(const std::string& path, ExtractionOptions o) {
@@ -34,7 +36,7 @@ Result<ExtractionOptions> LoadExtractionOptions(const std::string& path, Extract
   NodeReader r(path);
   r.RejectUnknownKeys(root, "",
                       {"format", "version", "description", "y_hp_cm", "k_drag_per_m", "gravity_m_s2", "ball_radius_cm",
-                       "features", "spin", "stereo", "segmentation", "labels", "report"});
+                       "features", "spin", "stereo", "rig_points", "segmentation", "labels", "report"});
   o.labels.y_hp_cm = r.Number(root, "y_hp_cm", "y_hp_cm", o.labels.y_hp_cm);
   o.features.model.k_drag_per_m = r.Number(root, "k_drag_per_m", "k_drag_per_m", o.features.model.k_drag_per_m);
   o.features.model.gravity_m_s2 = r.Number(root, "gravity_m_s2", "gravity_m_s2", o.features.model.gravity_m_s2);
@@ -59,6 +61,14 @@ Result<ExtractionOptions> LoadExtractionOptions(const std::string& path, Extract
     o.stereo.epipolar_sigmas = r.Number(f, "epipolar_sigmas", "stereo.epipolar_sigmas", o.stereo.epipolar_sigmas);
     o.stereo.epipolar_threshold_px =
         r.Number(f, "epipolar_threshold_px", "stereo.epipolar_threshold_px", o.stereo.epipolar_threshold_px);
+  }
+  if (cv::FileNode f = root["rig_points"]; !f.empty()) {
+    RigTriangulationOptions& g = o.rig_points;
+    r.RejectUnknownKeys(f, "rig_points", {"point_rate_hz", "max_gap_ms", "max_wait_ms", "gate_px"});
+    g.point_rate_hz = r.Number(f, "point_rate_hz", "rig_points.point_rate_hz", g.point_rate_hz);
+    g.max_gap_ms = r.Number(f, "max_gap_ms", "rig_points.max_gap_ms", g.max_gap_ms);
+    g.max_wait_ms = r.Number(f, "max_wait_ms", "rig_points.max_wait_ms", g.max_wait_ms);
+    g.gate_px = r.Number(f, "gate_px", "rig_points.gate_px", g.gate_px);
   }
   if (cv::FileNode f = root["segmentation"]; !f.empty()) {
     SegmentOptions& s = o.segmentation;

@@ -15,6 +15,7 @@ const std::vector<ParamFileInfo>& ParamFolderFiles() {
       {ParamFileKind::kRobot, "robot.yml", "arm geometry and limits"},
       {ParamFileKind::kExtract, "extract.yml", "the extract-dataset settings the dataset was made with"},
       {ParamFileKind::kStrike, "strike.yml", "racket model and ideal-tilt aim of the strike judge"},
+      {ParamFileKind::kRig, "rig.yml", "free-running cameras (import-rig, extract-dataset --rig-out): camera detections"},
   };
   return files;
 }
@@ -92,6 +93,10 @@ Result<ParamFolder> LoadParamFolder(const std::string& dir, const std::set<Param
     } else {
       problems.push_back(s.error().message);
     }
+  }
+  if (out.Has(ParamFileKind::kRig)) {
+    if (auto r = LoadRig(path(ParamFileKind::kRig))) rt.rig = r->rig;
+    else problems.push_back(r.error().message);
   }
   if (out.Has(ParamFileKind::kStrike)) {
     if (auto s = LoadStrikeParams(path(ParamFileKind::kStrike))) out.strike = *s;

@@ -35,6 +35,8 @@ const char* ToString(FrameStatus status) noexcept {
     case FrameStatus::kImpossibleJump: return "impossible_jump";
     case FrameStatus::kStereoRejected: return "stereo_rejected";
     case FrameStatus::kNoCalibration: return "no_calibration";
+    case FrameStatus::kCameraStored: return "camera_stored";
+    case FrameStatus::kUnknownCamera: return "unknown_camera";
   }
   return "unknown";
 }
@@ -84,6 +86,11 @@ Violations RuntimeParams::Validate() const {
       out.push_back("stereo.yml: image_width/image_height: expected > 0");
   } else {
     Append(&out, "triangulation: ", triangulation.Validate());
+  }
+  if (rig) {
+    if (auto t = RigTriangulator::Create(*rig, rig_triangulation); !t) out.push_back("rig.yml: " + t.error().message);
+  } else {
+    Append(&out, "rig triangulation: ", rig_triangulation.Validate());
   }
   // The files must belong together.
   if (!(std::abs(robot.hitting_plane_y_cm - r.y_hp_cm) <= 1e-6)) {
@@ -190,6 +197,8 @@ Controller::Controller(const RuntimeParams& params, const TiltController& tilt) 
   // Validated by Create: the geometry makes a triangulator.
   if (params_.stereo)
     if (auto t = StereoTriangulator::Create(*params_.stereo, params_.triangulation)) triangulator_ = *t;
+  if (params_.rig)
+    if (auto t = RigTriangulator::Create(*params_.rig, params_.rig_triangulation)) rig_ = *t;
 }
 
 
@@ -208,6 +217,7 @@ void Controller::Reset() noexcept {
   throws_ = 0;
   last_throw_id_ = 0;
   last_stereo_ = StereoPoint{};
+  if (rig_) rig_->Reset();
 }
 
 void Controller::StartTrack() noexcept {
@@ -338,8 +348,50 @@ void Controller::Close() noexcept {
 }
 
 void Controller::Finish() noexcept {
+  unsigned events = 0;
+  if (rig_) {
+    rig_->Flush();
+    FeedRigPoints(FrameStatus::kCameraStored);
+    events = events_;
+  }
   events_ = 0;
   Apply(segmenter_.Finish());
+  events_ |= events;
+}
+
+FrameStatus Controller::FeedRigPoints(FrameStatus none) noexcept {
+  unsigned events = 0;
+  FrameStatus status = none;
+  for (int k = 0; k < rig_->count(); ++k) {
+    const RigPoint& p = rig_->points()[k];
+    Frame f;
+    f.t_ms = p.t_ms;
+    if (p.ok) {
+      f.valid = true;
+      f.x_cm = p.world_cm.x();
+      f.y_cm = p.world_cm.y();
+      f.z_cm = p.world_cm.z();
+    }
+    status = Update(f);
+    events |= events_;
+  }
+  events_ = events;
+  return status;
+}
+
+FrameStatus Controller::UpdateCamera(int camera, double t_ms, double u_px, double v_px) noexcept {
+  if (!rig_) {
+    events_ = 0;
+    return FrameStatus::kNoCalibration;
+  }
+  switch (rig_->Add(camera, t_ms, u_px, v_px)) {
+    case RigAddStatus::kStored:
+    case RigAddStatus::kCandidateDropped: break;
+    case RigAddStatus::kNotFinite: events_ = 0; return FrameStatus::kNotFinite;
+    case RigAddStatus::kUnknownCamera: events_ = 0; return FrameStatus::kUnknownCamera;
+    case RigAddStatus::kTimeBackwards: events_ = 0; return FrameStatus::kTimeBackwards;
+  }
+  return FeedRigPoints(FrameStatus::kCameraStored);
 }
 
 ThrowDecision Controller::Decide(const WorldPoint* points, int count,

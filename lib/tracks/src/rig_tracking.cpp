@@ -27,7 +27,13 @@ std::string Fixed(double x, int digits) {
 CameraLog ConcatenateLogs(const std::vector<const CameraLog*>& logs, double gap_ms, std::vector<double>* shifts) {
   CameraLog out;
   out.file = logs.size() == 1 ? logs.front()->file : std::to_string(logs.size()) + " logs";
+  // The first log keeps its own clock (a single log's samples are on the log's clock).
   double next_start = 0;
+  for (const CameraLog* log : logs)
+    if (!log->detections.empty()) {
+      next_start = log->detections.front().t_ms;
+      break;
+    }
   if (shifts) shifts->clear();
   for (const CameraLog* log : logs) {
     if (log->detections.empty()) {

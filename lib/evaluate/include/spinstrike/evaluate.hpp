@@ -20,6 +20,7 @@
 #include "spinstrike/params.hpp"
 #include "spinstrike/runtime.hpp"
 #include "spinstrike/sim.hpp"
+#include "spinstrike/tracks.hpp"
 
 namespace spinstrike {
 
@@ -107,6 +108,11 @@ struct ReplaySummary {
 // one ThrowDecision per ended throw that reached its feature point. Errors: the source's.
 Result<ReplaySummary> Replay(SampleSource& source, Controller& controller, std::vector<ThrowDecision>* rows,
                              const std::function<void(long long)>& progress = {});
+// A camera detections log (read with the controller's rig, ReadCameraLog) detection by
+// detection through Controller::UpdateCamera, Finish at the end; frames counts the grid
+// points the controller's causal triangulation made. Errors: a controller without a rig.
+Result<ReplaySummary> ReplayCameraLog(const CameraLog& log, Controller& controller, std::vector<ThrowDecision>* rows,
+                                      const std::function<void(long long)>& progress = {});
 
 // ---------------------------------------------------------------------------------------
 // evaluate-dataset --truth: a simulated dataset against the simulator's truth

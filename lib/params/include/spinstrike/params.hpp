@@ -181,6 +181,7 @@ struct ExtractionOptions {
   FeatureOptions features;          // .model is shared with spin (k_D, g)
   SpinOptions spin;
   TriangulationOptions stereo;
+  RigTriangulationOptions rig_points;  // --camera-method causal (and the runtime's UpdateCamera)
   LabelOptions labels;
   int plot_throws = 3;              // throws per spin class kept for the report's Fig. 2 plot
   // Every violated constraint ("key: what"); empty when valid.
@@ -194,7 +195,8 @@ inline constexpr int kExtractVersion = 1;
 // types and out-of-range values are errors naming the file and key (all listed).
 Result<ExtractionOptions> LoadExtractionOptions(const std::string& path, ExtractionOptions defaults = {});
 // The controller's share of the extraction settings: features, the spin classifier (with
-// the features' drag model, as ExtractDataset uses it), segmentation, stereo gate.
+// the features' drag model, as ExtractDataset uses it), segmentation, stereo gate, the
+// camera detections' causal triangulation.
 void UseExtractionOptions(const ExtractionOptions& extract, RuntimeParams* params);
 
 // ---------------------------------------------------------------------------------------
@@ -227,7 +229,7 @@ void TransformRig(RigGeometry& rig, const Eigen::Isometry3d& world_from_source);
 // The parameter folder (`--params DIR`, INTERFACES.md)
 
 // The files a folder may hold, by these names; the one list (ParamFolderFiles()).
-enum class ParamFileKind { kStereo, kRegressors, kFuzzy, kRobot, kExtract, kStrike };
+enum class ParamFileKind { kStereo, kRegressors, kFuzzy, kRobot, kExtract, kStrike, kRig };
 struct ParamFileInfo {
   ParamFileKind kind;
   const char* name;  // "stereo.yml", ...

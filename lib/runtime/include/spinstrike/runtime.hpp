@@ -62,6 +62,10 @@ struct RuntimeParams {
   // stereo.yml (LoadParamFolder: when present): needed only for UpdateStereo(const StereoFrame&).
   std::optional<StereoGeometry> stereo;
   TriangulationOptions triangulation;  // extract-dataset's stereo options
+  // rig.yml (LoadParamFolder: when present): needed only for UpdateCamera, with the causal
+  // triangulation's settings (extract-dataset --camera-method causal uses the same).
+  std::optional<RigGeometry> rig;
+  RigTriangulationOptions rig_triangulation;
   bool refine = true;       // refine after the feature point (one physics fit per frame)
   bool all_predictors = false;  // also compute the predictors the primary does not need (replay)
   // Every violated constraint, each naming its file and key; empty when the set is usable:
@@ -106,7 +110,9 @@ enum class FrameStatus {
   kTimeBackwards,  // t_ms not after the previous frame's: ignored (5 in a row: clock reset)
   kImpossibleJump, // no ball of the current throw can be there (gating): kept as a candidate
   kStereoRejected, // a stereo pair breaking the epipolar constraint or behind a camera: no measurement
-  kNoCalibration,  // a stereo frame, but the parameters have no stereo.yml: ignored
+  kNoCalibration,  // a stereo frame (camera detection), but the parameters have no stereo.yml (rig.yml): ignored
+  kCameraStored,   // a camera detection kept; no grid point completed with it
+  kUnknownCamera,  // a camera detection of a camera index the rig does not have: ignored
 };
 const char* ToString(FrameStatus status) noexcept;
 
@@ -186,7 +192,20 @@ class Controller {
   // tells why.
   FrameStatus UpdateStereo(const StereoFrame& frame) noexcept;
   const StereoPoint& last_stereo() const noexcept { return last_stereo_; }
-  // The end of the log: closes the current throw (events() says what ended).
+  // One detection of one camera of a rig of free-running cameras (rig.yml; `camera` its
+  // index there, params().rig->Find(name)); t_ms the camera's own timestamp, (u, v) the raw
+  // pixel; a frame's candidates as consecutive calls with one t_ms. The causal N-view
+  // triangulation (RigTriangulator, spinstrike/triangulation.hpp) turns the detections into
+  // points on a regular grid of the rig clock (rig_triangulation.point_rate_hz); each
+  // completed grid point goes through Update(const Frame&) (a miss as no measurement), and
+  // events() holds what all of them did. Returns the last point's status, kCameraStored when
+  // none completed, or why the detection was ignored. noexcept, allocation-free.
+  FrameStatus UpdateCamera(int camera, double t_ms, double u_px, double v_px) noexcept;
+  // The grid points the last UpdateCamera (or Finish) completed.
+  int rig_point_count() const noexcept { return rig_ ? rig_->count() : 0; }
+  const RigPoint* rig_points() const noexcept { return rig_ ? rig_->points() : nullptr; }
+  // The end of the log: decides the camera detections' open grid points, closes the
+  // current throw (events() says what ended).
   void Finish() noexcept;
   // Forgets everything seen (a new log): the state of a freshly created controller.
   void Reset() noexcept;
@@ -234,6 +253,9 @@ class Controller {
   void Commit() noexcept;
   void StartTrack() noexcept;
   void Close() noexcept;
+  // Update with the grid points the rig triangulator completed; returns the last status
+  // (`none` when there were none) and leaves events_ the union of theirs.
+  FrameStatus FeedRigPoints(FrameStatus none) noexcept;
 
   RuntimeParams params_;
   TiltController tilt_;
@@ -245,6 +267,7 @@ class Controller {
   bool spin_final_ = false;  // classified from the whole pre-bounce flight (bounce seen or committed)
   std::optional<StereoTriangulator> triangulator_;  // from params_.stereo, when given
   StereoPoint last_stereo_;
+  std::optional<RigTriangulator> rig_;  // from params_.rig, when given
   // The plan's point-11 features, kept for a re-plan when the class becomes clear.
   FeatureVector plan_features_{};
 

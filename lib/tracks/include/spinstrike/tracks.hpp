@@ -164,10 +164,36 @@ Result<LeaveOneOutResult> LeaveOneCameraOut(const CameraLog& log, const RigGeome
                                             int left_out);
 
 // ---------------------------------------------------------------------------------------
+// The runtime's causal triangulation over a whole log (extract-dataset --camera-method
+// causal): every detection through one RigTriangulator in log order, as
+// Controller::UpdateCamera takes them, so extraction and replay see the same points.
+
+struct CausalTriangulation {
+  std::vector<RigPoint> points;              // every grid point the ball was seen around (ok or a miss)
+  std::map<std::string, long long> ignored;  // detections the triangulator ignored, by RigAddStatus
+  long long detections = 0, ok = 0, missed = 0;
+  std::map<std::string, long long> anomalies;  // the logs' (ReadCameraLog), over all logs
+  std::string BriefReport() const;  // "N detections -> K points (M missed); ..."
+};
+// `cameras`: the rig cameras to use (empty: all); the others' detections are skipped.
+// Errors: the triangulator's (rig, options), fewer than two cameras.
+Result<CausalTriangulation> TriangulateCausally(const CameraLog& log, const RigGeometry& rig,
+                                                const RigTriangulationOptions& options,
+                                                const std::vector<int>& cameras = {});
+// Several recordings: each read (ReadCameraLog), one after another on one clock
+// (ConcatenateLogs, 2 s apart: the grid restarts in each), triangulated. progress(done, total)
+// after each log read.
+Result<CausalTriangulation> TriangulateCameraLogsCausally(const std::vector<std::string>& paths,
+                                                          const RigGeometry& rig, const std::vector<int>& cameras,
+                                                          const RigTriangulationOptions& options,
+                                                          const std::function<void(int, int)>& progress = {});
+
+// ---------------------------------------------------------------------------------------
 // Several recordings of one rig (extract-dataset --camera-detections ... --rig)
 
-// The logs one after another on one clock: each log's times shifted so it starts gap_ms
-// after the previous one's last detection (shifts[i] added to log i's times).
+// The logs one after another on one clock: the first log's own, each later log's times
+// shifted so it starts gap_ms after the previous one's last detection (shifts[i] added to
+// log i's times).
 CameraLog ConcatenateLogs(const std::vector<const CameraLog*>& logs, double gap_ms, std::vector<double>* shifts);
 
 struct RigTrackingOptions {

@@ -192,4 +192,112 @@ RigGeometry RigFromStereo(const StereoGeometry& stereo, const std::string& left_
 bool ProjectWorld(const RigCamera& camera, const LensModel& lens, const Eigen::Vector3d& p_world_cm,
                   Eigen::Vector2d* uv);
 
+// ---------------------------------------------------------------------------------------
+// Causal triangulation of free-running cameras (the runtime's path: Controller::UpdateCamera,
+// and extract-dataset --camera-method causal).
+//
+// Method (docs/rig.md, "The runtime's causal triangulation"). Detections arrive one at a time
+// in log order (camera, its own timestamp, raw pixel; the candidates of one frame as
+// consecutive calls with one timestamp). Each is undistorted into its camera's normalized
+// image coordinates and stored in a fixed ring of that camera's last frames, on the rig
+// clock (timestamp + time_offset_ms). Points are made on a regular grid of the rig clock
+// (every 1000 / point_rate_hz ms, the rate the predictors were trained at, from the first
+// detection after Reset): at grid
+// time T each camera's ball position in normalized coordinates is interpolated linearly
+// between its two frames around T (at most max_gap_ms apart); a camera with no frames around
+// T is not used. The candidate combination that most cameras agree on (every pair of cameras
+// and candidates proposes a point; each other camera contributes its candidate nearest to
+// the point's projection within gate_px; most cameras, then the least squared residual, win)
+// is solved as the N-view point of least squared ray distances weighted by each camera's
+// focal length over depth (the first-order reprojection error), two passes. Grid time T is
+// decided as soon as every camera has a frame at or after T, or a detection is max_wait_ms
+// past T: the latency is at most one frame of the slowest camera (or max_wait_ms). The grid
+// points the ball was seen around give a point (ok) or a miss (not ok, fewer than two
+// cameras agree); grid points in a gap of every camera are skipped.
+//
+// Bounded, allocation-free work: an Add costs one undistortion and, when grid points
+// complete, their solves (at most kCandidates^2 candidates per camera and a pair loop).
+struct RigTriangulationOptions {
+  double point_rate_hz = 60.0;  // grid of the points (the predictors' frame rate)
+  double max_gap_ms = 12.0;     // a camera's two frames around T at most this far apart
+  double max_wait_ms = 10.0;    // T is decided at the latest this long after T
+  double gate_px = 6.0;         // a camera farther than this from the point is not used
+  Violations Validate() const;
+};
+
+struct RigPoint {
+  double t_ms = 0;  // grid time on the rig clock
+  bool ok = false;  // two or more cameras agree
+  Eigen::Vector3d world_cm = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  int cameras = 0;       // cameras used
+  double rms_px = std::numeric_limits<double>::quiet_NaN();  // their residual (ideal pixels)
+};
+
+enum class RigAddStatus {
+  kStored,        // kept (points may have completed: count > 0)
+  kNotFinite,     // NaN/inf time or pixel: ignored
+  kUnknownCamera, // no such camera index: ignored
+  kTimeBackwards, // before the camera's latest frame: ignored
+  kCandidateDropped,  // a frame with more than kCandidates detections: ignored
+};
+const char* ToString(RigAddStatus status) noexcept;
+
+class RigTriangulator {
+ public:
+  static constexpr int kMaxCameras = 8;   // cameras of a rig
+  static constexpr int kFrames = 6;       // frames kept per camera
+  static constexpr int kCandidates = 4;   // detections kept per frame
+  static constexpr int kMaxPoints = 8;    // grid points one call can complete
+
+  // Errors: an invalid rig (ValidateRig) or options, more than kMaxCameras cameras, a grid
+  // finer than one call can complete (max_gap_ms + max_wait_ms over kMaxPoints points).
+  static Result<RigTriangulator> Create(const RigGeometry& rig, const RigTriangulationOptions& options);
+
+  // One detection; the grid points it completes are points()[0 .. count-1] afterwards.
+  // noexcept, allocation-free.
+  RigAddStatus Add(int camera, double t_ms, double u_px, double v_px) noexcept;
+  // The end of the log: decides the grid points still open (points() as after Add).
+  void Flush() noexcept;
+  void Reset() noexcept;
+  int count() const noexcept { return count_; }
+  const RigPoint* points() const noexcept { return out_.data(); }
+  int cameras() const noexcept { return n_cameras_; }
+
+ private:
+  struct Frame {
+    double t_ms = 0;  // rig clock
+    double raw_t_ms = 0;
+    int n = 0;
+    std::array<Eigen::Vector2d, kCandidates> xy{};  // normalized image coordinates
+  };
+  struct Camera {
+    LensModel lens;
+    Eigen::Matrix3d K_inv = Eigen::Matrix3d::Identity();
+    Eigen::Matrix3d R = Eigen::Matrix3d::Identity();      // cam_from_world
+    Eigen::Vector3d t = Eigen::Vector3d::Zero();
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();     // in the world
+    double focal_px = 1;
+    double offset_ms = 0;
+    std::array<Frame, kFrames> ring{};
+    int frames = 0, head = 0;  // ring[head] is the latest frame
+    const Frame& Back(int k) const { return ring[static_cast<size_t>((head - k + kFrames) % kFrames)]; }
+  };
+  RigTriangulator() = default;
+  void Advance(double now_ms, bool flush) noexcept;   // decide the grid points that are due
+  RigPoint Solve(double t_ms) const noexcept;         // the point at a grid time
+  // The camera's interpolated candidates at t_ms (count; 0: no frames around t_ms).
+  int Around(const Camera& c, double t_ms, std::array<Eigen::Vector2d, kCandidates * kCandidates>* xy) const noexcept;
+
+  RigTriangulationOptions options_;
+  double interval_ms_ = 1000.0 / 60.0;
+  std::array<Camera, kMaxCameras> cams_{};
+  int n_cameras_ = 0;
+  bool started_ = false;      // a detection was seen since Reset (the grid's phase is set)
+  bool active_ = false;       // a grid point is open
+  double next_grid_ms_ = 0;   // the next grid time to decide
+  double last_seen_ms_ = 0;   // the latest detection's time (rig clock)
+  std::array<RigPoint, kMaxPoints> out_{};
+  int count_ = 0;
+};
+
 }  // namespace spinstrike
