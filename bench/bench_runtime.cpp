@@ -4,6 +4,7 @@
 // allocates nothing).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <type_traits>
 
 #include "spinstrike/fit.hpp"
@@ -11,6 +12,7 @@
 #include "../tests/common/allocation_counter.hpp"
 #include "../tests/common/shipped_params.hpp"
 #include "../tests/common/simple_stereo.hpp"
+#include "../tests/common/lfg_like_rig.hpp"
 
 namespace spinstrike {
 namespace {
@@ -195,6 +197,130 @@ void BM_ThrowRefined(benchmark::State& state) {
   state.counters["frames"] = static_cast<double>(flight.size());
 }
 BENCHMARK(BM_ThrowRefined)->Unit(benchmark::kMicrosecond);
+
+// ---------------------------------------------------------------------------------------
+// Free-running cameras (UpdateCamera): three cameras placed like the lfg rig at 170, 165 and
+// 175 Hz with their own phases, the serve of Flight() seen by each (exact pixels).
+
+struct CameraRow {
+  int camera;
+  double t_ms, u, v;
+};
+
+RigGeometry BenchRig() { return test::LfgLikeRig(3); }
+
+// The detections of the serve from t0_ms until it passes the hitting plane, in time order.
+std::vector<CameraRow> CameraFlight(const RuntimeParams& p, const RigGeometry& rig, double t0_ms) {
+  const std::vector<Frame> fine = Flight(p, t0_ms, 0.1);
+  const double fps[3] = {170, 165, 175}, phase[3] = {0.0, 1.7, 3.1};
+  std::vector<CameraRow> rows;
+  for (int c = 0; c < 3; ++c) {
+    auto lens = LensModel::Create(rig.cameras[static_cast<size_t>(c)].K, rig.cameras[static_cast<size_t>(c)].D, "K", "D");
+    for (int k = 0;; ++k) {
+      const double t = t0_ms + phase[c] + k * 1000.0 / fps[c];
+      const size_t i = static_cast<size_t>((t - t0_ms) / 0.1);
+      if (i >= fine.size()) break;
+      Eigen::Vector2d uv;
+      if (ProjectWorld(rig.cameras[static_cast<size_t>(c)], *lens, {fine[i].x_cm, fine[i].y_cm, fine[i].z_cm}, &uv))
+        rows.push_back({c, fine[i].t_ms, uv.x(), uv.y()});
+    }
+  }
+  std::sort(rows.begin(), rows.end(), [](const CameraRow& a, const CameraRow& b) { return a.t_ms < b.t_ms; });
+  return rows;
+}
+
+// Per detection while tracking (no planning): the serve's detections before its point 11,
+// the log restarting after a gap when they end (as BM_UpdateTracking). Beside it in the
+// same process: BM_UpdateTracking (a 3-D point) and BM_UpdateStereoTracking (a stereo pair).
+void BM_UpdateCameraTracking(benchmark::State& state) {
+  RuntimeParams p = Params(PredictorKind::kPaper, false);
+  p.rig = BenchRig();
+  auto c = Controller::Create(p);
+  Controller& ctl = **c;
+  std::vector<CameraRow> rows = CameraFlight(p, *p.rig, 0.0);
+  // Up to 3 grid points before the feature point (11 at 60 Hz from the first detection).
+  const double t_cut = rows.front().t_ms + (p.regressors.feature_point - 2) * 1000.0 / 60.0;
+  rows.erase(std::remove_if(rows.begin(), rows.end(), [&](const CameraRow& r) { return r.t_ms > t_cut; }), rows.end());
+  size_t i = 0;
+  double offset = 0;
+  long long points = 0;
+  const long long before = test::Allocations();
+  for (auto _ : state) {
+    const CameraRow& r = rows[i];
+    benchmark::DoNotOptimize(ctl.UpdateCamera(r.camera, r.t_ms + offset, r.u, r.v));
+    points += ctl.rig_point_count();
+    if (++i == rows.size()) {
+      i = 0;
+      offset += 1000.0;
+    }
+  }
+  Report(state, test::Allocations() - before);
+  state.counters["points_per_detection"] =
+      benchmark::Counter(static_cast<double>(points), benchmark::Counter::kAvgIterations);
+  state.SetLabel("camera detection");
+}
+BENCHMARK(BM_UpdateCameraTracking);
+
+// A throw's plan from camera detections: the UpdateCamera call that completes the feature
+// point (its grid point's triangulation, tracking, the planning step), timed alone; the
+// detections before it are fed untimed after a Reset.
+void BM_UpdateCameraPlan(benchmark::State& state, PredictorKind kind) {
+  RuntimeParams p = Params(kind, false);
+  p.rig = BenchRig();
+  auto c = Controller::Create(p);
+  Controller& ctl = **c;
+  const std::vector<CameraRow> rows = CameraFlight(p, *p.rig, 0.0);
+  // Find the planning detection once.
+  size_t plan_at = rows.size();
+  for (size_t i = 0; i < rows.size() && plan_at == rows.size(); ++i) {
+    ctl.UpdateCamera(rows[i].camera, rows[i].t_ms, rows[i].u, rows[i].v);
+    if (ctl.events() & kEventPlanned) plan_at = i;
+  }
+  if (plan_at == rows.size()) {
+    state.SkipWithError("the serve was not planned");
+    return;
+  }
+  long long allocations = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    ctl.Reset();
+    for (size_t i = 0; i < plan_at; ++i) ctl.UpdateCamera(rows[i].camera, rows[i].t_ms, rows[i].u, rows[i].v);
+    const long long before = test::Allocations();
+    state.ResumeTiming();
+    benchmark::DoNotOptimize(ctl.UpdateCamera(rows[plan_at].camera, rows[plan_at].t_ms, rows[plan_at].u, rows[plan_at].v));
+    state.PauseTiming();
+    allocations += test::Allocations() - before;
+    if (!(ctl.events() & kEventPlanned)) state.SkipWithError("no plan");
+    state.ResumeTiming();
+  }
+  Report(state, allocations);
+  state.counters["detections_before"] = static_cast<double>(plan_at);
+}
+BENCHMARK_CAPTURE(BM_UpdateCameraPlan, paper_regressors, PredictorKind::kPaper)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_UpdateCameraPlan, hybrid, PredictorKind::kHybrid)->Unit(benchmark::kMicrosecond);
+
+// Every detection of a throw from the first to the plan, per throw (the whole cost of the
+// camera path up to the strike command).
+void BM_CameraThrowToPlan(benchmark::State& state) {
+  RuntimeParams p = Params(PredictorKind::kPaper, false);
+  p.rig = BenchRig();
+  auto c = Controller::Create(p);
+  Controller& ctl = **c;
+  const std::vector<CameraRow> rows = CameraFlight(p, *p.rig, 0.0);
+  const long long before = test::Allocations();
+  long long detections = 0;
+  for (auto _ : state) {
+    ctl.Reset();
+    for (const CameraRow& r : rows) {
+      ++detections;
+      ctl.UpdateCamera(r.camera, r.t_ms, r.u, r.v);
+      if (ctl.events() & kEventPlanned) break;
+    }
+  }
+  Report(state, test::Allocations() - before);
+  state.counters["detections"] = benchmark::Counter(static_cast<double>(detections), benchmark::Counter::kAvgIterations);
+}
+BENCHMARK(BM_CameraThrowToPlan)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace spinstrike

@@ -24,7 +24,7 @@ stereo:
   epipolar_threshold_px: 0   # > 0 overrides the threshold in px
 rig_points:                  # --camera-method causal and the runtime's UpdateCamera (docs/rig.md)
   point_rate_hz: 60          # the points' grid on the rig clock (the predictors' frame rate)
-  max_gap_ms: 12             # a camera's two frames around a grid time at most this far apart
+  max_gap_ms: 35             # a camera's two frames around a grid time at most this far apart (frames drop)
   max_wait_ms: 10            # a grid time is decided at the latest this long after it
   gate_px: 6                 # a camera farther than this from the point is not used
 segmentation:

@@ -199,7 +199,7 @@ void RegisterExtractDataset(CLI::App& app, Runner& runner) {
                                                  [&reading](int done, int total) { reading.Update(done, total); });
           reading.Done();
           if (!c) return Fail(cmd, c.error());
-          if (!args->common.quiet) std::cout << "causal triangulation: " << c->BriefReport() << "\n";
+          std::cout << "causal triangulation: " << c->BriefReport() << "\n";
           std::vector<LogSample> samples;
           samples.reserve(c->points.size());
           for (const RigPoint& p : c->points) samples.push_back({0, p.t_ms, p.ok, p.ok ? p.world_cm : Eigen::Vector3d::Zero()});

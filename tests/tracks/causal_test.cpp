@@ -110,7 +110,7 @@ TEST(CausalTriangulation, APointIsDecidedAtMostMaxWaitAfterItsTimeAndAddsDoNotAl
       // came too early (when every camera lost the ball, the next detection decides).
       const double T = t->points()[k].t_ms;
       EXPECT_LT(previous, T + o.max_wait_ms) << "grid time " << T << " was due at the detection before";
-      if (now - previous <= o.max_gap_ms) worst_wait = std::max(worst_wait, now - T);
+      if (now - previous <= 1000.0 / 160) worst_wait = std::max(worst_wait, now - T);  // detections flowing
       ++points;
     }
     previous = std::max(previous, now);

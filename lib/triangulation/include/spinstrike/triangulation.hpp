@@ -219,7 +219,7 @@ bool ProjectWorld(const RigCamera& camera, const LensModel& lens, const Eigen::V
 // complete, their solves (at most kCandidates^2 candidates per camera and a pair loop).
 struct RigTriangulationOptions {
   double point_rate_hz = 60.0;  // grid of the points (the predictors' frame rate)
-  double max_gap_ms = 12.0;     // a camera's two frames around T at most this far apart
+  double max_gap_ms = 35.0;     // a camera's two frames around T at most this far apart (real cameras drop frames)
   double max_wait_ms = 10.0;    // T is decided at the latest this long after T
   double gate_px = 6.0;         // a camera farther than this from the point is not used
   Violations Validate() const;
