@@ -7,6 +7,9 @@
 #   fit-physics -> extract-dataset at 60 fps -> fit-regressors with those constants -> evaluate-dataset
 # and on the same recordings' raw camera detections (three free-running cameras, reports/real-rig/):
 #   import-rig -> extract-dataset --camera-detections (rig refined, tracks) -> fit-regressors -> evaluate-dataset
+#   and the robot's own path on them: extract-dataset --camera-method causal (the runtime's
+#   triangulation) -> fit-regressors -> evaluate-dataset, and replay of one recording
+#   detection by detection (reports/real-rig/causal/)
 # Data go to out/ (or $SPINSTRIKE_OUT), reports to reports/ (or $SPINSTRIKE_REPORTS).
 # SPINSTRIKE_THROWS (training serves, default 600) and SPINSTRIKE_STRIKE_THROWS (closed-loop
 # serves per run, default 300) make a short run of the same stages (.ci/run uses one).
@@ -78,6 +81,19 @@ step "real rig: fit-regressors and evaluate-dataset on the dataset from our own 
   --out "$RIG/regressors.yml" --report "$RIG_REP/fit" --quiet
 "$BIN" evaluate-dataset --dataset "$RIG/dataset.csv" --regressors "$RIG/regressors.yml" --robot configs/robot-real-flights.yml \
   --predictions "$RIG/predictions.csv" --report "$RIG_REP/evaluation" --quiet
+step "real rig, the robot's path: extract-dataset --camera-method causal (the runtime's causal triangulation, refined rig), fit-regressors, evaluate-dataset; replay of one recording"
+CAUSAL="$RIG/causal"
+mkdir -p "$CAUSAL/params" "$RIG_REP/causal"
+"$BIN" extract-dataset --camera-detections $LFG/camera-detections --rig "$RIG/rig-refined.yml" --camera-method causal \
+  --y-hp 20 --positions-out "$CAUSAL/positions.csv" --out "$CAUSAL/dataset.csv" --report "$RIG_REP/causal/extraction" --quiet
+"$BIN" fit-regressors --dataset "$CAUSAL/dataset.csv" --physics "$REAL/physics.yml" --y-hp 20 --min-throws 20 \
+  --out "$CAUSAL/params/regressors.yml" --report "$RIG_REP/causal/fit" --quiet
+"$BIN" evaluate-dataset --dataset "$CAUSAL/dataset.csv" --regressors "$CAUSAL/params/regressors.yml" \
+  --robot configs/robot-real-flights.yml --predictions "$CAUSAL/predictions.csv" --report "$RIG_REP/causal/evaluation" --quiet
+cp configs/fuzzy-default.yml "$CAUSAL/params/fuzzy.yml"
+cp configs/robot-real-flights.yml "$CAUSAL/params/robot.yml"
+cp "$RIG/rig-refined.yml" "$CAUSAL/params/rig.yml"
+"$BIN" replay --camera-detections $LFG/camera-detections/n1_n1.csv --params "$CAUSAL/params" --out "$CAUSAL/replay-n1_n1.csv"
 
 step "fit-regressors: the paper's Eq. 6-8 per spin class, physics and hybrid predictors"
 "$BIN" fit-regressors --dataset "$OUT/dataset.csv" --out "$OUT/params/regressors.yml" --report "$REP/fit" --quiet

@@ -20,9 +20,11 @@
 // back to the topspin table. (Aiming with the class-free physics predictor instead was
 // measured and is worse: docs/runtime.md.)
 //
-// Frames come as 3-D positions (Update(const Frame&)) or as a stereo pair of detections in
+// Frames come as 3-D positions (Update(const Frame&)), as a stereo pair of detections in
 // raw pixels (UpdateStereo(const StereoFrame&)), triangulated with stereo.yml's calibration by
-// spinstrike/triangulation.hpp, the same code extract-dataset uses. Segmentation is
+// spinstrike/triangulation.hpp, the same code extract-dataset uses, or as free-running
+// cameras' detections one at a time (UpdateCamera, rig.yml: RigTriangulator's points on a
+// grid, the code of extract-dataset --camera-method causal). Segmentation is
 // extract-dataset's Segmenter, the features and spin class spinstrike/features.hpp's, the
 // predictions spinstrike/predict.hpp's.
 //
