@@ -193,6 +193,39 @@ Recovery Compare(const RigTracking& t, const std::vector<SourceFlight>& source) 
   return r;
 }
 
+// The robot's causal path on the same recordings (TriangulateCausally, the rig as the fit
+// left it: its poses and the median clock offsets), as a RigTracking that Compare reads: each
+// log's points on one clock, the logs 2 s apart.
+Result<RigTracking> CausalTracks(const std::vector<std::string>& paths, const RigGeometry& rig, const std::vector<int>& set,
+                                 CausalTriangulation* summary) {
+  std::vector<CameraLog> logs;
+  for (const std::string& p : paths) {
+    auto log = ReadCameraLog(p, rig);
+    if (!log) return log.error();
+    logs.push_back(std::move(*log));
+  }
+  std::vector<const CameraLog*> ptrs;
+  for (const CameraLog& l : logs) ptrs.push_back(&l);
+  std::vector<double> shifts;
+  const CameraLog all = ConcatenateLogs(ptrs, 2000.0, &shifts);
+  auto c = TriangulateCausally(all, rig, RigTriangulationOptions{}, set);
+  if (!c) return c.error();
+  RigTracking t;
+  for (size_t i = 0; i < logs.size(); ++i) {
+    LogTracks lt;
+    lt.file = logs[i].file;
+    if (!logs[i].detections.empty()) {
+      lt.start_ms = logs[i].detections.front().t_ms + shifts[i];
+      lt.end_ms = logs[i].detections.back().t_ms + shifts[i];
+    }
+    t.logs.push_back(lt);
+  }
+  for (const RigPoint& p : c->points)
+    if (p.ok) t.samples.push_back({p.t_ms, p.world_cm});
+  *summary = std::move(*c);
+  return t;
+}
+
 std::string Mean3(const Recovery& r) {
   if (r.diff_n == 0) return "-";
   const Eigen::Vector3d m = r.mean_diff_cm / static_cast<double>(r.diff_n);
@@ -239,7 +272,9 @@ int Main(int argc, char** argv) {
      << " recordings sorted by name: the " << half_a.size() << " at even positions refine the rig, the "
      << half_b.size() << " at odd positions are judged. Recovered: the source's own triangulated flight is within "
      << "5 cm (median) of our track over at least half of its samples, after the best time shift; the median distance of the "
-     << "recovered flights to the source's samples is given beside (the source's own scatter is 0.5-1 cm).\n\n";
+     << "recovered flights to the source's samples is given beside (the source's own scatter is 0.5-1 cm). "
+     << "Rows `causal`: the same recordings through the runtime's causal triangulation (Controller::UpdateCamera's "
+     << "RigTriangulator, 60 points per second), with the rig as the fit row above left it (poses, median clock offsets).\n\n";
 
   // The refinement: one joint fit of the first refine_logs of half A (spread over it).
   RigTrackingOptions ro;
@@ -257,13 +292,18 @@ int Main(int argc, char** argv) {
   md << "## The rig refined from the ball tracks\n\nOne joint fit of " << refine_paths.size()
      << " recordings (extrinsics: each camera turned about its centre and moved, the sums of the turns and moves held at zero so the "
         "published world frame stays, a prior of 0.2 deg / 0.5 cm per camera; "
-        "clock offsets against the first camera), "
-     << Fixed(refined->refinement.seconds, 1) << " s.\n\n| camera | rotation change deg | centre moved cm | clock offset ms |\n"
-     << "|---|---|---|---|\n";
-  for (size_t c = 0; c < rig->rig.cameras.size(); ++c)
+        "clock offsets against the first camera; each lens's focal length, principal point, k1 and k2 with priors of "
+        "0.5 %, 5 px, 0.05), "
+     << Fixed(refined->refinement.seconds, 1)
+     << " s.\n\n| camera | rotation change deg | centre moved cm | clock offset ms | focal change % | principal point change px | k1, k2 change |\n"
+     << "|---|---|---|---|---|---|---|\n";
+  for (size_t c = 0; c < rig->rig.cameras.size(); ++c) {
+    const std::array<double, 5>& l = refined->refinement.lens_change[c];
     md << "| " << rig->rig.cameras[c].name << " | " << Fixed(refined->refinement.pose_change_deg[c], 3) << " | "
        << Fixed(refined->refinement.pose_change_cm[c], 2) << " | "
-       << Fixed(refined->refinement.time_offset_ms[c], 2) << " |\n";
+       << Fixed(refined->refinement.time_offset_ms[c], 2) << " | " << Fixed(100.0 * l[0], 3) << " | " << Fixed(l[1], 2)
+       << ", " << Fixed(l[2], 2) << " | " << Fixed(l[3], 4) << ", " << Fixed(l[4], 4) << " |\n";
+  }
   RigGeometry refined_rig = refined->refinement.rig;
 
   md << "\n## Judged recordings: flights recovered, residuals, offsets\n\n"
@@ -307,6 +347,20 @@ int Main(int argc, char** argv) {
       std::cout << rig_name << " " << names << ": " << t->tracks << " throws, recovered " << rec.recovered << "/"
                 << rec.flights << ", median " << Fixed(Quantile(rec.median_cm, 0.5), 2) << " cm; residual " << res
                 << " px; offsets " << off << " ms; left out " << loo << " px" << std::endl;
+      // The same cameras through the runtime's causal triangulation, with the rig as fitted.
+      CausalTriangulation summary;
+      auto causal = CausalTracks(half_b, t->rig, set, &summary);
+      if (!causal) {
+        std::cerr << causal.error().message << "\n";
+        return 1;
+      }
+      const Recovery crec = Compare(*causal, *source);
+      md << "| " << rig_name << ", causal | " << names << " | - | " << crec.flights << " | " << crec.recovered << " ("
+         << Fixed(100.0 * crec.recovered / std::max(1, crec.flights), 1) << " %) | "
+         << Fixed(100.0 * Quantile(crec.cover, 0.5), 0) << " % | " << Fixed(Quantile(crec.median_cm, 0.5), 2) << " | "
+         << Fixed(Quantile(crec.median_cm, 0.9), 2) << " | " << Mean3(crec) << " | - | (as fitted) | - | - | 0 |\n";
+      std::cout << rig_name << " causal " << names << ": recovered " << crec.recovered << "/" << crec.flights << ", median "
+                << Fixed(Quantile(crec.median_cm, 0.5), 2) << " cm; " << summary.BriefReport() << std::endl;
     }
   }
   md << "\n## Data-level anomalies in the judged recordings\n\n";

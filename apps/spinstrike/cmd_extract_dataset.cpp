@@ -74,7 +74,7 @@ void RegisterExtractDataset(CLI::App& app, Runner& runner) {
     std::string detections, positions, left_video, right_video, timestamps, stereo, config, out, report, detector;
     std::vector<std::string> camera_detections;
     std::string rig, rig_out, cameras, clock_offsets = "estimate", positions_out, camera_method = "fit";
-    bool refine_rig = false, leave_one_out = false;
+    bool refine_rig = false, leave_one_out = false, refine_intrinsics = false;
     int refine_logs = 6;
     double y_hp = table::kDefaultHittingPlaneYCm;
     double frame_rate = 0.0;
@@ -126,6 +126,9 @@ void RegisterExtractDataset(CLI::App& app, Runner& runner) {
   auto* refine = sub->add_flag("--refine-rig", args->refine_rig,
                 "First refine the rig's extrinsics and clock offsets from the flights (a bundle adjustment\n"
                 "on up to --refine-logs recordings), then fit every recording with the refined rig");
+  auto* intr = sub->add_flag("--refine-intrinsics", args->refine_intrinsics,
+                             "With --refine-rig: also each lens's focal length, principal point, k1 and k2\n"
+                             "(priors 0.5 %, 5 px, 0.05; docs/rig.md says what it did on the bundled rig)");
   sub->add_option("--refine-logs", args->refine_logs, "Recordings the refinement uses (spread over the list)")
       ->check(CLI::Range(1, 1000));
   auto* rig_out = sub->add_option("--rig-out", args->rig_out, "Write the rig as fitted (refined poses; median clock offsets)");
@@ -151,7 +154,8 @@ void RegisterExtractDataset(CLI::App& app, Runner& runner) {
   sub->add_option("--out", args->out, "Dataset CSV to write")->required();
   sub->add_option("--report", args->report, "Folder for extraction.md and its plots");
   AddCommonOptions(*sub, args->common);
-  sub->callback([args, &runner, yhp, sub, method, offsets, refine, rig_out, loco] {
+  intr->needs(refine);
+  sub->callback([args, &runner, yhp, sub, method, offsets, refine, rig_out, loco, intr] {
     if (args->detections.empty() && args->positions.empty() && args->left_video.empty() &&
         args->camera_detections.empty())
       throw CLI::RequiredError("one of --detections, --positions, --camera-detections or --left-video/--right-video");
@@ -164,7 +168,7 @@ void RegisterExtractDataset(CLI::App& app, Runner& runner) {
     (void)method;
     if (args->camera_method == "causal") {
       // The causal path has no fit: nothing to estimate, refine or leave out.
-      for (const CLI::Option* o : {offsets, refine, rig_out, loco})
+      for (const CLI::Option* o : {offsets, refine, rig_out, loco, intr})
         if (o->count() > 0) throw CLI::ValidationError(o->get_name(), "only with --camera-method fit");
     }
     runner = [args, y_given]() -> int {
@@ -210,6 +214,7 @@ void RegisterExtractDataset(CLI::App& app, Runner& runner) {
           to.track.ball.k_drag_per_m = options.features.model.k_drag_per_m;
           to.estimate_offsets = args->clock_offsets == "estimate";
           to.refine_rig = args->refine_rig;
+          to.track.refine_intrinsics = args->refine_intrinsics;
           to.refine_logs = args->refine_logs;
           to.leave_one_camera_out = args->leave_one_out;
           Progress fitting("fitting tracks", args->common.quiet);

@@ -110,6 +110,35 @@ TEST(TrackFit, BundleAdjustmentUndoesAPerturbedCameraPose) {
   EXPECT_GT(refined->summary.pose_change_deg[2], 0.1);
 }
 
+TEST(TrackFit, IntrinsicsRefinementUndoesAWrongFocalLengthAndPrincipalPoint) {
+  const RigGeometry truth = test::LfgLikeRig(3);
+  const test::SyntheticLog s = test::MakeLog(truth, kCameras, test::FourFlights(), 0.5, 0, 5);
+  RigGeometry given = truth;
+  const double wrong[5] = {0.01, 4.0, -3.0, 0.0, 0.0};  // 1 % focal length, (4, -3) px
+  ApplyIntrinsicsChange(wrong, &given.cameras[1]);
+  TrackOptions o;
+  o.refine_extrinsics = true;
+  auto poses = FitTracks(s.log, given, o);
+  o.refine_intrinsics = true;
+  auto lenses = FitTracks(s.log, given, o);
+  ASSERT_TRUE(poses && lenses);
+  std::cout << "wrong lens, poses refined: " << poses->summary.BriefReport() << "\nlenses too: "
+            << lenses->summary.BriefReport() << "\nfocal change " << 100 * lenses->summary.lens_change[1][0]
+            << " %, principal point " << lenses->summary.lens_change[1][1] << ", " << lenses->summary.lens_change[1][2]
+            << " px\n";
+  // The poses alone absorb most of such an error (a camera moved along its axis, turned):
+  // both fits land on the detections; the lens refinement takes most of it back where it
+  // came from (truth: -1 %, -4 px, +3 px).
+  EXPECT_LT(poses->summary.median_residual_px[1], 0.7);
+  EXPECT_LT(lenses->summary.median_residual_px[1], 0.7);
+  EXPECT_LT(lenses->summary.lens_change[1][0], -0.005) << "the focal length should come back toward the truth";
+  EXPECT_LT(lenses->summary.lens_change[1][1], -1.0);
+  EXPECT_GT(lenses->summary.lens_change[1][2], 0.5);
+  // The refined rig writes the changed lens back.
+  EXPECT_NEAR(lenses->summary.rig.cameras[1].K(0, 0), given.cameras[1].K(0, 0) * (1 + lenses->summary.lens_change[1][0]),
+              1e-9);
+}
+
 TEST(TrackFit, LeaveOneCameraOutLandsOnTheLeftOutCamerasDetections) {
   const RigGeometry rig = test::LfgLikeRig(3);
   const test::SyntheticLog s = test::MakeLog(rig, kCameras, test::FourFlights(), 0.5, 10, 3);

@@ -149,6 +149,7 @@ TEST_F(TracksCli, BadInputIsOneLineNamingTheFileOrFlagAndWritesNothing) {
       {"--camera-detections " + P("nocol.csv") + " --rig " + P("rig.yml"), "nocol.csv", 1},
       {"--camera-detections " + P("cams.csv") + " --rig " + P("cams.csv"), "cams.csv", 1},
       {"--camera-detections " + P("cams.csv") + " --rig " + P("rig.yml") + " --cameras c1,c7", "c7", 1},
+      {"--camera-detections " + P("cams.csv") + " --rig " + P("rig.yml") + " --refine-intrinsics", "--refine-rig", 2},
   };
   for (const Case& c : cases) {
     const auto r = test::RunSpinstrike("extract-dataset " + c.args + " --out " + P("bad/dataset.csv") +

@@ -78,7 +78,8 @@ std::string RigTracking::FullReport() const {
     for (int c : cameras)
       s << " " << rig.cameras[static_cast<size_t>(c)].name << " "
         << Fixed(refinement.pose_change_deg[static_cast<size_t>(c)], 2) << " deg / "
-        << Fixed(refinement.pose_change_cm[static_cast<size_t>(c)], 2) << " cm;";
+        << Fixed(refinement.pose_change_cm[static_cast<size_t>(c)], 2) << " cm, focal "
+        << Fixed(100.0 * refinement.lens_change[static_cast<size_t>(c)][0], 2) << " %;";
     s << "\n";
   }
   s << "tracks: " << tracks << " throws fitted in " << Fixed(seconds, 1) << " s; per camera:";
@@ -225,15 +226,21 @@ Status WriteTracksReport(const std::string& dir, const RigTracking& t) {
   } else {
     s << "Extrinsics as given (no refinement asked).\n\n";
   }
-  s << "| camera | offset in ms | offset fitted ms | pose change deg | centre moved cm | residual median px | "
-       "left out median px | left out p90 px | compared |\n|---|---|---|---|---|---|---|---|---|\n";
+  s << "| camera | offset in ms | offset fitted ms | pose change deg | centre moved cm | focal change % | "
+       "principal point change px | k1, k2 change | residual median px | "
+       "left out median px | left out p90 px | compared |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (int c : t.cameras) {
     const size_t i = static_cast<size_t>(c);
     const bool refined = !t.refine_files.empty();
     s << "| " << t.rig.cameras[i].name << " | " << Fixed(t.input_rig.cameras[i].time_offset_ms, 2) << " | "
       << Fixed(t.rig.cameras[i].time_offset_ms, 2) << " | "
       << (refined ? Fixed(t.refinement.pose_change_deg[i], 3) : "-") << " | "
-      << (refined ? Fixed(t.refinement.pose_change_cm[i], 2) : "-") << " | " << Fixed(t.median_residual_px[i], 2)
+      << (refined ? Fixed(t.refinement.pose_change_cm[i], 2) : "-") << " | "
+      << (refined ? Fixed(100.0 * t.refinement.lens_change[i][0], 3) : "-") << " | "
+      << (refined ? Fixed(t.refinement.lens_change[i][1], 2) + ", " + Fixed(t.refinement.lens_change[i][2], 2) : "-")
+      << " | "
+      << (refined ? Fixed(t.refinement.lens_change[i][3], 4) + ", " + Fixed(t.refinement.lens_change[i][4], 4) : "-")
+      << " | " << Fixed(t.median_residual_px[i], 2)
       << " | " << Fixed(t.loo_median_px[i], 2) << " | " << Fixed(t.loo_p90_px[i], 2) << " | " << t.loo_detections[i]
       << " |\n";
   }

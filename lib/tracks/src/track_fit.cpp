@@ -5,7 +5,8 @@
 // after it (the position carries over: the bounce is an event, not a model). Shared by the
 // throws of a log: each camera's clock offset (the first used camera fixed: a common shift
 // is the trajectories' own) and, with refine_extrinsics, a change of each camera's pose
-// with a prior that keeps the input's world frame. One cost block per throw integrates the
+// with a prior that keeps the input's world frame (and, with refine_intrinsics, of its
+// focal length, principal point, k1 and k2, with priors around the input calibration). One cost block per throw integrates the
 // flight (RK4 on a uniform grid per arc) and interpolates it at every observation's time
 // (cubic Hermite), so the clock offsets enter as differentiable times. The robust loss is
 // iteratively reweighted Cauchy (the whole throw is one block), its scale annealed from
@@ -42,6 +43,9 @@ Violations TrackOptions::Validate() const {
   if (!(extend_ms >= 0) || !std::isfinite(extend_ms)) v.push_back("extend_ms: expected >= 0");
   positive(pose_prior_deg, "pose_prior_deg");
   positive(pose_prior_cm, "pose_prior_cm");
+  positive(lens_prior_focal, "lens_prior_focal");
+  positive(lens_prior_px, "lens_prior_px");
+  positive(lens_prior_k, "lens_prior_k");
   if (!(min_travel_cm >= 0)) v.push_back("min_travel_cm: expected >= 0");
   if (irls_rounds < 1) v.push_back("irls_rounds: expected >= 1");
   return v;
@@ -120,6 +124,7 @@ struct ThrowParams {
 struct CameraBlocks {
   double offset_ms[1] = {0};  // change of the camera's offset
   double pose[6] = {0, 0, 0, 0, 0, 0};  // turn about the centre (angle-axis), centre move (cm, world)
+  double lens[5] = {0, 0, 0, 0, 0};  // focal change (relative), principal point change (px), k1, k2 change
 };
 
 class ThrowCost {
@@ -222,7 +227,7 @@ class ThrowCost {
       for (int c = 0; c < 3; ++c) pr[c] = R(c, 0) * rot[0] + R(c, 1) * rot[1] + R(c, 2) * rot[2];
       T uv[2];
       if (Val(pr[2]) > 1.0) {
-        ProjectToRaw((*lenses_)[static_cast<size_t>(ob.camera)], pr, uv);
+        ProjectToRaw((*lenses_)[static_cast<size_t>(ob.camera)], pr, uv, x[2 + arcs_ + B + 2 * S + ob.slot]);
       } else {
         uv[0] = T(ob.u + 1e3);
         uv[1] = T(ob.v + 1e3);
@@ -265,6 +270,21 @@ struct FrameGauge {
       for (int k = 0; k < 6; ++k) r[k] += pose[i][k];
     for (int k = 0; k < 3; ++k) r[k] /= n * sd_rad;
     for (int k = 3; k < 6; ++k) r[k] /= n * sd_cm;
+    return true;
+  }
+};
+
+// Keeps the lens near the input calibration: the focal length within lens_prior_focal, the
+// principal point within lens_prior_px, k1 and k2 within lens_prior_k.
+struct LensPrior {
+  double sd_focal, sd_px, sd_k;
+  template <typename T>
+  bool operator()(const T* lens, T* r) const {
+    r[0] = lens[0] / sd_focal;
+    r[1] = lens[1] / sd_px;
+    r[2] = lens[2] / sd_px;
+    r[3] = lens[3] / sd_k;
+    r[4] = lens[4] / sd_k;
     return true;
   }
 };
@@ -370,6 +390,10 @@ void FitSeeds(const CameraLog& log, const RigGeometry& rig_in, const TrackOption
       f->blocks.push_back(cam[static_cast<size_t>(c)].pose);
       dyn->AddParameterBlock(6);
     }
+    for (int c : slot_camera) {
+      f->blocks.push_back(cam[static_cast<size_t>(c)].lens);
+      dyn->AddParameterBlock(5);
+    }
     dyn->SetNumResiduals(f->cost->NumResiduals());
     problem.AddResidualBlock(dyn, nullptr, f->blocks);
     problem.SetParameterLowerBound(f->params.k_drag, 0, 0.0);
@@ -384,12 +408,16 @@ void FitSeeds(const CameraLog& log, const RigGeometry& rig_in, const TrackOption
     sum.outliers.assign(N, 0);
     sum.pose_change_deg.assign(N, 0);
     sum.pose_change_cm.assign(N, 0);
+    sum.lens_change.assign(N, {0, 0, 0, 0, 0});
     return;
   }
   for (int c : slot_camera) {
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PosePrior, 6, 6>(
                                  new PosePrior{o.pose_prior_deg * M_PI / 180.0, o.pose_prior_cm}),
                              nullptr, cam[static_cast<size_t>(c)].pose);
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<LensPrior, 5, 5>(
+                                 new LensPrior{o.lens_prior_focal, o.lens_prior_px, o.lens_prior_k}),
+                             nullptr, cam[static_cast<size_t>(c)].lens);
   }
   {
     auto* gauge = new ceres::DynamicAutoDiffCostFunction<FrameGauge, 6>(
@@ -403,13 +431,15 @@ void FitSeeds(const CameraLog& log, const RigGeometry& rig_in, const TrackOption
     problem.AddResidualBlock(gauge, nullptr, poses);
   }
 
-  auto set_cameras = [&](bool offsets, bool poses) {
+  auto set_cameras = [&](bool offsets, bool poses, bool lenses_free) {
     for (size_t s = 0; s < slot_camera.size(); ++s) {
       CameraBlocks& b = cam[static_cast<size_t>(slot_camera[s])];
       if (offsets && s > 0) problem.SetParameterBlockVariable(b.offset_ms);
       else problem.SetParameterBlockConstant(b.offset_ms);
       if (poses) problem.SetParameterBlockVariable(b.pose);
       else problem.SetParameterBlockConstant(b.pose);
+      if (lenses_free) problem.SetParameterBlockVariable(b.lens);
+      else problem.SetParameterBlockConstant(b.lens);
     }
   };
   // Pixel errors of every observation of a throw at the current parameters.
@@ -446,7 +476,7 @@ void FitSeeds(const CameraLog& log, const RigGeometry& rig_in, const TrackOption
     sum.ceres_iterations += static_cast<int>(cs.iterations.size());
   };
   // Stage 1: each throw's flight with the input clocks; the loss's scale annealed.
-  set_cameras(false, false);
+  set_cameras(false, false, false);
   std::vector<double> scales = {30.0, 10.0};
   for (int i = 0; i < o.irls_rounds; ++i) scales.push_back(o.robust_scale_px);
   for (double s : scales) {
@@ -455,14 +485,14 @@ void FitSeeds(const CameraLog& log, const RigGeometry& rig_in, const TrackOption
   }
   // Stage 2: the clock offsets; stage 3: the extrinsics.
   if (o.estimate_offsets && slot_camera.size() >= 2) {
-    set_cameras(true, false);
+    set_cameras(true, false, false);
     for (int i = 0; i < o.irls_rounds; ++i) {
       reweight(o.robust_scale_px, true);
       solve();
     }
   }
   if (o.refine_extrinsics) {
-    set_cameras(o.estimate_offsets, true);
+    set_cameras(o.estimate_offsets, true, o.refine_intrinsics);
     for (int i = 0; i < o.irls_rounds; ++i) {
       reweight(o.robust_scale_px, true);
       solve();
@@ -473,6 +503,7 @@ void FitSeeds(const CameraLog& log, const RigGeometry& rig_in, const TrackOption
   sum.time_offset_ms.assign(N, 0);
   sum.pose_change_deg.assign(N, 0);
   sum.pose_change_cm.assign(N, 0);
+  sum.lens_change.assign(N, {0, 0, 0, 0, 0});
   for (size_t c = 0; c < N; ++c) {
     RigCamera& rc = sum.rig.cameras[c];
     rc.time_offset_ms += cam[c].offset_ms[0];
@@ -490,6 +521,9 @@ void FitSeeds(const CameraLog& log, const RigGeometry& rig_in, const TrackOption
       sum.pose_change_deg[c] = aa.norm() * 180.0 / M_PI;
       sum.pose_change_cm[c] = dc.norm();
     }
+    const double* l = cam[c].lens;
+    if (l[0] != 0 || l[1] != 0 || l[2] != 0 || l[3] != 0 || l[4] != 0) ApplyIntrinsicsChange(l, &rc);
+    sum.lens_change[c] = {l[0], l[1], l[2], l[3], l[4]};
   }
   // The tracks, their inliers and residuals.
   std::vector<std::vector<double>> all_res(N);

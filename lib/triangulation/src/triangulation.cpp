@@ -236,6 +236,19 @@ StereoPoint StereoTriangulator::Triangulate(double lu, double lv, double ru, dou
   return out;
 }
 
+void ApplyIntrinsicsChange(const double change[5], RigCamera* camera) {
+  Eigen::Matrix3d& K = camera->K;
+  const double f = 1.0 + change[0];
+  K(0, 0) *= f;
+  K(0, 1) *= f;
+  K(1, 1) *= f;
+  K(0, 2) += change[1];
+  K(1, 2) += change[2];
+  if (camera->D.size() < 5) camera->D.resize(5, 0.0);
+  camera->D[0] += change[3];
+  camera->D[1] += change[4];
+}
+
 int RigGeometry::Find(const std::string& name) const {
   for (size_t i = 0; i < cameras.size(); ++i)
     if (cameras[i].name == name) return static_cast<int>(i);

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <functional>
 #include <map>
 #include <string>
@@ -92,6 +93,12 @@ struct TrackOptions {
   bool estimate_offsets = true;   // each camera's clock offset (the first used camera fixed)
   bool refine_extrinsics = false;  // bundle adjustment of the cameras' poses
   double pose_prior_deg = 0.2, pose_prior_cm = 0.5;  // keep the input's world frame
+  // With refine_extrinsics, also each camera's focal length, principal point, k1 and k2
+  // (priors: relative focal change, px, coefficient change). Off by default: on the bundled
+  // rig it lowers the left-out error by 0.1-0.2 px but moves the lenses far beyond their
+  // priors (docs/rig.md).
+  bool refine_intrinsics = false;
+  double lens_prior_focal = 0.005, lens_prior_px = 5.0, lens_prior_k = 0.05;
   std::vector<int> cameras;       // the rig cameras to use (empty: all)
   int irls_rounds = 3;            // reweighting rounds per stage
   Violations Validate() const;
@@ -125,6 +132,9 @@ struct TrackSummary {
   std::vector<double> time_offset_ms;      // per rig camera, the estimate (input + change)
   RigGeometry rig;                         // the rig as fitted (offsets, refined poses)
   std::vector<double> pose_change_deg, pose_change_cm;  // per camera (refine_extrinsics)
+  // per camera (refine_intrinsics): focal change (relative), principal point change u, v
+  // (px), k1, k2 change
+  std::vector<std::array<double, 5>> lens_change;
   std::vector<double> median_residual_px;  // per rig camera, over all throws' inliers
   std::vector<long long> inliers, outliers;  // per rig camera
   int ceres_iterations = 0;

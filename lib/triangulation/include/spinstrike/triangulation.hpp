@@ -141,13 +141,17 @@ class StereoTriangulator {
 
 // The raw (distorted) pixel of a point in a camera's coordinates (z > 0): OpenCV's
 // projection (cv::projectPoints) with the lens's 14-coefficient model, sensor tilt included.
-// A template so Ceres can differentiate it (T = double or a Jet).
+// A template so Ceres can differentiate it (T = double or a Jet). `change`, when given, is a
+// change of the lens: {relative focal length change (fx, fy and the skew scale together),
+// principal point change u, v (px), k1 change, k2 change} (the rig refinement's intrinsics).
 template <typename T>
-void ProjectToRaw(const LensModel& lens, const T p_cam[3], T uv[2]) {
+void ProjectToRaw(const LensModel& lens, const T p_cam[3], T uv[2], const T* change = nullptr) {
   const T x = p_cam[0] / p_cam[2], y = p_cam[1] / p_cam[2];
   const std::array<double, 14>& k = lens.k;
+  const T k0 = change ? T(k[0]) + change[3] : T(k[0]);
+  const T k1 = change ? T(k[1]) + change[4] : T(k[1]);
   const T r2 = x * x + y * y, r4 = r2 * r2, r6 = r4 * r2;
-  const T radial = (1.0 + k[0] * r2 + k[1] * r4 + k[4] * r6) / (1.0 + k[5] * r2 + k[6] * r4 + k[7] * r6);
+  const T radial = (1.0 + k0 * r2 + k1 * r4 + k[4] * r6) / (1.0 + k[5] * r2 + k[6] * r4 + k[7] * r6);
   T xd = x * radial + 2.0 * k[2] * x * y + k[3] * (r2 + 2.0 * x * x) + k[8] * r2 + k[9] * r4;
   T yd = y * radial + k[2] * (r2 + 2.0 * y * y) + 2.0 * k[3] * x * y + k[10] * r2 + k[11] * r4;
   if (k[12] != 0.0 || k[13] != 0.0) {
@@ -158,8 +162,14 @@ void ProjectToRaw(const LensModel& lens, const T p_cam[3], T uv[2]) {
     xd = xt;
     yd = yt;
   }
-  uv[0] = lens.K(0, 0) * xd + lens.K(0, 1) * yd + lens.K(0, 2);
-  uv[1] = lens.K(1, 1) * yd + lens.K(1, 2);
+  if (change) {
+    const T f = 1.0 + change[0];
+    uv[0] = f * (lens.K(0, 0) * xd + lens.K(0, 1) * yd) + lens.K(0, 2) + change[1];
+    uv[1] = f * lens.K(1, 1) * yd + lens.K(1, 2) + change[2];
+  } else {
+    uv[0] = lens.K(0, 0) * xd + lens.K(0, 1) * yd + lens.K(0, 2);
+    uv[1] = lens.K(1, 1) * yd + lens.K(1, 2);
+  }
 }
 
 // One camera of a rig: x_cam_cm = cam_from_world * x_world_cm (OpenCV camera axes), its
@@ -172,6 +182,10 @@ struct RigCamera {
   Eigen::Isometry3d cam_from_world = Eigen::Isometry3d::Identity();
   double time_offset_ms = 0.0;
 };
+
+// The camera with a lens change as ProjectToRaw takes it applied to its K and D (D grown to
+// 5 coefficients when shorter).
+void ApplyIntrinsicsChange(const double change[5], RigCamera* camera);
 
 struct RigGeometry {
   std::vector<RigCamera> cameras;
