@@ -78,8 +78,11 @@ std::string RigTracking::FullReport() const {
     for (int c : cameras)
       s << " " << rig.cameras[static_cast<size_t>(c)].name << " "
         << Fixed(refinement.pose_change_deg[static_cast<size_t>(c)], 2) << " deg / "
-        << Fixed(refinement.pose_change_cm[static_cast<size_t>(c)], 2) << " cm, focal "
-        << Fixed(100.0 * refinement.lens_change[static_cast<size_t>(c)][0], 2) << " %;";
+        << Fixed(refinement.pose_change_cm[static_cast<size_t>(c)], 2) << " cm"
+        << (refinement.lens_change[static_cast<size_t>(c)] != std::array<double, 5>{}
+                ? ", focal " + Fixed(100.0 * refinement.lens_change[static_cast<size_t>(c)][0], 2) + " %"
+                : std::string())
+        << ";";
     s << "\n";
   }
   s << "tracks: " << tracks << " throws fitted in " << Fixed(seconds, 1) << " s; per camera:";
