@@ -198,26 +198,14 @@ Recovery Compare(const RigTracking& t, const std::vector<SourceFlight>& source) 
 // log's points on one clock, the logs 2 s apart.
 Result<RigTracking> CausalTracks(const std::vector<std::string>& paths, const RigGeometry& rig, const std::vector<int>& set,
                                  CausalTriangulation* summary) {
-  std::vector<CameraLog> logs;
-  for (const std::string& p : paths) {
-    auto log = ReadCameraLog(p, rig);
-    if (!log) return log.error();
-    logs.push_back(std::move(*log));
-  }
-  std::vector<const CameraLog*> ptrs;
-  for (const CameraLog& l : logs) ptrs.push_back(&l);
-  std::vector<double> shifts;
-  const CameraLog all = ConcatenateLogs(ptrs, 2000.0, &shifts);
-  auto c = TriangulateCausally(all, rig, RigTriangulationOptions{}, set);
+  auto c = TriangulateCameraLogsCausally(paths, rig, set, RigTriangulationOptions{});
   if (!c) return c.error();
   RigTracking t;
-  for (size_t i = 0; i < logs.size(); ++i) {
+  for (const CausalTriangulation::LogSpan& span : c->logs) {
     LogTracks lt;
-    lt.file = logs[i].file;
-    if (!logs[i].detections.empty()) {
-      lt.start_ms = logs[i].detections.front().t_ms + shifts[i];
-      lt.end_ms = logs[i].detections.back().t_ms + shifts[i];
-    }
+    lt.file = span.file;
+    lt.start_ms = span.start_ms;
+    lt.end_ms = span.end_ms;
     t.logs.push_back(lt);
   }
   for (const RigPoint& p : c->points)

@@ -114,7 +114,7 @@ void RegisterExtractDataset(CLI::App& app, Runner& runner) {
   sub->add_option("--rig", args->rig, "rig.yml (spinstrike import-rig) or stereo.yml, for --camera-detections")
       ->check(CLI::ExistingFile);
   sub->add_option("--cameras", args->cameras, "Use only these rig cameras (comma-separated names, >= 2)");
-  auto* method = sub->add_option("--camera-method", args->camera_method,
+  sub->add_option("--camera-method", args->camera_method,
                   "fit: each throw's trajectory fitted to every camera's pixels (offline, best accuracy);\n"
                   "causal: the runtime's causal triangulation (Controller::UpdateCamera) on a grid of\n"
                   "--frame-rate (default 60) points per second, with the rig's clock offsets; replay\n"
@@ -155,7 +155,7 @@ void RegisterExtractDataset(CLI::App& app, Runner& runner) {
   sub->add_option("--report", args->report, "Folder for extraction.md and its plots");
   AddCommonOptions(*sub, args->common);
   intr->needs(refine);
-  sub->callback([args, &runner, yhp, sub, method, offsets, refine, rig_out, loco, intr] {
+  sub->callback([args, &runner, yhp, sub, offsets, refine, rig_out, loco, intr] {
     if (args->detections.empty() && args->positions.empty() && args->left_video.empty() &&
         args->camera_detections.empty())
       throw CLI::RequiredError("one of --detections, --positions, --camera-detections or --left-video/--right-video");
@@ -165,7 +165,6 @@ void RegisterExtractDataset(CLI::App& app, Runner& runner) {
       throw CLI::RequiredError("--stereo (needed with --detections or video)");
     const bool y_given = yhp->count() > 0;
     (void)sub;
-    (void)method;
     if (args->camera_method == "causal") {
       // The causal path has no fit: nothing to estimate, refine or leave out.
       for (const CLI::Option* o : {offsets, refine, rig_out, loco, intr})

@@ -67,8 +67,16 @@ Result<CausalTriangulation> TriangulateCameraLogsCausally(const std::vector<std:
   const CameraLog all = logs.size() == 1 ? logs.front() : ConcatenateLogs(ptrs, 2000.0, &shifts);
   auto out = TriangulateCausally(all, rig, options, cameras);
   if (!out) return out.error();
-  for (const CameraLog& l : logs)
-    for (const auto& [kind, n] : l.anomalies) out->anomalies[kind] += n;
+  for (size_t i = 0; i < logs.size(); ++i) {
+    for (const auto& [kind, n] : logs[i].anomalies) out->anomalies[kind] += n;
+    CausalTriangulation::LogSpan span{logs[i].file};
+    if (!logs[i].detections.empty()) {
+      const double shift = logs.size() == 1 ? 0.0 : shifts[i];
+      span.start_ms = logs[i].detections.front().t_ms + shift;
+      span.end_ms = logs[i].detections.back().t_ms + shift;
+    }
+    out->logs.push_back(span);
+  }
   return out;
 }
 

@@ -91,8 +91,7 @@ RigAddStatus RigTriangulator::Add(int camera, double t_ms, double u_px, double v
   // on (its phase kept) from the first grid time at or after this detection.
   if (active_ && now - last_seen_ms_ > options_.max_gap_ms) {
     Advance(last_seen_ms_, true);
-    active_ = true;
-    if (next_grid_ms_ < now) next_grid_ms_ += std::ceil((now - next_grid_ms_) / interval_ms_) * interval_ms_;
+    ResumeGrid(now);
   }
   const Vector2d ideal = c.lens.Undistort({u_px, v_px});
   const Vector2d xy = (c.K_inv * Vector3d(ideal.x(), ideal.y(), 1.0)).hnormalized();
@@ -113,12 +112,16 @@ RigAddStatus RigTriangulator::Add(int camera, double t_ms, double u_px, double v
     next_grid_ms_ = now;  // the grid starts at the first detection
     last_seen_ms_ = now;
   } else if (!active_) {  // after Flush
-    active_ = true;
-    if (next_grid_ms_ < now) next_grid_ms_ += std::ceil((now - next_grid_ms_) / interval_ms_) * interval_ms_;
+    ResumeGrid(now);
   }
   last_seen_ms_ = std::max(last_seen_ms_, now);
   Advance(now, false);
   return RigAddStatus::kStored;
+}
+
+void RigTriangulator::ResumeGrid(double now_ms) noexcept {
+  active_ = true;
+  if (next_grid_ms_ < now_ms) next_grid_ms_ += std::ceil((now_ms - next_grid_ms_) / interval_ms_) * interval_ms_;
 }
 
 void RigTriangulator::Flush() noexcept {

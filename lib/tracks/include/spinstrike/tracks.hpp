@@ -183,6 +183,13 @@ struct CausalTriangulation {
   std::map<std::string, long long> ignored;  // detections the triangulator ignored, by RigAddStatus
   long long detections = 0, ok = 0, missed = 0;
   std::map<std::string, long long> anomalies;  // the logs' (ReadCameraLog), over all logs
+  // TriangulateCameraLogsCausally: each log's file and its first and last detection on the
+  // points' clock.
+  struct LogSpan {
+    std::string file;
+    double start_ms = 0, end_ms = 0;
+  };
+  std::vector<LogSpan> logs;
   std::string BriefReport() const;  // "N detections -> K points (M missed); ..."
 };
 // `cameras`: the rig cameras to use (empty: all); the others' detections are skipped.

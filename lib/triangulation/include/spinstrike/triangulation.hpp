@@ -298,6 +298,7 @@ class RigTriangulator {
   };
   RigTriangulator() = default;
   void Advance(double now_ms, bool flush) noexcept;   // decide the grid points that are due
+  void ResumeGrid(double now_ms) noexcept;  // the grid goes on, its phase kept, at or after now_ms
   RigPoint Solve(double t_ms) const noexcept;         // the point at a grid time
   // The camera's interpolated candidates at t_ms (count; 0: no frames around t_ms).
   int Around(const Camera& c, double t_ms, std::array<Eigen::Vector2d, kCandidates * kCandidates>* xy) const noexcept;
