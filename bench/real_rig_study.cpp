@@ -262,7 +262,10 @@ int Main(int argc, char** argv) {
      << "5 cm (median) of our track over at least half of its samples, after the best time shift; the median distance of the "
      << "recovered flights to the source's samples is given beside (the source's own scatter is 0.5-1 cm). "
      << "Rows `causal`: the same recordings through the runtime's causal triangulation (Controller::UpdateCamera's "
-     << "RigTriangulator, 60 points per second), with the rig as the fit row above left it (poses, median clock offsets).\n\n";
+     << "RigTriangulator, 60 points per second), with the rig as the fit row above left it (poses, median clock offsets). "
+     << "Left out: the tracks of the two other cameras against the third's detections where the two triangulate the "
+     << "ball (each has a detection at most 15 ms before and after the frame); 'whole span' also counts the frames "
+     << "where one camera alone sees the ball and the track is the flight model's extrapolation.\n\n";
 
   // The refinement: one joint fit of the first refine_logs of half A (spread over it).
   RigTrackingOptions ro;
@@ -298,8 +301,8 @@ int Main(int argc, char** argv) {
      << "Offsets: the median over the recordings of each one's own estimate (first camera of the set fixed). "
         "Residual: median over throws of the per-throw median pixel distance of a camera's inlier detections.\n\n"
      << "| rig | cameras | throws fitted | source flights | recovered | covered | median distance cm | p90 cm | mean ours - source x, y, z cm | residual px "
-        "(per camera) | offsets ms | left out median px | left out p90 px | s |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "(per camera) | offsets ms | left out median px | left out p90 px | left out, whole span px | s |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   const std::vector<std::vector<int>> sets = {{0, 1, 2}, {0, 1}, {0, 2}, {1, 2}};
   std::map<std::string, long long> anomalies;
   for (const auto& [rig_name, r] : {std::pair{"published", rig->rig}, std::pair{"refined", refined_rig}}) {
@@ -317,13 +320,14 @@ int Main(int argc, char** argv) {
       }
       anomalies = t->anomalies;
       const Recovery rec = Compare(*t, *source);
-      std::string res, off, loo, loo90;
+      std::string res, off, loo, loo90, span;
       for (int c : set) {
         const size_t i = static_cast<size_t>(c);
         res += (res.empty() ? "" : " / ") + Fixed(t->median_residual_px[i], 2);
         off += (off.empty() ? "" : " / ") + Fixed(t->rig.cameras[i].time_offset_ms, 2);
         loo += (loo.empty() ? "" : " / ") + Fixed(t->loo_median_px[i], 2);
         loo90 += (loo90.empty() ? "" : " / ") + Fixed(t->loo_p90_px[i], 2);
+        span += (span.empty() ? "" : " / ") + Fixed(t->loo_span_median_px[i], 2);
       }
       md << "| " << rig_name << " | " << names << " | " << t->tracks << " | " << rec.flights << " | " << rec.recovered
          << " (" << Fixed(100.0 * rec.recovered / std::max(1, rec.flights), 1) << " %) | "
@@ -331,7 +335,7 @@ int Main(int argc, char** argv) {
          << Fixed(Quantile(rec.median_cm, 0.5), 2) << " | " << Fixed(Quantile(rec.median_cm, 0.9), 2) << " | "
          << Mean3(rec) << " | " << res
          << " | " << off << " | " << (set.size() == 3 ? loo : "-") << " | " << (set.size() == 3 ? loo90 : "-")
-         << " | " << Fixed(t->seconds, 0) << " |\n";
+         << " | " << (set.size() == 3 ? span : "-") << " | " << Fixed(t->seconds, 0) << " |\n";
       std::cout << rig_name << " " << names << ": " << t->tracks << " throws, recovered " << rec.recovered << "/"
                 << rec.flights << ", median " << Fixed(Quantile(rec.median_cm, 0.5), 2) << " cm; residual " << res
                 << " px; offsets " << off << " ms; left out " << loo << " px" << std::endl;
@@ -346,7 +350,7 @@ int Main(int argc, char** argv) {
       md << "| " << rig_name << ", causal | " << names << " | - | " << crec.flights << " | " << crec.recovered << " ("
          << Fixed(100.0 * crec.recovered / std::max(1, crec.flights), 1) << " %) | "
          << Fixed(100.0 * Quantile(crec.cover, 0.5), 0) << " % | " << Fixed(Quantile(crec.median_cm, 0.5), 2) << " | "
-         << Fixed(Quantile(crec.median_cm, 0.9), 2) << " | " << Mean3(crec) << " | - | (as fitted) | - | - | 0 |\n";
+         << Fixed(Quantile(crec.median_cm, 0.9), 2) << " | " << Mean3(crec) << " | - | (as fitted) | - | - | - | 0 |\n";
       std::cout << rig_name << " causal " << names << ": recovered " << crec.recovered << "/" << crec.flights << ", median "
                 << Fixed(Quantile(crec.median_cm, 0.5), 2) << " cm; " << summary.BriefReport() << std::endl;
     }

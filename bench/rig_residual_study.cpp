@@ -6,11 +6,14 @@
 //    the median residual, the correlation of one detection's residual with the next one's
 //    (the same track, < 8 ms apart), and the mean residual in four rings of image radius.
 // 3. Three other recordings are judged by leaving each camera out, with either rig.
+// 0. First, the detector's own noise on those three, with no model (DetectorNoise).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
+
+#include <Eigen/Dense>
 
 #include "spinstrike/params.hpp"
 #include "spinstrike/tracks.hpp"
@@ -69,6 +72,51 @@ int Residuals(const RigGeometry& rig, const std::string& path) {
   return 0;
 }
 
+// The detector's own frame-to-frame noise, from no model at all: each run of 7 consecutive
+// detections of one camera (2-8 ms apart) fitted with a quadratic in time per image axis;
+// the residuals' sum of squares over their degrees of freedom (7 - 3 per axis). Windows with
+// a residual beyond 5 px (a bounce, a stray) are skipped. A track that were exact would still
+// sit 1.18 sigma (the median of a 2-D normal's radius) from the detections.
+void DetectorNoise(const RigGeometry& rig, const std::vector<std::string>& paths) {
+  constexpr int kW = 7;
+  std::vector<double> ss(rig.cameras.size(), 0.0);
+  std::vector<long long> windows(rig.cameras.size(), 0);
+  for (const std::string& path : paths) {
+    auto log = ReadCameraLog(path, rig);
+    if (!log) continue;
+    std::vector<std::vector<const CameraDetection*>> by(rig.cameras.size());
+    for (const CameraDetection& d : log->detections) by[static_cast<size_t>(d.camera)].push_back(&d);
+    for (size_t c = 0; c < by.size(); ++c) {
+      const auto& d = by[c];
+      for (size_t i = 0; i + kW <= d.size(); ++i) {
+        bool ok = true;
+        for (int k = 0; k + 1 < kW && ok; ++k) {
+          const double dt = d[i + k + 1]->t_ms - d[i + k]->t_ms;
+          ok = dt > 2.0 && dt < 8.0;
+        }
+        if (!ok) continue;
+        Eigen::Matrix<double, kW, 3> A;
+        Eigen::Matrix<double, kW, 2> y;
+        for (int k = 0; k < kW; ++k) {
+          const double t = d[i + k]->t_ms - d[i + kW / 2]->t_ms;
+          A.row(k) << 1.0, t, t * t;
+          y.row(k) << d[i + k]->u, d[i + k]->v;
+        }
+        const Eigen::Matrix<double, kW, 2> r = y - A * A.colPivHouseholderQr().solve(y);
+        if (r.cwiseAbs().maxCoeff() > 5.0) continue;
+        ss[c] += r.squaredNorm();
+        ++windows[c];
+      }
+    }
+  }
+  for (size_t c = 0; c < rig.cameras.size(); ++c) {
+    const double sigma = std::sqrt(ss[c] / std::max(1.0, 2.0 * (kW - 3) * windows[c]));
+    std::printf("detector noise, camera %s: %lld windows of %d detections, sd %.2f px per axis, "
+                "median distance of an exact track %.2f px\n",
+                rig.cameras[c].name.c_str(), windows[c], kW, sigma, 1.1774 * sigma);
+  }
+}
+
 int Main(int argc, char** argv) {
   std::string rig_path = std::string(SPINSTRIKE_SOURCE_DIR) + "/configs/rig-lfg.yml";
   if (argc == 3 && std::string(argv[1]) == "--rig") rig_path = argv[2];
@@ -78,6 +126,7 @@ int Main(int argc, char** argv) {
   const std::vector<std::string> refine = {kLogs + "n1_n1.csv", kLogs + "p0_p0.csv", kLogs + "p3_p1.csv",
                                            kLogs + "n3_p3.csv"};
   const std::vector<std::string> judge = {kLogs + "n1_n3.csv", kLogs + "n3_n5.csv", kLogs + "p2_p2.csv"};
+  DetectorNoise(rig->rig, judge);
   for (bool lenses : {false, true}) {
     RigTrackingOptions ro;
     ro.refine_rig = true;

@@ -154,6 +154,33 @@ TEST(TrackFit, LeaveOneCameraOutLandsOnTheLeftOutCamerasDetections) {
   }
 }
 
+// Where one of the fitting cameras no longer sees the ball, the left-out camera's frames count
+// in the whole-span figures only: the track there is the model's extrapolation along one ray.
+TEST(TrackFit, LeaveOneCameraOutComparesTriangulatedFramesApartFromTheWholeSpan) {
+  const RigGeometry rig = test::LfgLikeRig(3);
+  test::SyntheticLog s = test::MakeLog(rig, kCameras, test::FourFlights(), 0.5, 0, 3);
+  // Camera 1 stops seeing each ball 120 ms before its flight's end.
+  std::vector<CameraDetection> kept;
+  for (const CameraDetection& d : s.log.detections) {
+    bool late = false;
+    for (const test::SyntheticFlight& f : s.flights)
+      late |= d.camera == 1 && d.t_ms > f.t_ms.back() - 120.0 && d.t_ms <= f.t_ms.back() + 100.0;
+    if (!late) kept.push_back(d);
+  }
+  s.log.detections = kept;
+  s.log.per_camera[1] = 0;
+  for (const CameraDetection& d : kept) s.log.per_camera[1] += d.camera == 1;
+  auto l = LeaveOneCameraOut(s.log, rig, TrackOptions{}, 2);
+  ASSERT_TRUE(l) << l.error().message;
+  EXPECT_EQ(l->tracks, 4);
+  // Camera 2 at ~165 Hz: about 4 x 120 ms x 0.165 = 79 frames of the span are not triangulated.
+  EXPECT_GT(l->span_detections - l->detections, 60);
+  EXPECT_LT(l->span_detections - l->detections, 100);
+  EXPECT_EQ(static_cast<long long>(l->errors_px.size()), l->detections);
+  EXPECT_LT(l->median_px, 1.0);
+  EXPECT_LE(l->median_px, l->span_median_px + 0.05);
+}
+
 TEST(TrackFit, ALogWithoutFlightsIsAnEmptyResultWithItsReasons) {
   const RigGeometry rig = test::LfgLikeRig(2);
   CameraLog log;

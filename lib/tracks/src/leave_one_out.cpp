@@ -11,9 +11,22 @@ namespace {
 using tracks_internal::Frame;
 using tracks_internal::Quantile;
 
-// Per frame inside a track: the distance from the projected track to the nearest candidate.
+// True when every fitting camera has an inlier of the track within kLeaveOneOutBracketMs
+// before and after t.
+bool Triangulated(const FittedTrack& tr, const std::vector<int>& cameras, double t) {
+  for (int c : cameras) {
+    const std::vector<double>& ts = tr.camera_t_ms[static_cast<size_t>(c)];
+    const auto after = std::lower_bound(ts.begin(), ts.end(), t);
+    if (after == ts.end() || after == ts.begin()) return false;
+    if (*after - t > kLeaveOneOutBracketMs || t - *(after - 1) > kLeaveOneOutBracketMs) return false;
+  }
+  return true;
+}
+
+// Per frame inside a track: the distance from the projected track to the nearest candidate;
+// `triangulated` (when given) keeps only the frames where the fitting cameras bracket it.
 std::vector<double> FrameErrors(const std::vector<Frame>& frames, const TrackFit& fit, const RigCamera& camera,
-                                const LensModel& lens, double offset_ms) {
+                                const LensModel& lens, double offset_ms, const std::vector<int>* triangulated) {
   std::vector<double> e;
   size_t k = 0;
   for (const Frame& f : frames) {
@@ -22,6 +35,7 @@ std::vector<double> FrameErrors(const std::vector<Frame>& frames, const TrackFit
     if (k >= fit.tracks.size()) break;
     const FittedTrack& tr = fit.tracks[k];
     if (t < tr.t_first_ms) continue;
+    if (triangulated && !Triangulated(tr, *triangulated, t)) continue;
     Eigen::Vector2d uv;
     if (!ProjectWorld(camera, lens, tr.Position(t), &uv)) continue;
     double best = INFINITY;
@@ -52,7 +66,7 @@ Result<LeaveOneOutResult> LeaveOneCameraOut(const CameraLog& log, const RigGeome
   out.camera = left_out;
   out.tracks = static_cast<int>(fit->tracks.size());
   // The left-out camera's clock: a coarse scan, then a fine one, of the median error.
-  auto median_at = [&](double off) { return Quantile(FrameErrors(frames, *fit, camera, *lens, off), 0.5); };
+  auto median_at = [&](double off) { return Quantile(FrameErrors(frames, *fit, camera, *lens, off, &o.cameras), 0.5); };
   double best = camera.time_offset_ms, best_err = median_at(best);
   for (double d = -20.0; d <= 20.0; d += 0.5) {
     const double e = median_at(camera.time_offset_ms + d);
@@ -69,12 +83,15 @@ Result<LeaveOneOutResult> LeaveOneCameraOut(const CameraLog& log, const RigGeome
       best = coarse + d;
     }
   }
-  const std::vector<double> e = FrameErrors(frames, *fit, camera, *lens, best);
   out.offset_ms = best;
-  out.detections = static_cast<long long>(e.size());
-  out.median_px = Quantile(e, 0.5);
-  out.p90_px = Quantile(e, 0.9);
-  out.errors_px = e;
+  out.errors_px = FrameErrors(frames, *fit, camera, *lens, best, &o.cameras);
+  out.detections = static_cast<long long>(out.errors_px.size());
+  out.median_px = Quantile(out.errors_px, 0.5);
+  out.p90_px = Quantile(out.errors_px, 0.9);
+  out.span_errors_px = FrameErrors(frames, *fit, camera, *lens, best, nullptr);
+  out.span_detections = static_cast<long long>(out.span_errors_px.size());
+  out.span_median_px = Quantile(out.span_errors_px, 0.5);
+  out.span_p90_px = Quantile(out.span_errors_px, 0.9);
   return out;
 }
 

@@ -145,7 +145,7 @@ Result<RigTracking> TrackCameraLogs(const std::vector<std::string>& paths, const
   for (const CameraLog& l : logs) all.push_back(&l);
   ConcatenateLogs(all, options.gap_ms, &shifts);
   std::vector<std::vector<double>> offsets(rig.cameras.size()), residuals(rig.cameras.size()),
-      loo(rig.cameras.size());
+      loo(rig.cameras.size()), loo_span(rig.cameras.size());
   for (size_t i = 0; i < logs.size(); ++i) {
     const CameraLog& log = logs[i];
     LogTracks lt;
@@ -175,7 +175,9 @@ Result<RigTracking> TrackCameraLogs(const std::vector<std::string>& paths, const
         auto l = LeaveOneCameraOut(log, out.rig, per_log, c);
         if (!l) return l.error();
         for (double e : l->errors_px) loo[static_cast<size_t>(c)].push_back(e);
+        for (double e : l->span_errors_px) loo_span[static_cast<size_t>(c)].push_back(e);
         l->errors_px.clear();
+        l->span_errors_px.clear();
         lt.leave_one_out.push_back(std::move(*l));
       }
     }
@@ -187,6 +189,8 @@ Result<RigTracking> TrackCameraLogs(const std::vector<std::string>& paths, const
   out.loo_median_px.assign(rig.cameras.size(), NAN);
   out.loo_p90_px.assign(rig.cameras.size(), NAN);
   out.loo_detections.assign(rig.cameras.size(), 0);
+  out.loo_span_median_px.assign(rig.cameras.size(), NAN);
+  out.loo_span_detections.assign(rig.cameras.size(), 0);
   for (int c : out.cameras) {
     const size_t ci = static_cast<size_t>(c);
     if (options.estimate_offsets && !offsets[ci].empty()) out.rig.cameras[ci].time_offset_ms = Median(offsets[ci]);
@@ -195,6 +199,8 @@ Result<RigTracking> TrackCameraLogs(const std::vector<std::string>& paths, const
       out.loo_median_px[ci] = Quantile(loo[ci], 0.5);
       out.loo_p90_px[ci] = Quantile(loo[ci], 0.9);
       out.loo_detections[ci] = static_cast<long long>(loo[ci].size());
+      out.loo_span_median_px[ci] = Quantile(loo_span[ci], 0.5);
+      out.loo_span_detections[ci] = static_cast<long long>(loo_span[ci].size());
     }
   }
   std::sort(out.samples.begin(), out.samples.end(),
@@ -213,7 +219,10 @@ Status WriteTracksReport(const std::string& dir, const RigTracking& t) {
   s << "A continuous-time fit of the flight model (drag + Magnus, bounces as events) to every camera's\n"
        "pixels, with each camera's clock offset (docs/rig.md). Residuals are pixel distances between a\n"
        "detection and the fitted track projected through the camera; 'left out' fits the tracks without\n"
-       "the camera and compares them with its own detections (its clock offset scanned).\n\n";
+       "the camera and compares them with its own detections (its clock offset scanned) where the other\n"
+       "cameras triangulate the ball (each has a detection at most 15 ms before and after the frame);\n"
+       "'whole span' compares every frame between the track's first and last detection, including the\n"
+       "stretches one camera alone sees, where the track is the model's extrapolation.\n\n";
   s << "## Input\n\n| log | rows | kept | anomalies | throws | fit s |\n|---|---|---|---|---|---|\n";
   for (const LogTracks& l : t.logs) {
     std::string an;
@@ -231,7 +240,8 @@ Status WriteTracksReport(const std::string& dir, const RigTracking& t) {
   }
   s << "| camera | offset in ms | offset fitted ms | pose change deg | centre moved cm | focal change % | "
        "principal point change px | k1, k2 change | residual median px | "
-       "left out median px | left out p90 px | compared |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+       "left out median px | left out p90 px | compared | whole span median px | compared |\n"
+       "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (int c : t.cameras) {
     const size_t i = static_cast<size_t>(c);
     const bool refined = !t.refine_files.empty();
@@ -245,7 +255,7 @@ Status WriteTracksReport(const std::string& dir, const RigTracking& t) {
       << (refined ? Fixed(t.refinement.lens_change[i][3], 4) + ", " + Fixed(t.refinement.lens_change[i][4], 4) : "-")
       << " | " << Fixed(t.median_residual_px[i], 2)
       << " | " << Fixed(t.loo_median_px[i], 2) << " | " << Fixed(t.loo_p90_px[i], 2) << " | " << t.loo_detections[i]
-      << " |\n";
+      << " | " << Fixed(t.loo_span_median_px[i], 2) << " | " << t.loo_span_detections[i] << " |\n";
   }
   s << "\n## Per log\n\nshift: added to the log's times in the positions log (--positions-out).\n\n"
        "| log | shift ms | throws | segments | dropped | offsets ms | median residual px |\n"

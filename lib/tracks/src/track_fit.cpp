@@ -534,6 +534,7 @@ void FitSeeds(const CameraLog& log, const RigGeometry& rig_in, const TrackOption
     FittedTrack tr;
     tr.inliers.assign(N, 0);
     tr.outliers.assign(N, 0);
+    tr.camera_t_ms.assign(N, {});
     std::vector<std::vector<double>> res(N);
     tr.t_first_ms = INFINITY;
     tr.t_last_ms = -INFINITY;
@@ -547,6 +548,7 @@ void FitSeeds(const CameraLog& log, const RigGeometry& rig_in, const TrackOption
         all_res[c].push_back(e[i]);
         const double t = f->t_ref_ms + ob.t_s * 1e3 + cam[c].offset_ms[0];
         tr.inlier_t_ms.push_back(t);
+        tr.camera_t_ms[c].push_back(t);
         tr.t_first_ms = std::min(tr.t_first_ms, t);
         tr.t_last_ms = std::max(tr.t_last_ms, t);
       } else {
@@ -559,6 +561,7 @@ void FitSeeds(const CameraLog& log, const RigGeometry& rig_in, const TrackOption
       sum.outliers[c] += tr.outliers[c];
     }
     std::sort(tr.inlier_t_ms.begin(), tr.inlier_t_ms.end());
+    for (auto& ts : tr.camera_t_ms) std::sort(ts.begin(), ts.end());
     if (tr.inlier_t_ms.size() < 20) {
       ++sum.dropped["fit_failed"];
       continue;

@@ -120,6 +120,7 @@ struct FittedTrack {
   std::vector<int> inliers, outliers;     // per rig camera
   std::vector<double> median_residual_px; // per rig camera, inliers (NaN when none)
   std::vector<double> inlier_t_ms;        // the inlier detections' times on the fitted clock, sorted
+  std::vector<std::vector<double>> camera_t_ms;  // the same per rig camera
   bool Covers(double t_ms) const { return t_ms >= arcs.front().front().t_ms && t_ms <= arcs.back().back().t_ms; }
   // Position at a time on the rig clock inside the fitted span (NaN outside).
   Eigen::Vector3d Position(double t_ms) const;
@@ -162,13 +163,21 @@ std::vector<TrackSample> SampleTracks(const TrackFit& fit);
 // Leave one camera out: the tracks fitted without camera `left_out`, sampled at its
 // detection times with its clock offset estimated (1-D, robust) and projected through its
 // calibration; per detection the pixel distance to the nearest candidate of its frame.
+// The left-out camera's frames are compared where the track is triangulated: each fitting
+// camera has an inlier detection at most kLeaveOneOutBracketMs before and after the frame.
+// Where fewer cameras see the ball (a track's ends, a camera's dropped frames) the track is
+// the flight model's extrapolation along the one camera's ray; those frames count in the
+// span figures only.
+inline constexpr double kLeaveOneOutBracketMs = 15.0;
 struct LeaveOneOutResult {
   int camera = 0;
   double offset_ms = 0;       // estimated offset of the left-out camera
-  double median_px = 0, p90_px = 0;
-  long long detections = 0;   // compared (inside a track's span)
+  double median_px = 0, p90_px = 0;  // triangulated frames
+  double span_median_px = 0, span_p90_px = 0;  // every frame inside a track's span
+  long long detections = 0;   // compared where triangulated
+  long long span_detections = 0;
   int tracks = 0;
-  std::vector<double> errors_px;  // per compared frame
+  std::vector<double> errors_px, span_errors_px;  // per compared frame
 };
 Result<LeaveOneOutResult> LeaveOneCameraOut(const CameraLog& log, const RigGeometry& rig, const TrackOptions& options,
                                             int left_out);
@@ -248,9 +257,10 @@ struct RigTracking {
   // The refinement (refine_rig): logs used, per camera pose change and offset, seconds.
   std::vector<std::string> refine_files;
   TrackSummary refinement;
-  // Pooled over logs, per rig camera: inlier residual median, leave-one-out median / p90.
-  std::vector<double> median_residual_px, loo_median_px, loo_p90_px;
-  std::vector<long long> loo_detections;
+  // Pooled over logs, per rig camera: inlier residual median, leave-one-out median / p90
+  // (triangulated frames; LeaveOneOutResult) and the whole span's median.
+  std::vector<double> median_residual_px, loo_median_px, loo_p90_px, loo_span_median_px;
+  std::vector<long long> loo_detections, loo_span_detections;
   int tracks = 0;
   double seconds = 0;
   std::string FullReport() const;  // a few lines for the terminal
