@@ -37,5 +37,15 @@ swing:                           # Joint-1, trapezoidal point-to-point
                                  # of tilt grows as the racket slows (docs/strike.md "Swing speed")
   max_accel_deg_s2: 12250        # assumed: reaches the plane (30 deg) exactly 100 ms after the start, the
                                  # refined predictor's commit deadline (50 ms accelerating, 50 ms cruising)
-  latency_ms: 0                  # earliest swing start after point 11 (assumed)
+  latency_ms: 0                  # the real-flight stage judges the predictors, not the arm: the refined
+                                 # prediction commits at the last frame at least 100 ms (the swing's lead)
+                                 # before the crossing, the horizon docs/real-flights.md compares at
 tilt_deg: [ -45, 45 ]            # Joint-5 limits (assumed)
+joints:                          # the posture joints on their way to the striking posture (assumed values)
+  rail_speed_cm_s: 200           # Joint-0: a belt-driven linear axis
+  arm_speed_deg_s: 360           # Joints 2-4, each
+  tilt_speed_deg_s: 600          # Joint-5 (wrist)
+  home:                          # where the arm waits for the next ball
+    rail_x_cm: -40               # the racket over the table's centre line at the preferred radius
+    z_cm: 20
+    tilt_deg: 0

@@ -34,5 +34,17 @@ swing:                           # Joint-1, trapezoidal point-to-point
                                  # of tilt grows as the racket slows (docs/strike.md "Swing speed")
   max_accel_deg_s2: 12250        # assumed: reaches the plane (30 deg) exactly 100 ms after the start, the
                                  # refined predictor's commit deadline (50 ms accelerating, 50 ms cruising)
-  latency_ms: 0                  # earliest swing start after point 11 (assumed)
+  latency_ms: 20                 # from a frame's exposure to the motor command it leads to (assumed budget,
+                                 # docs/kinematics.md "Latency"): half a 4 ms exposure 2, readout and transfer
+                                 # of a 1280x1024 frame 8, detection, triangulation and plan 2, the command to the
+                                 # drives and their cycle 4, margin 4. The swing starts no earlier than this after
+                                 # the frame its plan comes from.
 tilt_deg: [ -45, 45 ]            # Joint-5 limits (assumed)
+joints:                          # the posture joints on their way to the striking posture (assumed values)
+  rail_speed_cm_s: 200           # Joint-0: a belt-driven linear axis
+  arm_speed_deg_s: 360           # Joints 2-4, each
+  tilt_speed_deg_s: 600          # Joint-5 (wrist)
+  home:                          # where the arm waits for the next ball
+    rail_x_cm: -40               # the racket over the table's centre line at the preferred radius
+    z_cm: 20
+    tilt_deg: 0

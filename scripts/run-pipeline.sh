@@ -136,5 +136,70 @@ for run in "paper default params-default" "paper tuned params-paper" "refined de
   { echo; echo "## $1 predictor, $2 sets"; sed -e '1,/^# /{/^# /d}' "$OUT/strike-$1-$2/strikes.md"; } >> "$REP/strikes.md"
 done
 
+# Success rates of a strikes.csv: "top back" in percent (columns found by header name).
+rates() {
+  awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; next }
+           { n[$col["spin"]]++; ok[$col["spin"]] += $col["success"] }
+           END { printf "%.1f %.1f", n["top"] ? 100 * ok["top"] / n["top"] : -1, n["back"] ? 100 * ok["back"] / n["back"] : -1 }' "$1"
+}
+
+STRIKE_SEEDS="${SPINSTRIKE_STRIKE_SEEDS:-5 6 7 8 9}"
+step "Table 5 over seeds: the four closed loops on $STRIKE_THROWS fresh throws of each seed ($STRIKE_SEEDS)"
+{
+  echo
+  echo "## Table 5 over seeds"
+  echo
+  echo "The same four closed loops on $STRIKE_THROWS fresh throws of each closed-loop seed (the parameter"
+  echo "folders above, trained on seed 1): success in % (topspin / backspin) per seed, their mean and the worst seed."
+  echo
+  printf "| predictor, sets |"; for seed in $STRIKE_SEEDS; do printf " seed %s |" "$seed"; done; echo " mean | worst |"
+  printf "|---|"; for seed in $STRIKE_SEEDS; do printf -- "---|"; done; echo "---|---|"
+} >> "$REP/strikes.md"
+for run in "paper default params-default" "paper tuned params-paper" "refined default params-default" "refined tuned params"; do
+  set -- $run
+  row="| $1, $2 |"; all=""
+  for seed in $STRIKE_SEEDS; do
+    dir="$OUT/strike-$1-$2"
+    if [ "$seed" != "$STRIKE_SEED" ]; then
+      dir="$OUT/strike-seeds/$1-$2-$seed"
+      "$BIN" simulate --config configs/paper-scenario.yml --out "$dir" --throws "$STRIKE_THROWS" --seed "$seed" \
+        --params "$OUT/$3" --strike --predictor "$1" --quiet > /dev/null
+    fi
+    r=$(rates "$dir/strikes.csv"); all="$all $r"
+    row="$row $(echo "$r" | awk '{ printf "%.1f / %.1f", $1, $2 }') |"
+  done
+  row="$row $(echo "$all" | awk '{ for (i = 1; i <= NF; i += 2) { t += $i; b += $(i + 1); k++;
+      if (k == 1 || $i < wt) wt = $i; if (k == 1 || $(i + 1) < wb) wb = $(i + 1) } printf "%.1f / %.1f | %.1f / %.1f |", t / k, b / k, wt, wb }')"
+  echo "$row" >> "$REP/strikes.md"
+done
+
+STRIKE_LATENCIES="${SPINSTRIKE_STRIKE_LATENCIES:-0 10 20 30 40 60 100 150}"
+step "success against latency: the tuned closed loops (seed $STRIKE_SEED) with robot.yml's latency set to $STRIKE_LATENCIES ms"
+{
+  echo
+  echo "## Success against latency"
+  echo
+  echo "The tuned closed loops (seed $STRIKE_SEED, $STRIKE_THROWS throws) with robot.yml's \`swing.latency_ms\` (exposure to"
+  echo "motor command; shipped 20 ms, docs/kinematics.md \"Latency\") set to each value; the sets stay those tuned at 20 ms."
+  echo "Success in % (topspin / backspin):"
+  echo
+  printf "| predictor |"; for l in $STRIKE_LATENCIES; do printf " %s ms |" "$l"; done; echo
+  printf "|---|"; for l in $STRIKE_LATENCIES; do printf -- "---|"; done; echo
+} >> "$REP/strikes.md"
+for run in "paper params-paper" "refined params"; do
+  set -- $run
+  row="| $1 |"
+  for l in $STRIKE_LATENCIES; do
+    dir="$OUT/strike-latency/$1-$l"
+    mkdir -p "$dir/params"
+    cp "$OUT/$2/"*.yml "$dir/params/"
+    sed -i -e "s/^  latency_ms: [0-9.]*/  latency_ms: $l/" "$dir/params/robot.yml"
+    "$BIN" simulate --config configs/paper-scenario.yml --out "$dir" --throws "$STRIKE_THROWS" --seed "$STRIKE_SEED" \
+      --params "$dir/params" --strike --predictor "$1" --quiet > /dev/null
+    row="$row $(rates "$dir/strikes.csv" | awk '{ printf "%.1f / %.1f", $1, $2 }') |"
+  done
+  echo "$row" >> "$REP/strikes.md"
+done
+
 echo
 echo "pipeline done: data in $OUT/, parameter files in $OUT/params/, reports in $REP/"

@@ -68,11 +68,13 @@ TEST(ServeChain, TheRefinedPredictorFollowsServedBallsThroughEveryBounce) {
   std::printf("%s", r.out.c_str());
   // Test throws of the fit's split against the exact crossings (seed 3). Backspin serves are
   // slow (60-220 cm/s at the plane) and bounce up to several times: their T_h is loose.
-  // Measured: top 0.38 cm / 1.86 ms / 0.34 cm, back 0.63 cm / 10.0 ms / 0.25 cm (with the
-  // estimator noise fixed at 0.3 cm: top 0.39 / 1.85 / 0.54, back 0.83 / 16.7 / 0.96).
+  // Measured: top 0.27 cm / 2.55 ms / 0.15 cm, back 0.91 cm / 16.5 ms / 0.09 cm with the
+  // command final at the last frame at least the swing's lead plus the latency before the
+  // crossing (before, at the first frame at most 100 ms before it: top 0.38 / 1.86 / 0.34,
+  // back 0.63 / 10.0 / 0.25).
   EXPECT_LT(Figure(r.out, "top", "refined", "z"), 0.6);
   EXPECT_LT(Figure(r.out, "top", "refined", "x"), 0.8);
-  EXPECT_LT(Figure(r.out, "top", "refined", "T_h"), 2.5);
+  EXPECT_LT(Figure(r.out, "top", "refined", "T_h"), 3.2);
   EXPECT_LT(Figure(r.out, "back", "refined", "z"), 1.2);
   EXPECT_LT(Figure(r.out, "back", "refined", "x"), 1.3);
   const std::string report = Slurp(d + "/eval/evaluate-dataset.md");

@@ -163,7 +163,8 @@ TEST(StrikePlan, RacketVelocityIsTheTimeDerivativeOfItsCentre) {
 }
 
 TEST(StrikePlan, TooShortHittingTimeIsReported) {
-  const RobotParams robot = Robot();
+  RobotParams robot = Robot();
+  robot.swing_latency_ms = 0;
   // The plane is 100 ms into the default swing.
   EXPECT_EQ(PlanStrike(robot, 0, 25, 99.0, 0).status, KinematicsStatus::kTooLate);
   const StrikePlan just = PlanStrike(robot, 0, 25, 100.0, 0);

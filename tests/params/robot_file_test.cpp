@@ -40,7 +40,33 @@ TEST(RobotFile, ShippedFileLoadsWithThePapersValues) {
   EXPECT_EQ(r->swing_radius_max_cm, 50.0);
   EXPECT_EQ(r->swing_start_behind_deg, 30.0);
   EXPECT_EQ(r->swing_total_deg, 120.0);
+  EXPECT_EQ(r->swing_latency_ms, 20.0);
+  EXPECT_EQ(r->rail_speed_cm_s, 200.0);
+  EXPECT_EQ(r->arm_speed_deg_s, 360.0);
+  EXPECT_EQ(r->tilt_speed_deg_s, 600.0);
+  EXPECT_EQ(r->home_rail_x_cm, -40.0);
   EXPECT_TRUE(r->Validate().empty());
+}
+
+// The joints section is optional (without it the posture is reached at once); inside it
+// every key is checked.
+TEST(RobotFile, TheJointsSectionIsOptionalAndCheckedWhenGiven) {
+  std::string text = *ReadFile(kRobot);
+  const size_t at = text.find("joints:");
+  ASSERT_NE(at, std::string::npos);
+  const std::string path = Variant("no-joints.yml", text.substr(at), "");
+  auto r = LoadRobotParams(path);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->rail_speed_cm_s, 0.0);
+  const std::string m = LoadError(Variant("neg.yml", "rail_speed_cm_s: 200", "rail_speed_cm_s: -5"));
+  EXPECT_NE(m.find("joints.rail_speed_cm_s: must not be negative"), std::string::npos) << m;
+  const std::string m2 = LoadError(Variant("home.yml", "rail_x_cm: -40", "rail_x_cm: 400"));
+  EXPECT_NE(m2.find("joints.home.rail_x_cm: must lie on the rail"), std::string::npos) << m2;
+  const std::string m3 = LoadError(Variant("unknown.yml", "arm_speed_deg_s: 360", "arm_speed: 360"));
+  EXPECT_NE(m3.find("joints"), std::string::npos) << m3;
+  EXPECT_NE(m3.find("arm_speed"), std::string::npos) << m3;
+  const std::string m4 = LoadError(Variant("nan-tilt.yml", "tilt_speed_deg_s: 600", "tilt_speed_deg_s: .nan"));
+  EXPECT_NE(m4.find("joints.tilt_speed_deg_s: expected a finite number"), std::string::npos) << m4;
 }
 
 TEST(RobotFile, UnknownVersionIsRejected) {

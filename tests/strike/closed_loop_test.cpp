@@ -2,8 +2,10 @@
 // records it writes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <map>
 
 #include "../common/shipped_params.hpp"
 #include "spinstrike/closed_loop.hpp"
@@ -160,6 +162,87 @@ TEST(ClosedLoopStriker, TheControllerStrikesEveryThrowItPlannedAndWritesItsInput
     ++rows;
   }
   EXPECT_EQ(rows, planned);
+}
+
+// The arm's own motion (ExecuteOnArm): instant joints carry the plan out as planned; slow ones
+// fall short of the posture by what their speed allows; a plan that arrives after its swing
+// start starts the swing late.
+TEST(ArmExecution, SlowJointsFallShortAndLatePlansStartTheSwingLate) {
+  RobotParams robot = test::Robot();
+  robot.swing_latency_ms = 20;
+  robot.rail_speed_cm_s = robot.arm_speed_deg_s = robot.tilt_speed_deg_s = 0;
+  StrikePlan plan = PlanStrike(robot, 10.0, 25.0, 300.0, 12.0);
+  ASSERT_EQ(plan.status, KinematicsStatus::kOk);
+  // Planned at t = 0 for a crossing at 300 ms: the swing starts at 200 ms.
+  ArmExecution a = ExecuteOnArm(robot, {{0.0, plan, true}});
+  EXPECT_DOUBLE_EQ(a.late_ms, 0.0);
+  EXPECT_NEAR(a.posture_gap_cm, 0.0, 1e-9);
+  EXPECT_DOUBLE_EQ(a.plan.rail_x_cm, plan.rail_x_cm);
+  EXPECT_DOUBLE_EQ(a.plan.tilt_deg, 12.0);
+  // A rail of 20 cm/s from home (-40 cm) toward -30 cm: 280 ms from the arrival (20 ms) to
+  // the crossing (300 ms) take it 5.6 cm.
+  robot.rail_speed_cm_s = 20;
+  a = ExecuteOnArm(robot, {{0.0, plan, true}});
+  EXPECT_NEAR(a.plan.rail_x_cm, robot.home_rail_x_cm + 20 * 0.280, 1e-9);
+  EXPECT_NEAR(a.posture_gap_cm, plan.rail_x_cm - a.plan.rail_x_cm, 1e-6);
+  // A first plan aiming elsewhere, then the final one: the rail heads for each in turn.
+  StrikePlan first = PlanStrike(robot, -20.0, 25.0, 300.0, 12.0);
+  ASSERT_EQ(first.status, KinematicsStatus::kOk);
+  a = ExecuteOnArm(robot, {{0.0, first, false}, {100.0, plan, true}});
+  const double after_first = robot.home_rail_x_cm - 20 * 0.100;  // toward -60 for 100 ms
+  EXPECT_NEAR(a.plan.rail_x_cm, after_first + 20 * 0.180, 1e-9);
+  // The tilt at 30 deg/s from 0: 8.4 of its 12 deg.
+  robot.rail_speed_cm_s = 0;
+  robot.tilt_speed_deg_s = 30;
+  a = ExecuteOnArm(robot, {{0.0, plan, true}});
+  EXPECT_NEAR(a.plan.tilt_deg, 30 * 0.280, 1e-9);
+  // Planned at 190 ms: it arrives at 210, 10 ms after its swing start.
+  robot.tilt_speed_deg_s = 0;
+  StrikePlan late = plan;
+  a = ExecuteOnArm(robot, {{190.0, late, true}});
+  EXPECT_NEAR(a.late_ms, 10.0, 1e-9);
+  EXPECT_NEAR(a.plan.swing_start_ms, plan.swing_start_ms + 10.0, 1e-9);
+}
+
+// The controller makes its command final while the next frame's would still reach the arm
+// before the swing must start: every committed plan's swing starts no earlier than its
+// frame plus the latency, and more latency commits earlier.
+TEST(ClosedLoopStriker, TheCommittedPlanReachesTheArmBeforeItsSwingStarts) {
+  const auto throws = Simulate(120, 9);
+  const Scenario sc = test::PaperScenario();
+  std::map<double, double> lead_mean;
+  for (double latency : {0.0, 20.0, 45.0}) {
+    RuntimeParams params = test::ShippedRuntimeParams();
+    params.robot.swing_latency_ms = latency;
+    ASSERT_EQ(UsePredictor(StrikePredictor::kRefined, &params), "");
+    auto striker = ClosedLoopStriker::Create(params, test::ModelFor(sc));
+    ASSERT_TRUE(striker.ok()) << striker.error().message;
+    double sum = 0;
+    int n = 0;
+    std::vector<double> slack;
+    for (const auto& o : throws) {
+      const StrikeRecord& r = striker->Strike(o.ball, o.points);
+      // A re-plan that would come too late leaves the arm the plan it has (KeepSentPlan): only
+      // a ball too fast for the point-11 plan (none here) is too late.
+      if (r.planned && r.command.t_contact_ms - r.command.t11_ms > 100.0 + latency + 17.0) {
+        EXPECT_NE(r.command.plan.status, KinematicsStatus::kTooLate) << "throw " << r.throw_id << ", latency " << latency;
+      }
+      if (!r.command.ok) continue;
+      EXPECT_GE(r.command.plan.swing_start_ms, r.command.t_planned_ms + latency - 1e-9) << "throw " << r.throw_id;
+      EXPECT_DOUBLE_EQ(r.arm.late_ms, 0.0) << "throw " << r.throw_id;
+      slack.push_back(r.command.plan.swing_start_ms - r.command.t_planned_ms - latency);
+      sum += r.command.t_contact_ms - r.command.t_planned_ms;
+      ++n;
+    }
+    ASSERT_GT(n, 100);
+    // ... and, as a rule, with one frame (16.7 ms) more it would not have (a dropped frame
+    // or a prediction that moves between frames can make it earlier).
+    std::sort(slack.begin(), slack.end());
+    EXPECT_LT(slack[slack.size() / 2], 16.7) << "latency " << latency;
+    lead_mean[latency] = sum / n;
+  }
+  EXPECT_GT(lead_mean[20.0], lead_mean[0.0] + 10.0);
+  EXPECT_GT(lead_mean[45.0], lead_mean[20.0] + 15.0);
 }
 
 }  // namespace

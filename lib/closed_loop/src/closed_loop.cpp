@@ -63,6 +63,54 @@ ContactPrediction PredictTruthPlusError(const SimulatedThrow& ball, const std::v
   return p;
 }
 
+namespace {
+
+// One posture joint moving toward its targets at a top speed (0: at once).
+double JointAt(double start, double speed, const std::vector<std::pair<double, double>>& targets, double t_ms) {
+  double x = start;
+  for (size_t i = 0; i < targets.size() && targets[i].first < t_ms; ++i) {
+    const double until = i + 1 < targets.size() ? std::min(targets[i + 1].first, t_ms) : t_ms;
+    const double step = speed > 0 ? speed * (until - targets[i].first) * 1e-3 : INFINITY;
+    const double d = targets[i].second - x;
+    x += std::abs(d) <= step ? d : std::copysign(step, d);
+  }
+  return x;
+}
+
+}  // namespace
+
+ArmExecution ExecuteOnArm(const RobotParams& robot, const std::vector<ArmTarget>& plans) {
+  ArmExecution out;
+  if (plans.empty()) return out;
+  out.plan = plans.back().plan;
+  StrikePlan& p = out.plan;
+  const double arrival = plans.back().t_planned_ms + robot.swing_latency_ms;
+  out.late_ms = std::max(0.0, arrival - p.swing_start_ms);
+  p.swing_start_ms += out.late_ms;
+  const double t_cross = p.swing_start_ms + p.swing.TimeAtAngle(robot.swing_start_behind_deg);
+  ArmPose home;
+  if (ArmInverse(robot, {robot.swing_radius_preferred_cm, robot.home_z_cm}, &home) != KinematicsStatus::kOk) home = p.arm;
+  const double start[5] = {robot.home_rail_x_cm, home.theta2_deg, home.theta3_deg, home.theta4_deg, robot.home_tilt_deg};
+  const double speed[5] = {robot.rail_speed_cm_s, robot.arm_speed_deg_s, robot.arm_speed_deg_s, robot.arm_speed_deg_s,
+                           robot.tilt_speed_deg_s};
+  double reached[5];
+  for (int j = 0; j < 5; ++j) {
+    std::vector<std::pair<double, double>> targets;
+    for (const ArmTarget& a : plans) {
+      const StrikePlan& q = a.plan;
+      const double v[5] = {q.rail_x_cm, q.arm.theta2_deg, q.arm.theta3_deg, q.arm.theta4_deg, q.tilt_deg};
+      targets.emplace_back(a.t_planned_ms + robot.swing_latency_ms, v[j]);
+    }
+    reached[j] = JointAt(start[j], speed[j], targets, t_cross);
+  }
+  const RacketState planned = RacketAt(robot, p, t_cross);
+  p.rail_x_cm = reached[0];
+  p.arm = {reached[1], reached[2], reached[3]};
+  p.tilt_deg = reached[4];
+  out.posture_gap_cm = (RacketAt(robot, p, t_cross).centre_cm - planned.centre_cm).norm();
+  return out;
+}
+
 void StrikeTable::Add(const StrikeRecord& r) {
   for (Cell* c : {&by_spin_angle[r.spin][r.launch_deg], &by_spin[r.spin]}) {
     if (r.judgement.success()) {
@@ -150,10 +198,17 @@ const StrikeRecord& ClosedLoopStriker::Strike(const SimulatedThrow& ball, const 
   StrikeCommand& c = r.command;
   if (controller_) {
     // The robot's decision path on what the rig saw.
-    const ThrowDecision d = controller_->Decide(observed.data(), static_cast<int>(observed.size()));
+    // Every plan the arm receives until the command is final (it acts on no later one).
+    std::vector<ArmTarget> sent;
+    auto on_plan = [&sent](const StrikeCommand& k) {
+      if (k.ok && (sent.empty() || !sent.back().committed)) sent.push_back({k.t_planned_ms, k.plan, k.committed});
+    };
+    const ThrowDecision d = controller_->Decide(observed.data(), static_cast<int>(observed.size()), on_plan);
     r.planned = d.planned;
     c = d.last;
     if (!d.planned) r.plan_status = "no prediction: the track never reached its feature point";
+    if (c.ok && (sent.empty() || !sent.back().committed)) sent.push_back({c.t_planned_ms, c.plan, c.committed});
+    r.arm = ExecuteOnArm(params_.robot, sent);
   } else {
     const ContactPrediction p = PredictTruthPlusError(ball, observed, model_.ball, errors_, *rng_);
     r.planned = p.valid;
@@ -163,8 +218,9 @@ const StrikeRecord& ClosedLoopStriker::Strike(const SimulatedThrow& ball, const 
       c.t11_ms = p.t_origin_ms;
       c.spin = c.plan_spin = p.spin;
       c.primary = c.refined = Prediction{true, p.x_hp_cm, p.z_hp_cm, p.t_h_ms};
-      PlanTiltAndSwing(tilt_, params_.robot, c.refined, p.t_origin_ms + p.t_h_ms, p.spin_per_s, &c);
+      PlanTiltAndSwing(tilt_, params_.robot, c.refined, p.t_origin_ms + p.t_h_ms, p.spin_per_s, p.t_origin_ms, &c);
       c.committed = true;
+      if (c.ok) r.arm = ExecuteOnArm(params_.robot, {{c.t_planned_ms, c.plan, true}});
     }
   }
   const FlightEvent* plane = ball.plane();
@@ -181,7 +237,7 @@ const StrikeRecord& ClosedLoopStriker::Strike(const SimulatedThrow& ball, const 
     } else {
       r.plan_status = ToString(c.plan.status);
       // The plan is on the frame clock, which is the simulator's log clock.
-      if (c.ok) r.judgement = JudgeStrike(ModelFor(ball), params_.robot, c.plan, 0.0, ball.path);
+      if (c.ok) r.judgement = JudgeStrike(ModelFor(ball), params_.robot, r.arm.plan, 0.0, ball.path);
     }
   }
   records_.push_back(r);
@@ -193,7 +249,7 @@ Status ClosedLoopStriker::WriteCsv(const std::string& path) const {
   auto csv = CsvWriter::Open(path, {"throw", "spin", "launch_deg", "success", "reason", "contact_err_cm", "t_err_ms",
                                     "land_x_cm", "land_y_cm", "z_hp", "spin_per_s", "tilt_deg", "x_hp", "t_h_ms",
                                     "spin_pred", "plan_spin", "spin_from_physics", "t11_ms", "t_contact_ms",
-                                    "swing_start_ms", "replans", "plan_status"},
+                                    "swing_start_ms", "replans", "plan_status", "swing_late_ms", "posture_gap_cm"},
                              17);
   if (!csv) return csv.error();
   for (const StrikeRecord& r : records_) {
@@ -205,7 +261,8 @@ Status ClosedLoopStriker::WriteCsv(const std::string& path) const {
               tilted ? c.tilt_spin_per_s : kNaN, tilted ? c.tilt_deg : kNaN, aimed ? c.refined.x_hp_cm : kNaN,
               aimed ? c.refined.t_h_ms : kNaN, r.planned ? ToString(c.spin) : "", r.planned ? ToString(c.plan_spin) : "",
               r.planned ? (c.spin_from_physics ? 1 : 0) : 0, r.planned ? c.t11_ms : kNaN, aimed ? c.t_contact_ms : kNaN,
-              c.ok ? c.plan.swing_start_ms : kNaN, c.replans, r.plan_status});
+              c.ok ? c.plan.swing_start_ms : kNaN, c.replans, r.plan_status, c.ok ? r.arm.late_ms : kNaN,
+              c.ok ? r.arm.posture_gap_cm : kNaN});
   }
   return csv->Commit();
 }

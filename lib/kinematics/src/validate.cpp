@@ -18,7 +18,10 @@ Violations RobotParams::Validate() const {
       {"arm.theta4_deg", r.theta4_min_deg + r.theta4_max_deg}, {"swing.start_behind_deg", r.swing_start_behind_deg},
       {"swing.total_deg", r.swing_total_deg}, {"swing.max_speed_deg_s", r.swing_max_speed_deg_s},
       {"swing.max_accel_deg_s2", r.swing_max_accel_deg_s2}, {"swing.latency_ms", r.swing_latency_ms},
-      {"tilt_deg", r.tilt_min_deg + r.tilt_max_deg}};
+      {"tilt_deg", r.tilt_min_deg + r.tilt_max_deg}, {"joints.rail_speed_cm_s", r.rail_speed_cm_s},
+      {"joints.arm_speed_deg_s", r.arm_speed_deg_s}, {"joints.tilt_speed_deg_s", r.tilt_speed_deg_s},
+      {"joints.home.rail_x_cm", r.home_rail_x_cm}, {"joints.home.z_cm", r.home_z_cm},
+      {"joints.home.tilt_deg", r.home_tilt_deg}};
   for (const auto& [key, v] : values)
     if (!std::isfinite(v)) out.push_back(std::string(key) + ": expected finite numbers");
   if (!out.empty()) return out;
@@ -45,6 +48,14 @@ Violations RobotParams::Validate() const {
   if (!(r.swing_max_speed_deg_s > 0.0)) out.push_back("swing.max_speed_deg_s: must be positive");
   if (!(r.swing_max_accel_deg_s2 > 0.0)) out.push_back("swing.max_accel_deg_s2: must be positive");
   if (r.swing_latency_ms < 0.0) out.push_back("swing.latency_ms: must not be negative");
+  for (const auto& [key, v] : {std::pair{"joints.rail_speed_cm_s", r.rail_speed_cm_s},
+                               std::pair{"joints.arm_speed_deg_s", r.arm_speed_deg_s},
+                               std::pair{"joints.tilt_speed_deg_s", r.tilt_speed_deg_s}})
+    if (v < 0.0) out.push_back(std::string(key) + ": must not be negative (0: reached at once)");
+  if (!(r.home_rail_x_cm >= r.rail_x_min_cm && r.home_rail_x_cm <= r.rail_x_max_cm))
+    out.push_back("joints.home.rail_x_cm: must lie on the rail");
+  if (!(r.home_tilt_deg >= r.tilt_min_deg && r.home_tilt_deg <= r.tilt_max_deg))
+    out.push_back("joints.home.tilt_deg: must lie inside tilt_deg");
   return out;
 }
 

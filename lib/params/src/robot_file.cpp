@@ -39,7 +39,7 @@ Result<RobotParams> LoadRobotParams(const std::string& path) {
   NodeReader rd(path);
   rd.RejectUnknownKeys(root, "",
                        {"format", "version", "description", "provenance", "hitting_plane_y_cm", "rail", "swing_radius",
-                        "arm", "swing", "tilt_deg"});
+                        "arm", "swing", "tilt_deg", "joints"});
   RobotParams r;
   r.hitting_plane_y_cm = rd.Number(root, "hitting_plane_y_cm", "hitting_plane_y_cm", r.hitting_plane_y_cm, true);
   Range(rd, root, "tilt_deg", "tilt_deg", r.tilt_min_deg, r.tilt_max_deg);
@@ -73,6 +73,26 @@ Result<RobotParams> LoadRobotParams(const std::string& path) {
     r.swing_max_speed_deg_s = rd.Number(n, "max_speed_deg_s", "swing.max_speed_deg_s", 0.0, true);
     r.swing_max_accel_deg_s2 = rd.Number(n, "max_accel_deg_s2", "swing.max_accel_deg_s2", 0.0, true);
     r.swing_latency_ms = rd.Number(n, "latency_ms", "swing.latency_ms", 0.0, true);
+  }
+  // Optional: without it the posture joints reach their targets at once.
+  if (const cv::FileNode n = root["joints"]; !n.empty()) {
+    if (!n.isMap()) {
+      rd.Fail("joints", "expected a map");
+    } else {
+      rd.RejectUnknownKeys(n, "joints", {"rail_speed_cm_s", "arm_speed_deg_s", "tilt_speed_deg_s", "home"});
+      r.rail_speed_cm_s = rd.Number(n, "rail_speed_cm_s", "joints.rail_speed_cm_s", 0.0, true);
+      r.arm_speed_deg_s = rd.Number(n, "arm_speed_deg_s", "joints.arm_speed_deg_s", 0.0, true);
+      r.tilt_speed_deg_s = rd.Number(n, "tilt_speed_deg_s", "joints.tilt_speed_deg_s", 0.0, true);
+      const cv::FileNode h = n["home"];
+      if (h.empty() || !h.isMap()) {
+        rd.Fail("joints.home", "missing, expected a map");
+      } else {
+        rd.RejectUnknownKeys(h, "joints.home", {"rail_x_cm", "z_cm", "tilt_deg"});
+        r.home_rail_x_cm = rd.Number(h, "rail_x_cm", "joints.home.rail_x_cm", 0.0, true);
+        r.home_z_cm = rd.Number(h, "z_cm", "joints.home.z_cm", 0.0, true);
+        r.home_tilt_deg = rd.Number(h, "tilt_deg", "joints.home.tilt_deg", 0.0, true);
+      }
+    }
   }
   if (!rd.ok()) return rd.ToError();
   for (const auto& problem : r.Validate())

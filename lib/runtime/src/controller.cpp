@@ -159,8 +159,9 @@ std::string UsePredictor(StrikePredictor predictor, RuntimeParams* params) {
 }
 
 void PlanTiltAndSwing(const TiltController& tilt, const RobotParams& robot, const Prediction& prediction,
-                      double t_contact_ms, double spin_per_s, StrikeCommand* c) noexcept {
+                      double t_contact_ms, double spin_per_s, double t_now_ms, StrikeCommand* c) noexcept {
   c->t_contact_ms = t_contact_ms;
+  c->t_planned_ms = t_now_ms;
   c->tilt_z_cm = prediction.z_hp_cm;
   c->tilt_spin_per_s = std::abs(spin_per_s);
   const TiltResult t = tilt.Evaluate(c->plan_spin, c->tilt_z_cm, c->tilt_spin_per_s);
@@ -170,8 +171,16 @@ void PlanTiltAndSwing(const TiltController& tilt, const RobotParams& robot, cons
     return;
   }
   c->tilt_deg = t.tilt_deg;
-  c->plan = PlanStrike(robot, prediction.x_hp_cm, prediction.z_hp_cm, t_contact_ms, c->tilt_deg);
+  // PlanStrike's time origin is the planning frame (its latency check counts from it).
+  c->plan = PlanStrike(robot, prediction.x_hp_cm, prediction.z_hp_cm, t_contact_ms - t_now_ms, c->tilt_deg);
+  c->plan.t_h_ms += t_now_ms;
+  c->plan.swing_start_ms += t_now_ms;
   c->ok = c->plan.status == KinematicsStatus::kOk;
+}
+
+bool NextFrameTooLate(const RobotParams& robot, double swing_lead_ms, double t_contact_ms, double t_now_ms,
+                      double frame_dt_ms) noexcept {
+  return t_contact_ms - swing_lead_ms < t_now_ms + frame_dt_ms + robot.swing_latency_ms;
 }
 
 Result<std::unique_ptr<Controller>> Controller::Create(const RuntimeParams& params) {
@@ -193,6 +202,9 @@ Controller::Controller(const RuntimeParams& params, const TiltController& tilt) 
                                params.features.window == params.features.point &&
                                params.features.model.k_drag_per_m == params.spin.model.k_drag_per_m &&
                                params.features.model.gravity_m_s2 == params.spin.model.gravity_m_s2),
+      swing_lead_ms_(SwingProfile::Make(params.robot.swing_total_deg, params.robot.swing_max_speed_deg_s,
+                                        params.robot.swing_max_accel_deg_s2)
+                         .TimeAtAngle(params.robot.swing_start_behind_deg)),
       segmenter_(params_.tracker, g_cm_s2_) {
   // Validated by Create: the geometry makes a triangulator.
   if (params_.stereo)
@@ -267,15 +279,27 @@ void Controller::Reclassify(int n_pre) noexcept {
   command_.spin = spin.spin;
   if (spin.spin == command_.plan_spin && !command_.spin_from_physics) return;
   // Re-plan with the class: its point-11 models, its tilt controller.
+  const StrikeCommand previous = command_;
   Predict(spin.spin, false, plan_features_, &command_);
   ++command_.replans;
   events_ |= kEventReclassified;
   const bool use_refined = params_.refine && command_.refined.ok && command_.points > k;
   const Prediction& aim = use_refined ? command_.refined : command_.primary;
   if (aim.ok)
-    PlanTiltAndSwing(tilt_, params_.robot, aim, command_.t11_ms + aim.t_h_ms, command_.spin_az_vy_per_s, &command_);
+    PlanTiltAndSwing(tilt_, params_.robot, aim, command_.t11_ms + aim.t_h_ms, command_.spin_az_vy_per_s,
+                     track_[static_cast<size_t>(std::min(n_, kMaxTrack) - 1)].t_ms, &command_);
   else
     command_.ok = false;
+  KeepSentPlan(previous);
+}
+
+// A re-plan whose swing would have to start before its command can reach the arm comes too
+// late for the arm, which acts on the plan it has: that one stays and is final.
+bool Controller::KeepSentPlan(const StrikeCommand& previous) noexcept {
+  if (command_.ok || command_.plan.status != KinematicsStatus::kTooLate || !previous.ok) return false;
+  command_ = previous;
+  Commit();
+  return true;
 }
 
 void Controller::Append(const WorldPoint& p) noexcept {
@@ -286,6 +310,11 @@ void Controller::Append(const WorldPoint& p) noexcept {
   const bool refining = params_.refine && state_ != ThrowState::kCommitted;
   RefiningPredictor::Update u;
   if (refining && n_ <= kMaxTrack) u = refiner_.AddPoint(p);
+  // The command must be final now when the next frame's would reach the arm too late.
+  const double frame_dt_ms = n_ >= 2 && n_ <= kMaxTrack ? p.t_ms - track_[static_cast<size_t>(n_) - 2].t_ms : 0.0;
+  auto late_next = [&] {
+    return command_.ok && NextFrameTooLate(params_.robot, swing_lead_ms_, command_.t_contact_ms, p.t_ms, frame_dt_ms);
+  };
   if (n_ == k && state_ == ThrowState::kTracking) {
     command_ = Plan(track_.data(), n_, &plan_features_);
     if (refining && command_.primary.ok) refiner_.SetFeaturePointPrediction(command_.primary);
@@ -299,7 +328,7 @@ void Controller::Append(const WorldPoint& p) noexcept {
     // point-11 plan without refinement commits at once when its class is decided.
     const bool decided = command_.spin != SpinClass::kNone;
     if ((!params_.refine && decided) || refiner_.committed() ||
-        (command_.ok && command_.t_contact_ms - p.t_ms <= deadline_ms))
+        (command_.ok && command_.t_contact_ms - p.t_ms <= deadline_ms) || late_next())
       Commit();
     return;
   }
@@ -318,15 +347,19 @@ void Controller::Append(const WorldPoint& p) noexcept {
       Reclassify(n_);
     }
   }
+  if (state_ == ThrowState::kCommitted) return;  // a re-plan came too late (KeepSentPlan)
   if (refining && u.ok) {
+    const StrikeCommand previous = command_;
     command_.refined = u.prediction;
     command_.points = n_;
     command_.t_latest_ms = u.t_latest_ms;
     // Re-plan the joints for the refined contact (same tilt law, new z_hp).
-    PlanTiltAndSwing(tilt_, params_.robot, u.prediction, u.t_contact_ms, command_.spin_az_vy_per_s, &command_);
+    PlanTiltAndSwing(tilt_, params_.robot, u.prediction, u.t_contact_ms, command_.spin_az_vy_per_s, p.t_ms,
+                     &command_);
+    if (KeepSentPlan(previous)) return;
     events_ |= kEventRefined;
-    if (u.committed) Commit();
-  } else if (!params_.refine && (command_.spin != SpinClass::kNone || spin_final_ || committing)) {
+    if (u.committed || late_next()) Commit();
+  } else if (!params_.refine && (command_.spin != SpinClass::kNone || spin_final_ || committing || late_next())) {
     // An undecided point-11 plan commits once the class is clear (re-planned above), the
     // bounce shows, or the commit deadline comes.
     command_.points = n_;
@@ -505,7 +538,7 @@ StrikeCommand Controller::Plan(const WorldPoint* pts, int count, FeatureVector* 
   Predict(decided ? c.spin : PhysicsSpinClass(ph, regs), !decided, *x, &c);
   c.refined = c.primary;
   if (!c.primary.ok) return c;
-  PlanTiltAndSwing(tilt_, params_.robot, c.primary, c.t11_ms + c.primary.t_h_ms, f.az_vy11, &c);
+  PlanTiltAndSwing(tilt_, params_.robot, c.primary, c.t11_ms + c.primary.t_h_ms, f.az_vy11, c.t11_ms, &c);
   return c;
 }
 

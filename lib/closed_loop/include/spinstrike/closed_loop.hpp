@@ -47,6 +47,25 @@ ContactPrediction PredictTruthPlusError(const SimulatedThrow& ball, const std::v
 // Time (ms, log clock) of the 11th observed point, NaN when there are fewer.
 double Point11TimeMs(const std::vector<WorldPoint>& observed);
 
+// The arm as a real one moves (robot.yml's latency and joints): every plan reaches the arm
+// swing_latency_ms after the frame it was planned from (StrikeCommand::t_planned_ms); the
+// posture joints (rail, Joints 2-4, tilt) leave the home posture when the first plan arrives
+// and move toward the latest arrived plan's targets at their speed limits (each joint on its
+// own, at its top speed); the swing starts at the final plan's swing start, or on its arrival
+// when that is later. Returns the plan the arm carries out: the final plan's swing timing
+// (shifted when late) with the posture the joints hold at the plane crossing.
+struct ArmTarget {
+  double t_planned_ms = 0;
+  StrikePlan plan;
+  bool committed = false;
+};
+struct ArmExecution {
+  StrikePlan plan;          // what the arm does
+  double late_ms = 0;       // the swing started this much after the final plan's swing start
+  double posture_gap_cm = 0;  // racket centre at the crossing: reached against planned
+};
+ArmExecution ExecuteOnArm(const RobotParams& robot, const std::vector<ArmTarget>& plans);
+
 // One strikes.csv row (INTERFACES.md) and what led to it.
 struct StrikeRecord {
   int throw_id = 0;
@@ -58,6 +77,7 @@ struct StrikeRecord {
   StrikeJudgement judgement;
   double contact_err_cm = std::numeric_limits<double>::quiet_NaN();  // |aimed - true| (x, z) on the plane
   double t_err_ms = std::numeric_limits<double>::quiet_NaN();        // aimed - true contact time
+  ArmExecution arm;          // what the arm carried out (planned and committed commands)
 };
 
 // Success per spin type and launch angle, like the paper's Table 5, with failure reasons.
@@ -94,7 +114,8 @@ class ClosedLoopStriker {
   // strikes.csv: throw,spin,launch_deg,success,reason,contact_err_cm,t_err_ms,land_x_cm,
   // land_y_cm,z_hp,spin_per_s,tilt_deg (z_hp, spin_per_s: the tilt controller's inputs), then
   // x_hp,t_h_ms (the aimed contact, t_h from t11_ms), spin_pred,plan_spin,spin_from_physics,
-  // t11_ms,t_contact_ms,swing_start_ms,replans,plan_status. Written atomically.
+  // t11_ms,t_contact_ms,swing_start_ms,replans,plan_status, then the arm's swing_late_ms and
+  // posture_gap_cm (ExecuteOnArm). Written atomically.
   Status WriteCsv(const std::string& path) const;
 
  private:

@@ -50,9 +50,16 @@ struct RobotParams {
   // Joint-1 swing.
   double swing_start_behind_deg = 30.0, swing_total_deg = 120.0;
   double swing_max_speed_deg_s = 600.0, swing_max_accel_deg_s2 = 6000.0;
-  double swing_latency_ms = 0.0;  // earliest swing start after the time origin
+  // Latency from a frame's exposure to the motor command it leads to (transfer, processing,
+  // communication): a plan made from a frame at t can start its swing no earlier than t + latency.
+  double swing_latency_ms = 0.0;
   // Joint-5.
   double tilt_min_deg = -45.0, tilt_max_deg = 45.0;
+  // The posture joints' speed limits (Joint-0 cm/s; Joints 2-4 and 5 deg/s; 0: reached at once)
+  // and the posture they wait in between throws (rail position, racket height at the preferred
+  // radius, tilt). Used by the closed loop's arm (spinstrike/closed_loop.hpp), not by planning.
+  double rail_speed_cm_s = 0.0, arm_speed_deg_s = 0.0, tilt_speed_deg_s = 0.0;
+  double home_rail_x_cm = -40.0, home_z_cm = 20.0, home_tilt_deg = 0.0;
   // Every violated constraint, each naming its robot.yml key. Empty when valid.
   Violations Validate() const;
 };

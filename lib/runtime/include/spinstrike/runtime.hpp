@@ -150,6 +150,7 @@ struct StrikeCommand {
   Prediction refined;         // the refinement's latest (= primary at the feature point)
   double t_contact_ms = 0;    // predicted contact time (t11_ms + primary/refined t_h)
   double t_latest_ms = 0;     // time of the latest point the command used
+  double t_planned_ms = 0;    // the frame the plan (tilt, joints, swing start) was computed at
   // The tilt and its inputs: tilt_deg is plan_spin's controller at (tilt_z_cm,
   // tilt_spin_per_s), the numbers an exported FLL reproduces it from.
   TiltStatus tilt_status = TiltStatus::kOk;
@@ -161,10 +162,17 @@ struct StrikeCommand {
 };
 
 // The last step of every plan: plan_spin's fuzzy tilt at (prediction.z_hp_cm, spin_per_s),
-// then PlanStrike for a contact at t_contact_ms (frame clock). Fills the command's tilt
-// fields, t_contact_ms, plan and ok. Real-time safe.
+// then PlanStrike for a contact at t_contact_ms, planned from the frame at t_now_ms (frame
+// clock): the swing cannot start before t_now_ms + robot.swing_latency_ms (kTooLate). Fills
+// the command's tilt fields, t_contact_ms, plan and ok. Real-time safe.
 void PlanTiltAndSwing(const TiltController& tilt, const RobotParams& robot, const Prediction& prediction,
-                      double t_contact_ms, double spin_per_s, StrikeCommand* command) noexcept;
+                      double t_contact_ms, double spin_per_s, double t_now_ms, StrikeCommand* command) noexcept;
+
+// True when a command for a contact at t_contact_ms must be final at the frame at t_now_ms:
+// the next frame (frame_dt_ms later) would reach the arm after its swing has to start
+// (swing_lead_ms before the contact, robot.swing_latency_ms after the frame). Real-time safe.
+bool NextFrameTooLate(const RobotParams& robot, double swing_lead_ms, double t_contact_ms, double t_now_ms,
+                      double frame_dt_ms) noexcept;
 
 // What the controller decided for one throw (Controller::Decide): the command at the
 // feature point and the final one (committed, or the latest when the points ended first).
@@ -253,6 +261,7 @@ class Controller {
   void Append(const WorldPoint& p) noexcept;
   void Reclassify(int n_pre) noexcept;  // the classifier over the first n_pre points; re-plans
   void Commit() noexcept;
+  bool KeepSentPlan(const StrikeCommand& previous) noexcept;  // after a re-plan: see controller.cpp
   void StartTrack() noexcept;
   void Close() noexcept;
   // Update with the grid points the rig triangulator completed; returns the last status
@@ -266,6 +275,7 @@ class Controller {
   // The features' drag-model fit over points 1..k is the spin classifier's fit (same
   // points, model and reference time): Plan fits once.
   bool feature_fit_serves_spin_ = false;
+  double swing_lead_ms_ = 0;  // swing start to the hitting plane (robot.yml's swing)
   bool spin_final_ = false;  // classified from the whole pre-bounce flight (bounce seen or committed)
   std::optional<StereoTriangulator> triangulator_;  // from params_.stereo, when given
   StereoPoint last_stereo_;
