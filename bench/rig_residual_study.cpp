@@ -144,10 +144,12 @@ int Main(int argc, char** argv) {
     if (!judged) return std::fprintf(stderr, "%s\n", judged.error().message.c_str()), 1;
     for (size_t c = 0; c < judged->rig.cameras.size(); ++c) {
       const std::array<double, 5>& l = refined->refinement.lens_change[c];
-      std::printf("camera %s: residual %.2f px, left out median %.2f px (p90 %.2f); lens change: focal %.3f %%, "
-                  "principal point %.1f, %.1f px, k1 %.4f, k2 %.4f\n",
+      std::printf("camera %s: residual %.2f px, left out median %.2f px (p90 %.2f; %lld triangulated frames), whole "
+                  "span %.2f px (%lld frames); lens change: focal %.3f %%, principal point %.1f, %.1f px, k1 %.4f, "
+                  "k2 %.4f\n",
                   judged->rig.cameras[c].name.c_str(), judged->median_residual_px[c], judged->loo_median_px[c],
-                  judged->loo_p90_px[c], 100 * l[0], l[1], l[2], l[3], l[4]);
+                  judged->loo_p90_px[c], judged->loo_detections[c], judged->loo_span_median_px[c],
+                  judged->loo_span_detections[c], 100 * l[0], l[1], l[2], l[3], l[4]);
     }
     std::fflush(stdout);
   }

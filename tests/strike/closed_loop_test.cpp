@@ -174,7 +174,7 @@ TEST(ArmExecution, SlowJointsFallShortAndLatePlansStartTheSwingLate) {
   StrikePlan plan = PlanStrike(robot, 10.0, 25.0, 300.0, 12.0);
   ASSERT_EQ(plan.status, KinematicsStatus::kOk);
   // Planned at t = 0 for a crossing at 300 ms: the swing starts at 200 ms.
-  ArmExecution a = ExecuteOnArm(robot, {{0.0, plan, true}});
+  ArmExecution a = ExecuteOnArm(robot, {{0.0, plan}});
   EXPECT_DOUBLE_EQ(a.late_ms, 0.0);
   EXPECT_NEAR(a.posture_gap_cm, 0.0, 1e-9);
   EXPECT_DOUBLE_EQ(a.plan.rail_x_cm, plan.rail_x_cm);
@@ -182,24 +182,24 @@ TEST(ArmExecution, SlowJointsFallShortAndLatePlansStartTheSwingLate) {
   // A rail of 20 cm/s from home (-40 cm) toward -30 cm: 280 ms from the arrival (20 ms) to
   // the crossing (300 ms) take it 5.6 cm.
   robot.rail_speed_cm_s = 20;
-  a = ExecuteOnArm(robot, {{0.0, plan, true}});
+  a = ExecuteOnArm(robot, {{0.0, plan}});
   EXPECT_NEAR(a.plan.rail_x_cm, robot.home_rail_x_cm + 20 * 0.280, 1e-9);
   EXPECT_NEAR(a.posture_gap_cm, plan.rail_x_cm - a.plan.rail_x_cm, 1e-6);
   // A first plan aiming elsewhere, then the final one: the rail heads for each in turn.
   StrikePlan first = PlanStrike(robot, -20.0, 25.0, 300.0, 12.0);
   ASSERT_EQ(first.status, KinematicsStatus::kOk);
-  a = ExecuteOnArm(robot, {{0.0, first, false}, {100.0, plan, true}});
+  a = ExecuteOnArm(robot, {{0.0, first}, {100.0, plan}});
   const double after_first = robot.home_rail_x_cm - 20 * 0.100;  // toward -60 for 100 ms
   EXPECT_NEAR(a.plan.rail_x_cm, after_first + 20 * 0.180, 1e-9);
   // The tilt at 30 deg/s from 0: 8.4 of its 12 deg.
   robot.rail_speed_cm_s = 0;
   robot.tilt_speed_deg_s = 30;
-  a = ExecuteOnArm(robot, {{0.0, plan, true}});
+  a = ExecuteOnArm(robot, {{0.0, plan}});
   EXPECT_NEAR(a.plan.tilt_deg, 30 * 0.280, 1e-9);
   // Planned at 190 ms: it arrives at 210, 10 ms after its swing start.
   robot.tilt_speed_deg_s = 0;
   StrikePlan late = plan;
-  a = ExecuteOnArm(robot, {{190.0, late, true}});
+  a = ExecuteOnArm(robot, {{190.0, late}});
   EXPECT_NEAR(a.late_ms, 10.0, 1e-9);
   EXPECT_NEAR(a.plan.swing_start_ms, plan.swing_start_ms + 10.0, 1e-9);
 }

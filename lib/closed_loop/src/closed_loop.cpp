@@ -200,14 +200,17 @@ const StrikeRecord& ClosedLoopStriker::Strike(const SimulatedThrow& ball, const 
     // The robot's decision path on what the rig saw.
     // Every plan the arm receives until the command is final (it acts on no later one).
     std::vector<ArmTarget> sent;
-    auto on_plan = [&sent](const StrikeCommand& k) {
-      if (k.ok && (sent.empty() || !sent.back().committed)) sent.push_back({k.t_planned_ms, k.plan, k.committed});
+    bool final_sent = false;
+    auto on_plan = [&](const StrikeCommand& k) {
+      if (!k.ok || final_sent) return;
+      sent.push_back({k.t_planned_ms, k.plan});
+      final_sent = k.committed;
     };
     const ThrowDecision d = controller_->Decide(observed.data(), static_cast<int>(observed.size()), on_plan);
     r.planned = d.planned;
     c = d.last;
     if (!d.planned) r.plan_status = "no prediction: the track never reached its feature point";
-    if (c.ok && (sent.empty() || !sent.back().committed)) sent.push_back({c.t_planned_ms, c.plan, c.committed});
+    if (c.ok && !final_sent) sent.push_back({c.t_planned_ms, c.plan});
     r.arm = ExecuteOnArm(params_.robot, sent);
   } else {
     const ContactPrediction p = PredictTruthPlusError(ball, observed, model_.ball, errors_, *rng_);
@@ -220,7 +223,7 @@ const StrikeRecord& ClosedLoopStriker::Strike(const SimulatedThrow& ball, const 
       c.primary = c.refined = Prediction{true, p.x_hp_cm, p.z_hp_cm, p.t_h_ms};
       PlanTiltAndSwing(tilt_, params_.robot, c.refined, p.t_origin_ms + p.t_h_ms, p.spin_per_s, p.t_origin_ms, &c);
       c.committed = true;
-      if (c.ok) r.arm = ExecuteOnArm(params_.robot, {{c.t_planned_ms, c.plan, true}});
+      if (c.ok) r.arm = ExecuteOnArm(params_.robot, {{c.t_planned_ms, c.plan}});
     }
   }
   const FlightEvent* plane = ball.plane();

@@ -57,7 +57,6 @@ double Point11TimeMs(const std::vector<WorldPoint>& observed);
 struct ArmTarget {
   double t_planned_ms = 0;
   StrikePlan plan;
-  bool committed = false;
 };
 struct ArmExecution {
   StrikePlan plan;          // what the arm does
