@@ -7,6 +7,7 @@
 #   OpenCV core (parameter files):       io, params (installed with the runtime)
 #   OpenCV (offline):                    vision, render, sim, dataset, report, evaluate,
 #                                        closed_loop, fuzzy_io
+#   Ceres + OpenCV (offline, practice):  practice (closed_loop + tune)
 #   OpenCV + yaml-cpp (offline):         rig_import (other tools' calibrations)
 #   Ceres + OpenCV (offline fitting):    calib, fit, tune, tracks (free-running cameras)
 # The executables list what they link in apps/*/CMakeLists.txt.

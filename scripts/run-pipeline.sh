@@ -142,6 +142,11 @@ rates() {
            { n[$col["spin"]]++; ok[$col["spin"]] += $col["success"] }
            END { printf "%.1f %.1f", n["top"] ? 100 * ok["top"] / n["top"] : -1, n["back"] ? 100 * ok["back"] / n["back"] : -1 }' "$1"
 }
+# Mean and worst of "top back top back ..." rates, printed with $2 (mean top, back, worst top, back).
+mean_worst() {
+  echo "$1" | awk -v fmt="$2" '{ for (i = 1; i <= NF; i += 2) { t += $i; b += $(i + 1); k++;
+      if (k == 1 || $i < wt) wt = $i; if (k == 1 || $(i + 1) < wb) wb = $(i + 1) } printf fmt, t / k, b / k, wt, wb }'
+}
 
 STRIKE_SEEDS="${SPINSTRIKE_STRIKE_SEEDS:-5 6 7 8 9}"
 step "Table 5 over seeds: the four closed loops on $STRIKE_THROWS fresh throws of each seed ($STRIKE_SEEDS)"
@@ -150,17 +155,20 @@ step "Table 5 over seeds: the four closed loops on $STRIKE_THROWS fresh throws o
   echo "## Table 5 over seeds"
   echo
   echo "The same four closed loops on $STRIKE_THROWS fresh throws of each closed-loop seed (the parameter"
-  echo "folders above, trained on seed 1): success in % (topspin / backspin) per seed, their mean and the worst seed."
+  echo "folders above, trained on seed 1), and the hybrid and physics predictors with the refined predictor's tuned"
+  echo "sets: success in % (topspin / backspin) per seed, their mean and the worst seed."
   echo
   printf "| predictor, sets |"; for seed in $STRIKE_SEEDS; do printf " seed %s |" "$seed"; done; echo " mean | worst |"
   printf "|---|"; for seed in $STRIKE_SEEDS; do printf -- "---|"; done; echo "---|---|"
 } >> "$REP/strikes.md"
-for run in "paper default params-default" "paper tuned params-paper" "refined default params-default" "refined tuned params"; do
+for run in "paper default params-default" "paper tuned params-paper" "refined default params-default" "refined tuned params" \
+           "hybrid tuned params" "physics tuned params"; do
   set -- $run
   row="| $1, $2 |"; all=""
+  if [ "$1" = hybrid ] || [ "$1" = physics ]; then row="| $1, tuned (refined's sets) |"; fi
   for seed in $STRIKE_SEEDS; do
     dir="$OUT/strike-$1-$2"
-    if [ "$seed" != "$STRIKE_SEED" ]; then
+    if [ "$seed" != "$STRIKE_SEED" ] || [ ! -f "$dir/strikes.csv" ]; then
       dir="$OUT/strike-seeds/$1-$2-$seed"
       "$BIN" simulate --config configs/paper-scenario.yml --out "$dir" --throws "$STRIKE_THROWS" --seed "$seed" \
         --params "$OUT/$3" --strike --predictor "$1" --quiet > /dev/null
@@ -168,8 +176,7 @@ for run in "paper default params-default" "paper tuned params-paper" "refined de
     r=$(rates "$dir/strikes.csv"); all="$all $r"
     row="$row $(echo "$r" | awk '{ printf "%.1f / %.1f", $1, $2 }') |"
   done
-  row="$row $(echo "$all" | awk '{ for (i = 1; i <= NF; i += 2) { t += $i; b += $(i + 1); k++;
-      if (k == 1 || $i < wt) wt = $i; if (k == 1 || $(i + 1) < wb) wb = $(i + 1) } printf "%.1f / %.1f | %.1f / %.1f |", t / k, b / k, wt, wb }')"
+  row="$row $(mean_worst "$all" "%.1f / %.1f | %.1f / %.1f |")"
   echo "$row" >> "$REP/strikes.md"
 done
 
@@ -198,6 +205,86 @@ for run in "paper params-paper" "refined params"; do
       --params "$dir/params" --strike --predictor "$1" --quiet > /dev/null
     row="$row $(rates "$dir/strikes.csv" | awk '{ printf "%.1f / %.1f", $1, $2 }') |"
   done
+  echo "$row" >> "$REP/strikes.md"
+done
+
+PRACTICE_SEEDS="${SPINSTRIKE_PRACTICE_SEEDS:-1 2 3 4 5}"
+PRACTICE_ROUNDS="${SPINSTRIKE_PRACTICE_ROUNDS:-4}"
+PRACTICE_THROWS="${SPINSTRIKE_PRACTICE_THROWS:-150}"
+step "practice: from the default sets, $PRACTICE_ROUNDS rounds of $PRACTICE_THROWS serves learned from strike outcomes only (training seeds $PRACTICE_SEEDS; paper and refined, in parallel)"
+# Training seed k: practice serves 1000 k + 1 .. 1000 k + rounds; judged after every round on
+# the closed-loop seed 4 + k (the Table 5 seeds 5.. above, so truth-tuned and learned sets
+# meet the same serves).
+practise() {
+  for k in $PRACTICE_SEEDS; do
+    "$BIN" simulate --config configs/paper-scenario.yml --out "$OUT/practice/$1-$k" --params "$OUT/params-default" \
+      --strike --predictor "$1" --practice-rounds "$PRACTICE_ROUNDS" --throws "$PRACTICE_THROWS" --seed $((1000 * k)) \
+      --eval-throws "$STRIKE_THROWS" --eval-seed $((4 + k)) --quiet > /dev/null
+    mkdir -p "$REP/practice/$1-$k"
+    cp "$OUT/practice/$1-$k/practice.md" "$OUT/practice/$1-$k/practice.png" "$REP/practice/$1-$k/"
+  done
+}
+rm -rf "$OUT/practice" "$REP/practice"
+practise paper & paper_job=$!
+practise refined
+wait "$paper_job"
+{
+  echo
+  echo "## Learning the sets from strike outcomes (practice rounds)"
+  echo
+  echo "From the default sets (configs/fuzzy-default.yml), \`simulate --strike --practice-rounds $PRACTICE_ROUNDS\` with"
+  echo "$PRACTICE_THROWS serves per round, 20 ms latency (robot.yml): every round strikes, logs strikes.csv and learns the sets from"
+  echo "the logged outcomes alone (\`tune-fuzzy --strikes\`: no truth, no simulator; docs/strike-learning.md). After each round"
+  echo "the learned sets are judged on $STRIKE_THROWS fresh serves of closed-loop seed 4 + k for training seed k. Success in %"
+  echo "(topspin / backspin): mean over the training seeds ($PRACTICE_SEEDS) and the worst; per-run reports and plots in"
+  echo "[practice/](practice/) (e.g. [refined, seed ${PRACTICE_SEEDS%% *}](practice/refined-${PRACTICE_SEEDS%% *}/practice.md))."
+  echo
+  printf "| predictor | start sets |"; for r in $(seq 1 "$PRACTICE_ROUNDS"); do printf " after round %s |" "$r"; done; echo
+  printf "|---|---|"; for r in $(seq 1 "$PRACTICE_ROUNDS"); do printf -- "---|"; done; echo
+} >> "$REP/strikes.md"
+# mean / worst over the training seeds of one round's judgement ("" = the start sets).
+round_rates() {
+  all=""
+  for k in $PRACTICE_SEEDS; do
+    if [ "$2" = 0 ]; then f="$OUT/practice/$1-$k/start/strikes.csv"; else f="$OUT/practice/$1-$k/round-$2/eval/strikes.csv"; fi
+    all="$all $(rates "$f")"
+  done
+  mean_worst "$all" "%.1f / %.1f (worst %.1f / %.1f)"
+}
+for p in paper refined; do
+  row="| $p | $(round_rates "$p" 0) |"
+  for r in $(seq 1 "$PRACTICE_ROUNDS"); do row="$row $(round_rates "$p" "$r") |"; done
+  echo "$row" >> "$REP/strikes.md"
+done
+{
+  echo
+  echo "Both tunings side by side, on the same serves (closed-loop seeds 4 + k): the sets fitted to the truth's success"
+  echo "windows (tune-fuzzy --truth, trained on seed 1; the table over seeds above) and the sets learned from strike outcomes"
+  echo "after round $PRACTICE_ROUNDS (training seed k). Success in % (topspin / backspin):"
+  echo
+  printf "| predictor, tuning |"; for k in $PRACTICE_SEEDS; do printf " seed %s |" "$((4 + k))"; done; echo " mean | worst |"
+  printf "|---|"; for k in $PRACTICE_SEEDS; do printf -- "---|"; done; echo "---|---|"
+} >> "$REP/strikes.md"
+for run in "paper truth params-paper" "paper outcomes -" "refined truth params" "refined outcomes -"; do
+  set -- $run
+  row="| $1, $2 |"; all=""
+  for k in $PRACTICE_SEEDS; do
+    seed=$((4 + k))
+    if [ "$2" = outcomes ]; then
+      f="$OUT/practice/$1-$k/round-$PRACTICE_ROUNDS/eval/strikes.csv"
+    else
+      dir="$OUT/strike-seeds/$1-tuned-$seed"
+      [ "$seed" = "$STRIKE_SEED" ] && dir="$OUT/strike-$1-tuned"
+      if [ ! -f "$dir/strikes.csv" ]; then
+        "$BIN" simulate --config configs/paper-scenario.yml --out "$dir" --throws "$STRIKE_THROWS" --seed "$seed" \
+          --params "$OUT/$3" --strike --predictor "$1" --quiet > /dev/null
+      fi
+      f="$dir/strikes.csv"
+    fi
+    r=$(rates "$f"); all="$all $r"
+    row="$row $(echo "$r" | awk '{ printf "%.1f / %.1f", $1, $2 }') |"
+  done
+  row="$row $(mean_worst "$all" "%.1f / %.1f | %.1f / %.1f |")"
   echo "$row" >> "$REP/strikes.md"
 done
 

@@ -8,6 +8,7 @@
 #include "spinstrike/render.hpp"
 #include "spinstrike/io.hpp"
 #include "spinstrike/params.hpp"
+#include "spinstrike/practice.hpp"
 #include "spinstrike/report.hpp"
 #include "spinstrike/sim.hpp"
 
@@ -37,6 +38,11 @@ void RegisterSimulate(CLI::App& app, Runner& runner) {
     std::string params;
     std::string predictor = "refined";
     bool strike = false;
+    std::string practice;
+    int practice_rounds = 0;
+    int eval_throws = 300;
+    long long eval_seed = -1;
+    double explore_budget = StrikeLearningOptions{}.explore_budget;
     CommonOptions common;
   };
   auto args = std::make_shared<Args>();
@@ -55,6 +61,11 @@ void RegisterSimulate(CLI::App& app, Runner& runner) {
       "swing are planned from the folder's fuzzy.yml, robot.yml (and strike.yml), the racket meets the true\n"
       "ball, and --out also gets strikes.csv (one row per throw) and strikes.md (success per launch angle\n"
       "and spin type like the paper's Table 5, with failure reasons), which is printed too.\n"
+      "With --practice-rounds N as well, the robot practises: N rounds of --throws serves (default 150; seeds\n"
+      "seed+1..seed+N), each struck with the current sets and the practice plan's exploration, logged, and\n"
+      "learned from (tune-fuzzy --strikes: outcomes only); after every round the learned sets are judged on\n"
+      "--eval-throws other serves (seed --eval-seed); --out gets round-<r>/ folders and practice.md with the\n"
+      "success per round (docs/strike-learning.md).\n"
       "Example: spinstrike simulate --config configs/paper-scenario.yml --out out/sim --throws 300 --seed 1");
   sub->add_option("--config", args->config, "Scenario file (YAML, format spinstrike-scenario)")
       ->required()
@@ -89,8 +100,27 @@ void RegisterSimulate(CLI::App& app, Runner& runner) {
                   "hybrid, physics, paper (all need PARAMS/regressors.yml) or truth-error (the stand-in)")
       ->check(CLI::IsMember({"refined", "hybrid", "physics", "paper", "truth-error"}))
       ->capture_default_str();
+  CLI::Option* practice = sub->add_option("--practice", args->practice,
+                                          "Closed loop as a practice round: practice.yml's tilt offsets (tune-fuzzy --strikes)");
+  CLI::Option* rounds_opt = sub->add_option("--practice-rounds", args->practice_rounds,
+                                        "Closed loop: practise N rounds from the folder's fuzzy.yml (docs/strike-learning.md)")
+                            ->check(CLI::Range(1, 100));
+  sub->add_option("--eval-throws", args->eval_throws, "Practice: serves the sets are judged on after every round")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str()
+      ->needs(rounds_opt);
+  sub->add_option("--eval-seed", args->eval_seed, "Practice: seed of the judgement's serves (default: seed + 1000)")
+      ->check(CLI::NonNegativeNumber)
+      ->needs(rounds_opt);
+  sub->add_option("--explore-budget", args->explore_budget,
+                  "Practice: expected returns a round may give up for exploring (share of its strikes)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str()
+      ->needs(rounds_opt);
   strike->needs(params);
   params->needs(strike);
+  practice->needs(strike);
+  rounds_opt->needs(strike)->excludes(practice);
   AddCommonOptions(*sub, args->common);
   sub->callback([args, &runner] {
     runner = [args]() -> int {
@@ -116,7 +146,38 @@ void RegisterSimulate(CLI::App& app, Runner& runner) {
           s = ClosedLoopStriker::Create(folder->runtime, model);
         }
         if (!s) return Fail("simulate", Error{args->params + ": " + s.error().message});
+        if (args->practice_rounds > 0) {
+          if (args->render != "none" || args->boards.pairs > 0 || args->boards.world_board)
+            return Fail("simulate", Error{"--practice-rounds runs the closed loop only (no --render, --chessboards)"});
+          PracticeOptions po;
+          po.rounds = args->practice_rounds;
+          po.round_throws = args->throws > 0 ? args->throws : 150;
+          po.eval_throws = args->eval_throws;
+          po.seed = args->seed >= 0 ? static_cast<std::uint64_t>(args->seed) : scenario->seed;
+          po.eval_seed = args->eval_seed >= 0 ? static_cast<std::uint64_t>(args->eval_seed) : po.seed + 1000;
+          po.learning.explore_budget = args->explore_budget;
+          po.truth_error = stand_in;
+          po.errors = folder->strike.errors;
+          po.out_dir = args->out;
+          po.command_line = CommandLine();
+          const bool quiet = args->common.quiet;
+          po.progress = [quiet](const std::string& line) {
+            if (!quiet) std::cerr << "simulate: " << line << std::endl;
+          };
+          auto rounds = RunPracticeRounds(*scenario, folder->runtime, model, po);
+          if (!rounds) return Fail("simulate", Error{args->out + ": " + rounds.error().message});
+          if (Status st = WritePracticeReport(args->out, *rounds, CommandLine()); !st) return Fail("simulate", st.error());
+          std::cout << rounds->BriefReport() << "\n" << rounds->Markdown();
+          std::cout << "wrote: " << JoinPath(args->out, "practice.md") << " " << JoinPath(args->out, "practice.png") << " "
+                    << JoinPath(args->out, "round-*") << std::endl;
+          return kExitOk;
+        }
         striker = std::make_unique<ClosedLoopStriker>(std::move(*s));
+        if (!args->practice.empty()) {
+          auto plan = LoadPracticePlan(args->practice);
+          if (!plan) return Fail("simulate", plan.error());
+          striker->SetPractice(*plan);
+        }
       }
       SimulationOptions opt;
       opt.out_dir = args->out;

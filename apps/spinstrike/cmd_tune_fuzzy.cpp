@@ -1,4 +1,5 @@
-// spinstrike tune-fuzzy — fit the tilt controllers' membership sets to ideal tilts.
+// spinstrike tune-fuzzy — fit the tilt controllers' membership sets to ideal tilts (truth), or
+// learn them from logged strike outcomes (--strikes).
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -9,6 +10,7 @@
 #include "spinstrike/io.hpp"
 #include "spinstrike/sim.hpp"
 #include "spinstrike/strike.hpp"
+#include "spinstrike/strike_learning.hpp"
 #include "spinstrike/tune.hpp"
 
 namespace spinstrike::cli {
@@ -49,8 +51,51 @@ Result<TuningInputs> MakeTuningInputs(const Dataset& ds, const std::string& regs
   });
 }
 
+// tune-fuzzy --strikes: the sets and the next practice round from logged strikes alone.
+int RunFromStrikes(const std::vector<std::string>& logs, const std::string& fuzzy_path, const std::string& robot_path,
+                   const std::string& out, const std::string& practice_out, const std::string& report,
+                   StrikeLearningOptions options, bool quiet) {
+  const char* cmd = "tune-fuzzy";
+  auto start = LoadFuzzyParams(fuzzy_path);
+  if (!start) return Fail(cmd, start.error());
+  auto robot = LoadRobotParams(robot_path);
+  if (!robot) return Fail(cmd, robot.error());
+  std::vector<StrikeOutcome> strikes;
+  StrikeLogSummary read;
+  for (const std::string& log : logs)
+    if (Status st = ReadStrikeOutcomes(log, &strikes, &read); !st) return Fail(cmd, st.error());
+  if (!quiet)
+    std::cerr << "tune-fuzzy: " << read.rows << " strikes read from " << logs.size() << " log(s): " << read.used
+              << " with the controller's inputs and tilt, " << read.unplanned << " without a plan, " << read.no_class
+              << " of class none\n";
+  auto summary = TuneFromStrikes(*start, strikes, *robot, options);
+  if (!summary) {
+    std::string files;
+    for (const std::string& log : logs) files += (files.empty() ? "" : ", ") + log;
+    return Fail(cmd, Error{files + ": " + summary.error().message});
+  }
+  std::vector<std::string> inputs = logs;
+  inputs.push_back(fuzzy_path);
+  inputs.push_back(robot_path);
+  if (Status st = SaveFuzzyParams(out, summary->tuned, CommandLine(), inputs); !st) return Fail(cmd, st.error());
+  if (Status st = SavePracticePlan(practice_out, summary->practice,
+                                   "tilt offsets of the next practice round (tune-fuzzy --strikes)", CommandLine(), inputs);
+      !st)
+    return Fail(cmd, st.error());
+  if (!report.empty())
+    if (Status st = WriteStrikeLearningReport(report, *summary, strikes, CommandLine()); !st) return Fail(cmd, st.error());
+  std::cout << summary->BriefReport() << "\n" << summary->FullReport();
+  std::cout << "wrote: " << out << " " << practice_out;
+  if (!report.empty()) std::cout << " " << JoinPath(report, "tune-fuzzy.md");
+  std::cout << std::endl;
+  return kExitOk;
+}
+
 void RegisterTuneFuzzy(CLI::App& app, Runner& runner) {
   struct Args {
+    std::vector<std::string> strikes;
+    std::string practice_out;
+    StrikeLearningOptions learning;
     std::string dataset, regressors, out, report, truth, scenario, strike;
     std::string predictor = "refined";
     std::string loss = "window";
@@ -71,11 +116,33 @@ void RegisterTuneFuzzy(CLI::App& app, Runner& runner) {
       "the dataset's columns vx_hit_cm_s..wz_hit_rad_s); Ceres fits the sets (rules unchanged) on a\n"
       "training split; held-out tilt error and strike success before/after are printed; --out gets the\n"
       "tuned fuzzy.yml with provenance, --report a Markdown report with plots.\n"
-      "Example: spinstrike tune-fuzzy --dataset out/dataset.csv --regressors out/regressors.yml --truth out/sim/truth.csv --out fuzzy.yml --report reports/tune");
-  sub->add_option("--dataset", args->dataset, "Dataset CSV (INTERFACES.md)")->required();
-  sub->add_option("--regressors", args->regressors,
-                  "regressors.yml: the controller inputs are the predicted z_hp (as the robot sees it)")
-      ->required();
+      "With --strikes CSV... instead (what a robot logs: strikes.csv of simulate --strike or the robot's own),\n"
+      "the sets are learned from the strike outcomes alone — no truth, no simulator: per spin class a model\n"
+      "of the verdict (net: face too closed, long: too open, ok inside) against the tilt used given the\n"
+      "controller's inputs z_hp and spin_per_s, whose window centre the sets are fitted to (--fuzzy: the\n"
+      "sets the strikes were made with or the last round's); --practice-out gets the next practice round's\n"
+      "tilt offsets, exploring where the model is unsure at a bounded cost (docs/strike-learning.md).\n"
+      "Example: spinstrike tune-fuzzy --dataset out/dataset.csv --regressors out/regressors.yml --truth out/sim/truth.csv --out fuzzy.yml --report reports/tune\n"
+      "Example: spinstrike tune-fuzzy --strikes round1/strikes.csv --fuzzy configs/fuzzy-default.yml --out round1/fuzzy.yml");
+  CLI::Option* dataset_opt = sub->add_option("--dataset", args->dataset, "Dataset CSV (INTERFACES.md)");
+  CLI::Option* regressors_opt = sub->add_option(
+      "--regressors", args->regressors, "regressors.yml: the controller inputs are the predicted z_hp (as the robot sees it)");
+  CLI::Option* strikes = sub->add_option("--strikes", args->strikes,
+                                         "Strikes CSV(s) to learn from (INTERFACES.md: z_hp, spin_per_s, tilt_deg, reason)");
+  strikes->excludes(dataset_opt)->excludes(regressors_opt);
+  sub->add_option("--practice-out", args->practice_out,
+                  "--strikes: the next practice round's tilt offsets (practice.yml; default: beside --out)");
+  sub->add_option("--explore-budget", args->learning.explore_budget,
+                  "--strikes: expected returns a practice round may give up for exploring (share of its strikes)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  sub->add_option("--explore-share", args->learning.explore_share_max, "--strikes: share of strikes explored at most")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  sub->add_option("--min-strikes", args->learning.min_strikes,
+                  "--strikes: strikes with a verdict on the tilt (ok, net, long) a class needs to be learned")
+      ->check(CLI::Range(3, 1000000))
+      ->capture_default_str();
   AddPredictorOption(*sub, args->predictor);
   sub->add_option("--out", args->out, "Tuned fuzzy.yml to write")->required();
   sub->add_option("--truth", args->truth, "truth.csv of spinstrike simulate (ball state at the plane per throw)");
@@ -106,6 +173,28 @@ void RegisterTuneFuzzy(CLI::App& app, Runner& runner) {
   sub->callback([args, &runner] {
     runner = [args]() -> int {
       const char* cmd = "tune-fuzzy";
+      if (!args->strikes.empty()) {
+        if (args->fuzzy.empty()) {
+          std::cerr << "spinstrike tune-fuzzy: error: --strikes needs --fuzzy: the sets the strikes were made with (or "
+                       "the last round's)\nRun with --help for more information.\n";
+          return kExitBadUsage;
+        }
+        if (Status s = DefaultToShipped(&args->robot, "robot.yml"); !s) return Fail(cmd, s.error());
+        if (args->practice_out.empty())
+          args->practice_out = JoinPath(std::filesystem::path(args->out).parent_path().string(), "practice.yml");
+        args->learning.sets.seed = static_cast<std::uint64_t>(args->seed);
+        args->learning.sets.max_iterations = args->tune.max_iterations;
+        args->learning.sets.prior_weight = args->tune.prior_weight;
+        args->learning.sets.dead_fraction = args->tune.dead_fraction;
+        TuneLossFromString(args->loss, &args->learning.sets.loss);
+        return RunFromStrikes(args->strikes, args->fuzzy, args->robot, args->out, args->practice_out, args->report,
+                              args->learning, args->common.quiet);
+      }
+      if (args->dataset.empty() || args->regressors.empty()) {
+        std::cerr << "spinstrike tune-fuzzy: error: expected --dataset and --regressors (tune to the truth's ideal tilts) "
+                     "or --strikes (learn from strike outcomes)\nRun with --help for more information.\n";
+        return kExitBadUsage;
+      }
       auto dataset = ReadDataset(args->dataset);
       if (!dataset) return Fail(cmd, dataset.error());
       auto regs = LoadRegressors(args->regressors);

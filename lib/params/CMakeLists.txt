@@ -3,7 +3,8 @@
 # (FileStorage) and calib3d (stereo.yml's derived keys) on top of the runtime's value types;
 # no optimiser. Installed with the runtime: a robot program loads its folder with it.
 add_library(spinstrike_params src/stereo_file.cpp src/stereo_geometry.cpp src/regressors_file.cpp
-  src/fuzzy_file.cpp src/robot_file.cpp src/strike_file.cpp src/extract_file.cpp src/folder.cpp src/rig_file.cpp)
+  src/fuzzy_file.cpp src/robot_file.cpp src/strike_file.cpp src/extract_file.cpp src/folder.cpp src/rig_file.cpp
+  src/practice_file.cpp)
 add_library(spinstrike::params ALIAS spinstrike_params)
 target_include_directories(spinstrike_params PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

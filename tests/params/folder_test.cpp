@@ -141,7 +141,7 @@ TEST(ParamFolder, TheListOfFilesIsTheOneTheDocsName) {
   std::vector<std::string> names;
   for (const ParamFileInfo& f : ParamFolderFiles()) names.push_back(f.name);
   EXPECT_EQ(names, (std::vector<std::string>{"stereo.yml", "regressors.yml", "fuzzy.yml", "robot.yml", "extract.yml",
-                                             "strike.yml", "rig.yml"}));
+                                             "strike.yml", "rig.yml", "practice.yml"}));
 }
 
 }  // namespace

@@ -127,6 +127,34 @@ TEST(Controller, PlanSpinEqualsClassifySpinOnTheSamePoints) {
   }
 }
 
+// Practice rounds: the offset of the plan's class is added to its fuzzy tilt (within the
+// robot's tilt limits), the other class's offset is not used, Reset keeps the setting, and
+// 0, 0 is play again.
+TEST(Controller, APracticeOffsetIsAddedToTheTiltOfItsClassWithinTheLimits) {
+  const RuntimeParams params = DefaultParams();
+  auto c = Controller::Create(params);
+  ASSERT_TRUE(c.ok()) << c.error().message;
+  const Flight flight = MakeFlight(params, 0.0, 150.0);
+  std::vector<WorldPoint> pts;
+  for (const Frame& f : flight.frames) pts.push_back({f.t_ms, f.x_cm, f.y_cm, f.z_cm});
+  const ThrowDecision play = (*c)->Decide(pts.data(), static_cast<int>(pts.size()));
+  ASSERT_TRUE(play.planned && play.last.ok);
+  ASSERT_EQ(play.last.plan_spin, SpinClass::kTop);
+  EXPECT_EQ(play.last.tilt_offset_deg, 0.0);
+  (*c)->SetPracticeTiltOffsets(4.0, -30.0);
+  const ThrowDecision practice = (*c)->Decide(pts.data(), static_cast<int>(pts.size()));
+  ASSERT_TRUE(practice.last.ok);
+  EXPECT_EQ(practice.last.tilt_offset_deg, 4.0);
+  EXPECT_NEAR(practice.last.tilt_deg, play.last.tilt_deg + 4.0, 1e-9);
+  EXPECT_NEAR(practice.last.plan.tilt_deg, practice.last.tilt_deg, 1e-9) << "the arm gets the offset tilt";
+  (*c)->SetPracticeTiltOffsets(200.0, std::nan(""));
+  const ThrowDecision clamped = (*c)->Decide(pts.data(), static_cast<int>(pts.size()));
+  EXPECT_EQ(clamped.last.tilt_deg, params.robot.tilt_max_deg);
+  (*c)->SetPracticeTiltOffsets(0.0, 0.0);
+  const ThrowDecision again = (*c)->Decide(pts.data(), static_cast<int>(pts.size()));
+  EXPECT_EQ(again.last.tilt_deg, play.last.tilt_deg);
+}
+
 // Stereo pixel frames: the flight projected into the paper rig's two cameras (lib/sim's
 // camera model with its distortion) and fed as pixels gives the command of the same flight
 // fed as the triangulated 3-D points (one code path), close to the 3-D truth; a camera

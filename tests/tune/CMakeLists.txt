@@ -7,3 +7,6 @@ spinstrike_test(tune_cli_test SOURCES tune_cli_test.cpp
 spinstrike_test(tune_table5_test SOURCES table5_test.cpp
   LIBS spinstrike_tune spinstrike_closed_loop spinstrike_sim spinstrike_io spinstrike_fuzzy_io spinstrike_params
   LABELS slow)
+# tune-fuzzy --strikes: verdicts from known windows learned back; strike logs read or refused.
+spinstrike_test(strike_learning_test SOURCES strike_learning_test.cpp
+  LIBS spinstrike_tune spinstrike_sim spinstrike_params)

@@ -190,13 +190,21 @@ StrikeModel ClosedLoopStriker::ModelFor(const SimulatedThrow& ball) const {
   return m;
 }
 
+void ClosedLoopStriker::SetPractice(const PracticePlan& plan) {
+  practice_ = plan;
+  practice_count_[0] = practice_count_[1] = 0;
+}
+
 const StrikeRecord& ClosedLoopStriker::Strike(const SimulatedThrow& ball, const std::vector<WorldPoint>& observed) {
   StrikeRecord r;
   r.throw_id = ball.index;
   r.spin = ToString(ball.spin);
   r.launch_deg = ball.launch_deg;
   StrikeCommand& c = r.command;
+  const double offset_top = practice_.Offset(SpinClass::kTop, practice_count_[0]);
+  const double offset_back = practice_.Offset(SpinClass::kBack, practice_count_[1]);
   if (controller_) {
+    controller_->SetPracticeTiltOffsets(offset_top, offset_back);
     // The robot's decision path on what the rig saw.
     // Every plan the arm receives until the command is final (it acts on no later one).
     std::vector<ArmTarget> sent;
@@ -221,11 +229,14 @@ const StrikeRecord& ClosedLoopStriker::Strike(const SimulatedThrow& ball, const 
       c.t11_ms = p.t_origin_ms;
       c.spin = c.plan_spin = p.spin;
       c.primary = c.refined = Prediction{true, p.x_hp_cm, p.z_hp_cm, p.t_h_ms};
-      PlanTiltAndSwing(tilt_, params_.robot, c.refined, p.t_origin_ms + p.t_h_ms, p.spin_per_s, p.t_origin_ms, &c);
+      PlanTiltAndSwing(tilt_, params_.robot, c.refined, p.t_origin_ms + p.t_h_ms, p.spin_per_s, p.t_origin_ms,
+                       p.spin == SpinClass::kTop ? offset_top : offset_back, &c);
       c.committed = true;
       if (c.ok) r.arm = ExecuteOnArm(params_.robot, {{c.t_planned_ms, c.plan}});
     }
   }
+  if (r.planned && c.tilt_status == TiltStatus::kOk && c.plan_spin != SpinClass::kNone)
+    ++practice_count_[c.plan_spin == SpinClass::kTop ? 0 : 1];
   const FlightEvent* plane = ball.plane();
   if (r.planned) {
     const Prediction& aim = c.refined;
@@ -252,7 +263,8 @@ Status ClosedLoopStriker::WriteCsv(const std::string& path) const {
   auto csv = CsvWriter::Open(path, {"throw", "spin", "launch_deg", "success", "reason", "contact_err_cm", "t_err_ms",
                                     "land_x_cm", "land_y_cm", "z_hp", "spin_per_s", "tilt_deg", "x_hp", "t_h_ms",
                                     "spin_pred", "plan_spin", "spin_from_physics", "t11_ms", "t_contact_ms",
-                                    "swing_start_ms", "replans", "plan_status", "swing_late_ms", "posture_gap_cm"},
+                                    "swing_start_ms", "replans", "plan_status", "swing_late_ms", "posture_gap_cm",
+                                    "tilt_offset_deg"},
                              17);
   if (!csv) return csv.error();
   for (const StrikeRecord& r : records_) {
@@ -265,7 +277,7 @@ Status ClosedLoopStriker::WriteCsv(const std::string& path) const {
               aimed ? c.refined.t_h_ms : kNaN, r.planned ? ToString(c.spin) : "", r.planned ? ToString(c.plan_spin) : "",
               r.planned ? (c.spin_from_physics ? 1 : 0) : 0, r.planned ? c.t11_ms : kNaN, aimed ? c.t_contact_ms : kNaN,
               c.ok ? c.plan.swing_start_ms : kNaN, c.replans, r.plan_status, c.ok ? r.arm.late_ms : kNaN,
-              c.ok ? r.arm.posture_gap_cm : kNaN});
+              c.ok ? r.arm.posture_gap_cm : kNaN, tilted ? c.tilt_offset_deg : kNaN});
   }
   return csv->Commit();
 }

@@ -16,6 +16,8 @@ const std::vector<ParamFileInfo>& ParamFolderFiles() {
       {ParamFileKind::kExtract, "extract.yml", "the extract-dataset settings the dataset was made with"},
       {ParamFileKind::kStrike, "strike.yml", "racket model and ideal-tilt aim of the strike judge"},
       {ParamFileKind::kRig, "rig.yml", "free-running cameras (import-rig, extract-dataset --rig-out): camera detections"},
+      {ParamFileKind::kPractice, "practice.yml",
+       "tilt offsets of the next practice round (tune-fuzzy --strikes); used only when asked (simulate --practice)"},
   };
   return files;
 }
@@ -97,6 +99,10 @@ Result<ParamFolder> LoadParamFolder(const std::string& dir, const std::set<Param
   if (out.Has(ParamFileKind::kRig)) {
     if (auto r = LoadRig(path(ParamFileKind::kRig))) rt.rig = r->rig;
     else problems.push_back(r.error().message);
+  }
+  if (out.Has(ParamFileKind::kPractice)) {
+    if (auto p = LoadPracticePlan(path(ParamFileKind::kPractice))) out.practice = *p;
+    else problems.push_back(p.error().message);
   }
   if (out.Has(ParamFileKind::kStrike)) {
     if (auto s = LoadStrikeParams(path(ParamFileKind::kStrike))) out.strike = *s;

@@ -159,7 +159,8 @@ std::string UsePredictor(StrikePredictor predictor, RuntimeParams* params) {
 }
 
 void PlanTiltAndSwing(const TiltController& tilt, const RobotParams& robot, const Prediction& prediction,
-                      double t_contact_ms, double spin_per_s, double t_now_ms, StrikeCommand* c) noexcept {
+                      double t_contact_ms, double spin_per_s, double t_now_ms, double tilt_offset_deg,
+                      StrikeCommand* c) noexcept {
   c->t_contact_ms = t_contact_ms;
   c->t_planned_ms = t_now_ms;
   c->tilt_z_cm = prediction.z_hp_cm;
@@ -170,12 +171,18 @@ void PlanTiltAndSwing(const TiltController& tilt, const RobotParams& robot, cons
     c->ok = false;
     return;
   }
-  c->tilt_deg = t.tilt_deg;
+  c->tilt_offset_deg = std::isfinite(tilt_offset_deg) ? tilt_offset_deg : 0.0;
+  c->tilt_deg = std::clamp(t.tilt_deg + c->tilt_offset_deg, robot.tilt_min_deg, robot.tilt_max_deg);
   // PlanStrike's time origin is the planning frame (its latency check counts from it).
   c->plan = PlanStrike(robot, prediction.x_hp_cm, prediction.z_hp_cm, t_contact_ms - t_now_ms, c->tilt_deg);
   c->plan.t_h_ms += t_now_ms;
   c->plan.swing_start_ms += t_now_ms;
   c->ok = c->plan.status == KinematicsStatus::kOk;
+}
+
+void Controller::SetPracticeTiltOffsets(double top_deg, double back_deg) noexcept {
+  practice_top_deg_ = std::isfinite(top_deg) ? top_deg : 0.0;
+  practice_back_deg_ = std::isfinite(back_deg) ? back_deg : 0.0;
 }
 
 bool NextFrameTooLate(const RobotParams& robot, double swing_lead_ms, double t_contact_ms, double t_now_ms,
@@ -287,7 +294,8 @@ void Controller::Reclassify(int n_pre) noexcept {
   const Prediction& aim = use_refined ? command_.refined : command_.primary;
   if (aim.ok)
     PlanTiltAndSwing(tilt_, params_.robot, aim, command_.t11_ms + aim.t_h_ms, command_.spin_az_vy_per_s,
-                     track_[static_cast<size_t>(std::min(n_, kMaxTrack) - 1)].t_ms, &command_);
+                     track_[static_cast<size_t>(std::min(n_, kMaxTrack) - 1)].t_ms,
+                     PracticeOffset(command_.plan_spin), &command_);
   else
     command_.ok = false;
   KeepSentPlan(previous);
@@ -355,7 +363,7 @@ void Controller::Append(const WorldPoint& p) noexcept {
     command_.t_latest_ms = u.t_latest_ms;
     // Re-plan the joints for the refined contact (same tilt law, new z_hp).
     PlanTiltAndSwing(tilt_, params_.robot, u.prediction, u.t_contact_ms, command_.spin_az_vy_per_s, p.t_ms,
-                     &command_);
+                     PracticeOffset(command_.plan_spin), &command_);
     if (KeepSentPlan(previous)) return;
     events_ |= kEventRefined;
     if (u.committed || late_next()) Commit();
@@ -538,7 +546,8 @@ StrikeCommand Controller::Plan(const WorldPoint* pts, int count, FeatureVector* 
   Predict(decided ? c.spin : PhysicsSpinClass(ph, regs), !decided, *x, &c);
   c.refined = c.primary;
   if (!c.primary.ok) return c;
-  PlanTiltAndSwing(tilt_, params_.robot, c.primary, c.t11_ms + c.primary.t_h_ms, f.az_vy11, c.t11_ms, &c);
+  PlanTiltAndSwing(tilt_, params_.robot, c.primary, c.t11_ms + c.primary.t_h_ms, f.az_vy11, c.t11_ms,
+                   PracticeOffset(c.plan_spin), &c);
   return c;
 }
 

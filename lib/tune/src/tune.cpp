@@ -16,6 +16,7 @@ namespace spinstrike {
 namespace {
 
 constexpr int kGaps = 9;  // a 5-set Ruspini partition has 8 interior break points
+constexpr double kMinGapShare = 1e-4;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::string Fmt(double v, int decimals) {
@@ -47,7 +48,8 @@ std::array<double, kGaps> StartLogits(const FuzzyVariable& v) {
   const double floor = 1e-3 * (v.max - v.min);
   for (int i = 0; i < kGaps; ++i) {
     const double g = std::max(floor, p[static_cast<size_t>(i + 1)] - p[static_cast<size_t>(i)]);
-    theta[static_cast<size_t>(i)] = std::log(g / (v.max - v.min));
+    // ApplyLogits' inverse: share = kMinGapShare + (1 - 9 kMinGapShare) softmax.
+    theta[static_cast<size_t>(i)] = std::log((g / (v.max - v.min) - kMinGapShare) / (1.0 - kGaps * kMinGapShare));
   }
   return theta;
 }
@@ -58,9 +60,12 @@ void ApplyLogits(const double* theta, bool descending, FuzzyVariable& v) {
   for (int i = 1; i < kGaps; ++i) m = std::max(m, theta[i]);
   double e[kGaps], sum = 0.0;
   for (int i = 0; i < kGaps; ++i) sum += (e[i] = std::exp(theta[i] - m));
+  // Every gap keeps a sliver (kMinGapShare of the universe): no set ever collapses to an
+  // empty support, however far a step or a restart pushes a logit.
   double p[kGaps + 1];
   p[0] = v.min;
-  for (int i = 0; i < kGaps; ++i) p[i + 1] = std::min(v.max, p[i] + (v.max - v.min) * e[i] / sum);
+  for (int i = 0; i < kGaps; ++i)
+    p[i + 1] = std::min(v.max, p[i] + (v.max - v.min) * (kMinGapShare + (1.0 - kGaps * kMinGapShare) * e[i] / sum));
   p[kGaps] = v.max;
   std::array<MembershipSet, kFuzzySets> u;
   u[0] = {v.min, v.min, p[1], p[2]};
@@ -307,6 +312,139 @@ Violations TuneOptions::Validate() const {
   return out;
 }
 
+Result<FuzzyParams> FitFuzzySets(const FuzzyParams& start, const std::vector<TiltTarget>& targets,
+                                 const RobotParams& robot, const TuneOptions& opt, SetFitReport* report) {
+  if (Violations v = opt.Validate(); !v.empty()) return ViolationError("tune options", v);
+  if (Violations v = start.Validate(); !v.empty()) return ViolationError("start fuzzy sets", v);
+  for (const TiltTarget& t : targets)
+    if (!std::isfinite(t.z_hp_cm) || !std::isfinite(t.spin_per_s) || !std::isfinite(t.tilt_deg))
+      return Error{"a tilt target is not finite (z_hp, spin_per_s, tilt)"};
+
+  // Start point: output universes widened to reach the target tilts.
+  FuzzyParams base = start;
+  for (SpinClass c : {SpinClass::kTop, SpinClass::kBack}) {
+    double lo = 1e300, hi = -1e300;
+    for (const TiltTarget& t : targets)
+      if (t.spin == c) {
+        lo = std::min(lo, t.tilt_deg - opt.output_margin_deg);
+        hi = std::max(hi, t.tilt_deg + opt.output_margin_deg);
+      }
+    if (lo <= hi) WidenOutput(base.For(c).tilt_deg, lo, hi, robot);
+  }
+  Blocks b;
+  b.desc_z = Descending(base.z_hp_cm);
+  b.desc_ts = Descending(base.top.spin_per_s);
+  b.desc_tt = Descending(base.top.tilt_deg);
+  b.desc_bs = Descending(base.back.spin_per_s);
+  b.desc_bt = Descending(base.back.tilt_deg);
+  b.z = StartLogits(base.z_hp_cm);
+  b.top_spin = StartLogits(base.top.spin_per_s);
+  b.top_tilt = StartLogits(base.top.tilt_deg);
+  b.back_spin = StartLogits(base.back.spin_per_s);
+  b.back_tilt = StartLogits(base.back.tilt_deg);
+  const Blocks b0 = b;
+
+  // Margin loss: each target's residual in units of its half window, rescaled by the
+  // median half width (a floor of 0.1 deg keeps a sliver window from dominating).
+  auto half = [](const TiltTarget& t) {
+    return std::isfinite(t.half_window_deg) ? std::max(0.1, t.half_window_deg) : kNaN;
+  };
+  double median_half = kNaN;
+  if (opt.loss != TuneLoss::kTilt) {
+    std::vector<double> h;
+    for (const TiltTarget& t : targets)
+      if (std::isfinite(half(t))) h.push_back(half(t));
+    if (h.empty()) return Error{"--loss margin needs the success windows of the training throws"};
+    std::nth_element(h.begin(), h.begin() + static_cast<long>(h.size() / 2), h.end());
+    median_half = h[h.size() / 2];
+  }
+
+  // One Ceres solve; `dead_fraction` > 0: the window loss's dead zone, that share of each
+  // target's half window.
+  ceres::Solver::Summary cs;
+  auto solve = [&](double dead_fraction) {
+    ceres::Problem problem;
+    for (const TiltTarget& t : targets) {
+      double scale = 1.0, dead = 0.0;
+      if (opt.loss != TuneLoss::kTilt && std::isfinite(half(t))) scale = median_half / half(t);
+      if (dead_fraction > 0.0 && std::isfinite(half(t))) dead = dead_fraction * half(t);
+      auto* cost = new ceres::DynamicNumericDiffCostFunction<TiltResidual, ceres::CENTRAL>(
+          new TiltResidual{&base, &b, t.spin, t.z_hp_cm, t.spin_per_s, t.tilt_deg, scale, dead});
+      for (int k = 0; k < 3; ++k) cost->AddParameterBlock(kGaps);
+      cost->SetNumResiduals(1);
+      const bool top = t.spin == SpinClass::kTop;
+      problem.AddResidualBlock(cost, new ceres::HuberLoss(opt.huber_deg),
+                               {b.z.data(), top ? b.top_spin.data() : b.back_spin.data(),
+                                top ? b.top_tilt.data() : b.back_tilt.data()});
+    }
+    if (opt.prior_weight > 0.0) {
+      const Eigen::MatrixXd A = opt.prior_weight * Eigen::MatrixXd::Identity(kGaps, kGaps);
+      for (auto [block, block0] : {std::pair{b.z.data(), b0.z.data()}, {b.top_spin.data(), b0.top_spin.data()},
+                                   {b.top_tilt.data(), b0.top_tilt.data()}, {b.back_spin.data(), b0.back_spin.data()},
+                                   {b.back_tilt.data(), b0.back_tilt.data()}}) {
+        const Eigen::VectorXd mean = Eigen::Map<const Eigen::VectorXd>(block0, kGaps);
+        problem.AddResidualBlock(new ceres::NormalPrior(A, mean), nullptr, block);
+      }
+    }
+    // A block no target reaches (a class without targets) is held by its prior alone.
+    ceres::Solver::Options so;
+    so.linear_solver_type = ceres::DENSE_QR;
+    so.max_num_iterations = opt.max_iterations;
+    so.logging_type = ceres::SILENT;
+    so.num_threads = 1;
+    ceres::Solve(so, &problem, &cs);
+    return cs.termination_type != ceres::FAILURE;
+  };
+  double margin_from_start = kNaN, margin_best = kNaN;
+  // The margin stage from the start sets and from `restarts` seeded perturbations of them
+  // (each logit + N(0, 0.5)), keeping the lowest training cost: the loss has local optima, and
+  // which one a single start lands in turned on small changes of the inputs (a refined
+  // predictor 0.05 cm more accurate moved the tuned topspin held-out success from 94 % to
+  // 85 %, margin-stage cost 1256 -> 1813; docs/fuzzy.md).
+  {
+    std::mt19937_64 rng(opt.seed * 7919ULL + 17ULL);
+    std::normal_distribution<double> jitter(0.0, 0.5);
+    Blocks best = b0;
+    ceres::Solver::Summary best_cs;
+    double best_cost = std::numeric_limits<double>::infinity();
+    for (int r = 0; r <= opt.restarts; ++r) {
+      b = b0;
+      if (r > 0)
+        for (auto* block : {&b.z, &b.top_spin, &b.top_tilt, &b.back_spin, &b.back_tilt})
+          for (double& v : *block) v += jitter(rng);
+      if (!solve(0.0)) {
+        if (r == 0) return Error{"Ceres failed: " + cs.message};
+        continue;  // a perturbed start Ceres cannot begin from: the other starts remain
+      }
+      if (r == 0) margin_from_start = cs.final_cost;
+      if (cs.final_cost < best_cost) {
+        best_cost = cs.final_cost;
+        best = b;
+        best_cs = cs;
+      }
+    }
+    b = best;
+    cs = best_cs;
+    margin_best = best_cost;
+  }
+  std::string stage1;
+  if (opt.loss == TuneLoss::kWindow) {
+    stage1 = cs.BriefReport();
+    if (!solve(opt.dead_fraction)) return Error{"Ceres failed (window stage): " + cs.message};
+  }
+  FuzzyParams tuned = ParamsFrom(base, b.z.data(), b.top_spin.data(), b.top_tilt.data(), SpinClass::kTop, b);
+  tuned = ParamsFrom(tuned, b.z.data(), b.back_spin.data(), b.back_tilt.data(), SpinClass::kBack, b);
+  if (report != nullptr) {
+    report->solver_report =
+        stage1.empty() ? cs.BriefReport() : "margin stage: " + stage1 + "; window stage: " + cs.BriefReport();
+    report->iterations = static_cast<int>(cs.iterations.size());
+    report->margin_cost = margin_best;
+    report->margin_cost_from_start = margin_from_start;
+  }
+  if (Violations v = tuned.Validate(); !v.empty()) return ViolationError("tuned sets", v);
+  return tuned;
+}
+
 Result<TuneSummary> TuneFuzzy(const FuzzyParams& start, std::vector<TuningSample>& samples, const StrikeModel& model,
                               const RobotParams& robot, const TuneOptions& opt) {
   if (Violations v = opt.Validate(); !v.empty()) return ViolationError("tune options", v);
@@ -324,127 +462,21 @@ Result<TuneSummary> TuneFuzzy(const FuzzyParams& start, std::vector<TuningSample
       return Error{std::string("only ") + std::to_string(train) + " training and " + std::to_string(held) +
                    " held-out " + ToString(c) + "spin throws with an ideal tilt; at least 5 and 1 are needed"};
   }
-
-  // Start point: output universes widened to reach the training ideal tilts.
-  FuzzyParams base = start;
-  for (SpinClass c : {SpinClass::kTop, SpinClass::kBack}) {
-    double lo = 1e300, hi = -1e300;
-    for (const auto& s : samples)
-      if (s.spin == c && !s.held_out) {
-        lo = std::min(lo, s.ideal_tilt_deg - opt.output_margin_deg);
-        hi = std::max(hi, s.ideal_tilt_deg + opt.output_margin_deg);
-      }
-    WidenOutput(base.For(c).tilt_deg, lo, hi, robot);
-  }
-  Blocks b;
-  b.desc_z = Descending(base.z_hp_cm);
-  b.desc_ts = Descending(base.top.spin_per_s);
-  b.desc_tt = Descending(base.top.tilt_deg);
-  b.desc_bs = Descending(base.back.spin_per_s);
-  b.desc_bt = Descending(base.back.tilt_deg);
-  b.z = StartLogits(base.z_hp_cm);
-  b.top_spin = StartLogits(base.top.spin_per_s);
-  b.top_tilt = StartLogits(base.top.tilt_deg);
-  b.back_spin = StartLogits(base.back.spin_per_s);
-  b.back_tilt = StartLogits(base.back.tilt_deg);
-  const Blocks b0 = b;
-
-  // Margin loss: each throw's residual in units of its half window, rescaled by the
-  // median half width (a floor of 0.1 deg keeps a sliver window from dominating).
-  auto half = [](const TuningSample& s) {
-    const double h = 0.5 * (s.window_hi_deg - s.window_lo_deg);
-    return std::isfinite(h) ? std::max(0.1, h) : kNaN;
-  };
-  double median_half = kNaN;
-  if (opt.loss != TuneLoss::kTilt) {
-    std::vector<double> h;
-    for (const auto& s : samples)
-      if (!s.held_out && std::isfinite(half(s))) h.push_back(half(s));
-    if (h.empty()) return Error{"--loss margin needs the success windows of the training throws"};
-    std::nth_element(h.begin(), h.begin() + static_cast<long>(h.size() / 2), h.end());
-    median_half = h[h.size() / 2];
-  }
-
-  // One Ceres solve; `dead_fraction` > 0: the window loss's dead zone, that share of each
-  // throw's half window.
-  ceres::Solver::Summary cs;
-  auto solve = [&](double dead_fraction) {
-  ceres::Problem problem;
-  for (const auto& s : samples) {
-    if (s.held_out) continue;
-    double scale = 1.0, dead = 0.0;
-    if (opt.loss != TuneLoss::kTilt && std::isfinite(half(s))) scale = median_half / half(s);
-    if (dead_fraction > 0.0 && std::isfinite(half(s))) dead = dead_fraction * half(s);
-    auto* cost = new ceres::DynamicNumericDiffCostFunction<TiltResidual, ceres::CENTRAL>(
-        new TiltResidual{&base, &b, s.spin, s.z_hp_cm, s.spin_per_s, s.ideal_tilt_deg, scale, dead});
-    for (int k = 0; k < 3; ++k) cost->AddParameterBlock(kGaps);
-    cost->SetNumResiduals(1);
-    const bool top = s.spin == SpinClass::kTop;
-    problem.AddResidualBlock(cost, new ceres::HuberLoss(opt.huber_deg),
-                             {b.z.data(), top ? b.top_spin.data() : b.back_spin.data(),
-                              top ? b.top_tilt.data() : b.back_tilt.data()});
-  }
-  if (opt.prior_weight > 0.0) {
-    const Eigen::MatrixXd A = opt.prior_weight * Eigen::MatrixXd::Identity(kGaps, kGaps);
-    for (auto [block, block0] : {std::pair{b.z.data(), b0.z.data()}, {b.top_spin.data(), b0.top_spin.data()},
-                                 {b.top_tilt.data(), b0.top_tilt.data()}, {b.back_spin.data(), b0.back_spin.data()},
-                                 {b.back_tilt.data(), b0.back_tilt.data()}}) {
-      const Eigen::VectorXd mean = Eigen::Map<const Eigen::VectorXd>(block0, kGaps);
-      problem.AddResidualBlock(new ceres::NormalPrior(A, mean), nullptr, block);
-    }
-  }
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = opt.max_iterations;
-  so.logging_type = ceres::SILENT;
-  so.num_threads = 1;
-  ceres::Solve(so, &problem, &cs);
-  return cs.termination_type != ceres::FAILURE;
-  };
-  double margin_from_start = kNaN, margin_best = kNaN;
-  // The margin stage from the start sets and from `restarts` seeded perturbations of them
-  // (each logit + N(0, 0.5)), keeping the lowest training cost: the loss has local optima, and
-  // which one a single start lands in turned on small changes of the inputs (a refined
-  // predictor 0.05 cm more accurate moved the tuned topspin held-out success from 94 % to
-  // 85 %, margin-stage cost 1256 -> 1813; docs/fuzzy.md).
-  {
-    std::mt19937_64 rng(opt.seed * 7919ULL + 17ULL);
-    std::normal_distribution<double> jitter(0.0, 0.5);
-    Blocks best = b0;
-    ceres::Solver::Summary best_cs;
-    double best_cost = std::numeric_limits<double>::infinity();
-    margin_from_start = kNaN;
-    for (int r = 0; r <= opt.restarts; ++r) {
-      b = b0;
-      if (r > 0)
-        for (auto* block : {&b.z, &b.top_spin, &b.top_tilt, &b.back_spin, &b.back_tilt})
-          for (double& v : *block) v += jitter(rng);
-      if (!solve(0.0)) return Error{"Ceres failed: " + cs.message};
-      if (r == 0) margin_from_start = cs.final_cost;
-      if (cs.final_cost < best_cost) {
-        best_cost = cs.final_cost;
-        best = b;
-        best_cs = cs;
-      }
-    }
-    b = best;
-    cs = best_cs;
-    margin_best = best_cost;
-  }
-  std::string stage1;
-  if (opt.loss == TuneLoss::kWindow) {
-    stage1 = cs.BriefReport();
-    if (!solve(opt.dead_fraction)) return Error{"Ceres failed (window stage): " + cs.message};
-  }
+  std::vector<TiltTarget> targets;
+  for (const TuningSample& s : samples)
+    if (!s.held_out)
+      targets.push_back({s.spin, s.z_hp_cm, s.spin_per_s, s.ideal_tilt_deg, 0.5 * (s.window_hi_deg - s.window_lo_deg)});
+  SetFitReport fit;
+  auto tuned = FitFuzzySets(start, targets, robot, opt, &fit);
+  if (!tuned) return tuned.error();
 
   TuneSummary sum;
   sum.start = start;
-  sum.tuned = ParamsFrom(base, b.z.data(), b.top_spin.data(), b.top_tilt.data(), SpinClass::kTop, b);
-  sum.tuned = ParamsFrom(sum.tuned, b.z.data(), b.back_spin.data(), b.back_tilt.data(), SpinClass::kBack, b);
-  sum.solver_report = stage1.empty() ? cs.BriefReport() : "margin stage: " + stage1 + "; window stage: " + cs.BriefReport();
-  sum.iterations = static_cast<int>(cs.iterations.size());
-  sum.margin_cost = margin_best;
-  sum.margin_cost_from_start = margin_from_start;
+  sum.tuned = *tuned;
+  sum.solver_report = fit.solver_report;
+  sum.iterations = fit.iterations;
+  sum.margin_cost = fit.margin_cost;
+  sum.margin_cost_from_start = fit.margin_cost_from_start;
   auto before = TiltController::Create(start);
   auto after = TiltController::Create(sum.tuned);
   if (!before) return before.error();

@@ -2,6 +2,7 @@
 #include <cmath>
 
 #include "spinstrike/report.hpp"
+#include "spinstrike/strike_learning.hpp"
 #include "spinstrike/tune.hpp"
 
 namespace spinstrike {
@@ -57,6 +58,21 @@ report::Plot SurfacePlot(const std::string& title, SpinClass spin, const TiltCon
   return plot;
 }
 
+// A figure of a report and the writer of both tune-fuzzy reports: every plot as a PNG beside
+// tune-fuzzy.md, which links them in order.
+struct Fig {
+  std::string file, alt;
+  report::Plot plot;
+};
+
+Status WriteReport(const std::string& dir, const std::vector<Fig>& figs, report::Markdown& doc) {
+  for (const Fig& f : figs) {
+    if (Status st = report::WritePng(f.plot, JoinPath(dir, f.file)); !st) return st;
+    doc.Image(f.file, f.alt);
+  }
+  return doc.Write(JoinPath(dir, "tune-fuzzy.md"));
+}
+
 }  // namespace
 
 Status WriteTuneReport(const std::string& dir, const TuneSummary& sum, const std::vector<TuningSample>& samples,
@@ -78,10 +94,6 @@ Status WriteTuneReport(const std::string& dir, const TuneSummary& sum, const std
       "(prediction errors excluded, so this isolates the racket angle).");
   doc.Paragraph(sum.FullReport());
 
-  struct Fig {
-    std::string file, alt;
-    report::Plot plot;
-  };
   std::vector<Fig> figs;
   figs.push_back({"membership_z_hp.png", "z_hp sets",
                   MembershipPlot("z_hp sets (shared)", "z_hp (cm)", sum.start.z_hp_cm, sum.tuned.z_hp_cm)});
@@ -129,11 +141,76 @@ Status WriteTuneReport(const std::string& dir, const TuneSummary& sum, const std
       figs.push_back({"ideal_" + n + ".png", n + " ideal tilts", ideal});
     }
   }
-  for (const Fig& f : figs) {
-    if (Status st = report::WritePng(f.plot, JoinPath(dir, f.file)); !st) return st;
-    doc.Image(f.file, f.alt);
+  return WriteReport(dir, figs, doc);
+}
+
+Status WriteStrikeLearningReport(const std::string& dir, const StrikeLearningSummary& sum,
+                                 const std::vector<StrikeOutcome>& strikes, const std::string& command) {
+  if (Status st = EnsureDirectory(dir); !st) return st;
+  auto before = TiltController::Create(sum.start);
+  auto after = TiltController::Create(sum.tuned);
+  if (!before) return before.error();
+  if (!after) return after.error();
+  report::Markdown doc;
+  doc.Heading(1, "Fuzzy tilt tuning from strike outcomes");
+  doc.Paragraph("Command: `" + command + "`");
+  doc.Paragraph(sum.BriefReport() + ".");
+  doc.Paragraph(
+      "No truth: per spin class, an ordered-logit model of the verdicts (net = face too closed, long = too open, ok "
+      "inside) against the tilt used, given the controller's inputs; its window centre is fitted to the sets "
+      "(docs/strike-learning.md). Expected success: the model's probability of a return at the logged inputs. The "
+      "next round's practice offsets are in the practice plan (practice.yml).");
+  doc.Paragraph(sum.FullReport());
+  std::vector<Fig> figs;
+  figs.push_back({"membership_z_hp.png", "z_hp sets",
+                  MembershipPlot("z_hp sets (shared)", "z_hp (cm)", sum.start.z_hp_cm, sum.tuned.z_hp_cm)});
+  for (SpinClass c : {SpinClass::kTop, SpinClass::kBack}) {
+    const ClassLearning& L = c == SpinClass::kTop ? sum.top : sum.back;
+    if (!L.learned) continue;
+    const std::string n = c == SpinClass::kTop ? "topspin" : "backspin";
+    report::Plot v;
+    v.title = n + ": verdicts against the learned window (tilt - centre)";
+    v.x_label = "z_hp (cm)";
+    v.y_label = "tilt - learned centre (deg)";
+    report::Series ok, net, lng, tuned, lo, hi;
+    ok.label = "ok";
+    net.label = "net";
+    lng.label = "long";
+    tuned.label = "tuned sets";
+    for (report::Series* p : {&ok, &net, &lng, &tuned}) p->style = report::Series::Style::kPoints;
+    ok.color = 2, net.color = 0, lng.color = 1, tuned.color = 4;
+    double z_lo = 1e300, z_hi = -1e300;
+    for (const StrikeOutcome& s : strikes) {
+      if (s.spin != c) continue;
+      const double mu = L.model.Centre(s.z_hp_cm, s.spin_per_s);
+      report::Series* to = s.reason == StrikeReason::kOk ? &ok : s.reason == StrikeReason::kNet ? &net
+                           : s.reason == StrikeReason::kLong ? &lng : nullptr;
+      if (to != nullptr) {
+        to->x.push_back(s.z_hp_cm);
+        to->y.push_back(s.tilt_deg - mu);
+      }
+      tuned.x.push_back(s.z_hp_cm);
+      tuned.y.push_back(after->Evaluate(c, s.z_hp_cm, s.spin_per_s).tilt_deg - mu);
+      z_lo = std::min(z_lo, s.z_hp_cm);
+      z_hi = std::max(z_hi, s.z_hp_cm);
+    }
+    lo.label = "window edges +-h";
+    lo.color = hi.color = 3;
+    lo.x = hi.x = {z_lo, z_hi};
+    lo.y = {-L.model.half_width_deg, -L.model.half_width_deg};
+    hi.y = {L.model.half_width_deg, L.model.half_width_deg};
+    for (report::Series* p : {&ok, &net, &lng, &tuned, &lo, &hi})
+      if (!p->x.empty()) v.series.push_back(*p);
+    figs.push_back({"verdicts_" + n + ".png", n + " verdicts", v});
+    figs.push_back({"membership_" + n + "_spin.png", n + " spin sets",
+                    MembershipPlot(n + " spin sets", "|a_z/v_y| (1/s)", sum.start.For(c).spin_per_s,
+                                   sum.tuned.For(c).spin_per_s)});
+    figs.push_back({"membership_" + n + "_tilt.png", n + " tilt sets",
+                    MembershipPlot(n + " tilt sets", "tilt (deg)", sum.start.For(c).tilt_deg, sum.tuned.For(c).tilt_deg)});
+    figs.push_back({"surface_" + n + ".png", n + " control surface",
+                    SurfacePlot(n + " control surface (points: before, lines: after)", c, *before, *after)});
   }
-  return doc.Write(JoinPath(dir, "tune-fuzzy.md"));
+  return WriteReport(dir, figs, doc);
 }
 
 }  // namespace spinstrike

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "spinstrike/base.hpp"
+#include "spinstrike/params.hpp"
 #include "spinstrike/runtime.hpp"
 #include "spinstrike/strike.hpp"
 
@@ -106,6 +107,9 @@ class ClosedLoopStriker {
   ClosedLoopStriker& operator=(ClosedLoopStriker&&) noexcept;
   ~ClosedLoopStriker();
 
+  // A practice round from now on (PracticePlan: each class's k-th planned strike adds its
+  // k-th offset to the fuzzy tilt); an empty plan is play. The counts start again at 0.
+  void SetPractice(const PracticePlan& plan);
   // Strikes one throw with its observed (triangulated) points and records it.
   const StrikeRecord& Strike(const SimulatedThrow& ball, const std::vector<WorldPoint>& observed);
   const std::vector<StrikeRecord>& records() const { return records_; }
@@ -114,7 +118,8 @@ class ClosedLoopStriker {
   // land_y_cm,z_hp,spin_per_s,tilt_deg (z_hp, spin_per_s: the tilt controller's inputs), then
   // x_hp,t_h_ms (the aimed contact, t_h from t11_ms), spin_pred,plan_spin,spin_from_physics,
   // t11_ms,t_contact_ms,swing_start_ms,replans,plan_status, then the arm's swing_late_ms and
-  // posture_gap_cm (ExecuteOnArm). Written atomically.
+  // posture_gap_cm (ExecuteOnArm) and tilt_offset_deg (the practice offset in tilt_deg).
+  // Written atomically.
   Status WriteCsv(const std::string& path) const;
 
  private:
@@ -128,6 +133,8 @@ class ClosedLoopStriker {
   std::unique_ptr<Controller> controller_;  // measured; null for the stand-in
   std::unique_ptr<Rng> rng_;                // the stand-in's errors
   PredictionErrors errors_;
+  PracticePlan practice_;
+  int practice_count_[2] = {0, 0};  // planned strikes of the round per class (top, back)
   std::vector<StrikeRecord> records_;
   StrikeTable table_;
 };

@@ -147,6 +147,23 @@ Result<FuzzyParams> LoadFuzzyParams(const std::string& path);
 Status SaveFuzzyParams(const std::string& path, const FuzzyParams& params, const std::string& command,
                        const std::vector<std::string>& input_paths);
 
+// practice.yml (format spinstrike-practice, version 1; docs/strike-learning.md): the tilt
+// offsets of the next practice round that tune-fuzzy --strikes proposes. The k-th strike a
+// class's controller plans in the round adds that class's offsets[k mod size] to its fuzzy
+// tilt (Controller::SetPracticeTiltOffsets); an empty or absent list is play (offset 0).
+inline constexpr const char* kPracticeFormat = "spinstrike-practice";
+inline constexpr int kPracticeVersion = 1;
+struct PracticePlan {
+  std::vector<double> top_offsets_deg, back_offsets_deg;
+  // The offset of the k-th strike (0-based) of a class; 0 for an empty list or kNone.
+  double Offset(SpinClass spin, int k) const noexcept;
+  // Every violated constraint (finite offsets within +-45 deg, at most 1000 per class).
+  Violations Validate() const;
+};
+Result<PracticePlan> LoadPracticePlan(const std::string& path);
+Status SavePracticePlan(const std::string& path, const PracticePlan& plan, const std::string& description,
+                        const std::string& command, const std::vector<std::string>& input_paths);
+
 inline constexpr const char* kRobotFormat = "spinstrike-robot";
 inline constexpr int kRobotVersion = 1;
 Result<RobotParams> LoadRobotParams(const std::string& path);
@@ -229,7 +246,7 @@ void TransformRig(RigGeometry& rig, const Eigen::Isometry3d& world_from_source);
 // The parameter folder (`--params DIR`, INTERFACES.md)
 
 // The files a folder may hold, by these names; the one list (ParamFolderFiles()).
-enum class ParamFileKind { kStereo, kRegressors, kFuzzy, kRobot, kExtract, kStrike, kRig };
+enum class ParamFileKind { kStereo, kRegressors, kFuzzy, kRobot, kExtract, kStrike, kRig, kPractice };
 struct ParamFileInfo {
   ParamFileKind kind;
   const char* name;  // "stereo.yml", ...
@@ -248,6 +265,7 @@ struct ParamFolder {
   std::optional<StereoCalibration> stereo;      // stereo.yml as read
   std::optional<RegressorsFile> regressors;     // regressors.yml as read (provenance, split)
   StrikeParams strike;                 // strike.yml, else the defaults (= configs/strike.yml)
+  std::optional<PracticePlan> practice;  // practice.yml when present (applied only when asked)
   std::vector<std::string> files;      // the paths read, for provenance
   bool Has(ParamFileKind kind) const { return present.count(kind) != 0; }
 };

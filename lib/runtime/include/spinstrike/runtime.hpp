@@ -155,18 +155,21 @@ struct StrikeCommand {
   // tilt_spin_per_s), the numbers an exported FLL reproduces it from.
   TiltStatus tilt_status = TiltStatus::kOk;
   double tilt_z_cm = 0, tilt_spin_per_s = 0;
-  double tilt_deg = 0;        // fuzzy tilt (Joint-5 target)
+  double tilt_deg = 0;        // fuzzy tilt + tilt_offset_deg (Joint-5 target)
+  double tilt_offset_deg = 0; // practice offset (Controller::SetPracticeTiltOffsets), 0 in play
   StrikePlan plan;            // Joint-0..5 targets and swing_start_ms (frame clock)
   int replans = 0;            // re-plans after a re-classification
   bool committed = false;
 };
 
-// The last step of every plan: plan_spin's fuzzy tilt at (prediction.z_hp_cm, spin_per_s),
-// then PlanStrike for a contact at t_contact_ms, planned from the frame at t_now_ms (frame
-// clock): the swing cannot start before t_now_ms + robot.swing_latency_ms (kTooLate). Fills
-// the command's tilt fields, t_contact_ms, plan and ok. Real-time safe.
+// The last step of every plan: plan_spin's fuzzy tilt at (prediction.z_hp_cm, spin_per_s)
+// plus tilt_offset_deg (a practice round's exploration; the sum kept inside the robot's tilt
+// limits), then PlanStrike for a contact at t_contact_ms, planned from the frame at t_now_ms
+// (frame clock): the swing cannot start before t_now_ms + robot.swing_latency_ms (kTooLate).
+// Fills the command's tilt fields, t_contact_ms, plan and ok. Real-time safe.
 void PlanTiltAndSwing(const TiltController& tilt, const RobotParams& robot, const Prediction& prediction,
-                      double t_contact_ms, double spin_per_s, double t_now_ms, StrikeCommand* command) noexcept;
+                      double t_contact_ms, double spin_per_s, double t_now_ms, double tilt_offset_deg,
+                      StrikeCommand* command) noexcept;
 
 // True when a command for a contact at t_contact_ms must be final at the frame at t_now_ms:
 // the next frame (frame_dt_ms later) would reach the arm after its swing has to start
@@ -239,6 +242,11 @@ class Controller {
   int points() const noexcept { return n_; }
   const RuntimeParams& params() const noexcept { return params_; }
 
+  // Practice rounds (tune-fuzzy --strikes proposes them): from the next plan on, each class's
+  // tilt is its fuzzy tilt plus this offset (deg; StrikeCommand::tilt_offset_deg says which
+  // was used). 0, 0 (the default) is play. Non-finite offsets count as 0.
+  void SetPracticeTiltOffsets(double top_deg, double back_deg) noexcept;
+
   // The planning step alone over a throw's first points (benchmarks, tests): features,
   // spin, the predictors, tilt, kinematics. points[0] is point 1; count >= feature_point.
   StrikeCommand Plan(const WorldPoint* points, int count) const noexcept;
@@ -276,6 +284,10 @@ class Controller {
   // points, model and reference time): Plan fits once.
   bool feature_fit_serves_spin_ = false;
   double swing_lead_ms_ = 0;  // swing start to the hitting plane (robot.yml's swing)
+  double practice_top_deg_ = 0, practice_back_deg_ = 0;  // SetPracticeTiltOffsets
+  double PracticeOffset(SpinClass spin) const noexcept {
+    return spin == SpinClass::kTop ? practice_top_deg_ : spin == SpinClass::kBack ? practice_back_deg_ : 0.0;
+  }
   bool spin_final_ = false;  // classified from the whole pre-bounce flight (bounce seen or committed)
   std::optional<StereoTriangulator> triangulator_;  // from params_.stereo, when given
   StereoPoint last_stereo_;

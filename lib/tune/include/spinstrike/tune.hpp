@@ -155,6 +155,30 @@ struct TuneSummary {
 std::string WindowAnalysis(const std::vector<TuningSample>& samples, const TiltController& before,
                            const TiltController& after);
 
+// One target of the set fit: at the controller's inputs the tilt the sets should give and
+// the half width of the success window around it (NaN: unknown; the margin and window
+// losses then weigh the target as one of median width, without a dead zone).
+struct TiltTarget {
+  SpinClass spin = SpinClass::kTop;
+  double z_hp_cm = 0.0, spin_per_s = 0.0;
+  double tilt_deg = 0.0;
+  double half_window_deg = std::numeric_limits<double>::quiet_NaN();
+};
+struct SetFitReport {
+  std::string solver_report;  // ceres BriefReport of the stages
+  int iterations = 0;
+  double margin_cost = 0, margin_cost_from_start = 0;  // see TuneSummary
+};
+
+// The Ceres fit of the sets (rules unchanged, every variable a Ruspini partition) to tilt
+// targets with options' loss, restarts and prior toward `start`; output universes widened to
+// cover the targets. A class without targets keeps its own sets (the z_hp sets are shared).
+// Both tune-fuzzy paths use it:
+// the ideal tilts of the truth (TuneFuzzy) and the centres the strike outcomes imply
+// (TuneFromStrikes, spinstrike/strike_learning.hpp).
+Result<FuzzyParams> FitFuzzySets(const FuzzyParams& start, const std::vector<TiltTarget>& targets,
+                                 const RobotParams& robot, const TuneOptions& options, SetFitReport* report);
+
 // Tunes the sets (rules unchanged) on the training throws, evaluates both on the held-out
 // ones (tilt error, and success when struck with the true contact point and time).
 // Errors: invalid options, a class with fewer than 5 training throws, Ceres failing.
