@@ -107,7 +107,8 @@ void RegisterTuneFuzzy(CLI::App& app, Runner& runner) {
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand(
       "tune-fuzzy",
-      "Tune the membership sets of both racket-tilt controllers to the ideal tilts of training throws.\n"
+      "Tune the membership sets of both racket-tilt controllers to the ideal tilts of training throws,\n"
+      "or learn them from the robot's strike outcomes (--strikes, below).\n"
       "The controller inputs are the runtime controller's (the robot's decision path on the dataset's points,\n"
       "striking with --predictor): the predicted z_hp and |az_vy11| it commits with.\n"
       "For every top/back throw of --dataset the ideal tilt (the middle of the success window of tilt, or the\n"

@@ -181,7 +181,7 @@ Status WritePracticeReport(const std::string& dir, const PracticeSummary& sum, c
   plot.x_label = "practice round (0: start sets)";
   plot.y_label = "success (%)";
   plot.y_min = 0;
-  plot.y_max = 102;
+  plot.y_max = 125;  // headroom for the legend above the curves
   for (const auto& [spin, color] : {std::pair{"top", 0}, {"back", 1}}) {
     report::Series s;
     s.label = std::string(spin) + "spin";
