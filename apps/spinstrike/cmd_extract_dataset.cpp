@@ -74,6 +74,7 @@ void RegisterExtractDataset(CLI::App& app, Runner& runner) {
     std::string detections, positions, left_video, right_video, timestamps, stereo, config, out, report, detector;
     std::vector<std::string> camera_detections;
     std::string rig, rig_out, cameras, clock_offsets = "estimate", positions_out, camera_method = "fit";
+    std::string detections_out;
     bool refine_rig = false, leave_one_out = false, refine_intrinsics = false;
     int refine_logs = 6;
     double y_hp = table::kDefaultHittingPlaneYCm;
@@ -136,6 +137,10 @@ void RegisterExtractDataset(CLI::App& app, Runner& runner) {
                 "Report: fit without each camera in turn and compare with its own detections (slower)");
   sub->add_option("--positions-out", args->positions_out,
                   "Write the positions log the dataset is extracted from (positions CSV, world frame)");
+  sub->add_option("--detections-out", args->detections_out,
+                  "Video: write the detector's per-frame ball centres and radii (detections CSV, raw pixels;\n"
+                  "t_ms at mid-exposure, so --detections on it gives the same dataset)")
+      ->needs(lv);
   det->excludes(pos);
   cam->excludes(det)->excludes(pos);
   lv->excludes(cam);
@@ -181,6 +186,7 @@ void RegisterExtractDataset(CLI::App& app, Runner& runner) {
       if (y_given) options.labels.y_hp_cm = args->y_hp;
       if (Violations v = options.Validate(); !v.empty()) return Fail(cmd, ViolationError("--y-hp/--config", v));
       std::unique_ptr<SampleSource> source;
+      std::function<Status()> commit_detections;  // --detections-out, written after the dataset
       std::string input;
       std::optional<RigTracking> tracking;
       std::vector<std::string> log_paths;
@@ -248,6 +254,15 @@ void RegisterExtractDataset(CLI::App& app, Runner& runner) {
           }
           auto provider = OpenStereoVideo(video);
           if (!provider) return Fail(cmd, provider.error());
+          if (!args->detections_out.empty()) {
+            const std::string parent = std::filesystem::path(args->detections_out).parent_path().string();
+            if (!parent.empty())
+              if (Status st = EnsureDirectory(parent); !st) return Fail(cmd, st.error());
+            auto tee = TeeDetections(std::move(*provider), args->detections_out);
+            if (!tee) return Fail(cmd, tee.error());
+            *provider = std::move(tee->provider);
+            commit_detections = std::move(tee->commit);
+          }
           auto s = TriangulateDetections(args->left_video, std::move(*provider), *calib, options.stereo);
           if (!s) return Fail(cmd, s.error());
           source = std::move(*s);
@@ -282,6 +297,9 @@ void RegisterExtractDataset(CLI::App& app, Runner& runner) {
       if (tee != nullptr) {
         if (Status st = tee->Commit(); !st) return Fail(cmd, st.error());
       }
+      if (commit_detections) {
+        if (Status st = commit_detections(); !st) return Fail(cmd, st.error());
+      }
       if (tracking && !args->rig_out.empty()) {
         RigFile out;
         out.rig = tracking->rig;
@@ -306,6 +324,7 @@ void RegisterExtractDataset(CLI::App& app, Runner& runner) {
       std::cout << result->summary.FullReport();
       std::cout << "wrote: " << args->out << " " << points_path;
       if (!args->positions_out.empty()) std::cout << " " << args->positions_out;
+      if (!args->detections_out.empty()) std::cout << " " << args->detections_out;
       if (!args->rig_out.empty() && tracking) std::cout << " " << args->rig_out;
       if (!args->report.empty()) std::cout << " " << JoinPath(args->report, "extraction.md");
       std::cout << std::endl;

@@ -223,6 +223,45 @@ TEST(VIDEO_SUITE, ExtractDatasetFromTheVideosMatchesTheSimulatorTruth) {
   CompareWithTruth(csv_out);
 }
 
+// --detections-out: what the detector saw, one row per frame pair, close to the renderer's
+// truth; extract-dataset --detections on it gives the video's dataset again; a bad path is
+// one error and no dataset.
+TEST(VIDEO_SUITE, DetectionsOutIsWhatTheDetectorSawAndExtractsToTheSameDataset) {
+  const std::string dir = Rendered(), s = Scratch();
+  const std::string det = s + "/seen/detections.csv", from_video = s + "/dv.csv", from_csv = s + "/dc.csv";
+  RunResult r = Spinstrike(VideoArgs(dir + "/left.avi", dir + "/right.avi", dir + "/frames.csv") + " --detector " +
+                           SPINSTRIKE_SOURCE_DIR + "/configs/detector.yml --detections-out " + det + " --out " + from_video);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Table seen = ReadTable(det), frames = ReadTable(dir + "/frames.csv");
+  ASSERT_EQ(seen.at("frame").size(), frames.at("frame").size()) << "one row per frame pair";
+  int found = 0;
+  for (size_t i = 0; i < seen.at("frame").size(); ++i) {
+    EXPECT_NEAR(seen.at("t_ms")[i], frames.at("t_ms")[i] + 0.5 * kExposureMs, 1e-6) << "mid-exposure";
+    if (std::isfinite(seen.at("lu")[i])) {
+      ++found;
+      EXPECT_GT(seen.at("lr")[i], 1.0);
+    }
+  }
+  EXPECT_GT(found, 20);
+  r = Spinstrike("extract-dataset --detections " + det + " --stereo " + dir + "/stereo.yml --quiet --out " + from_csv);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Table a = ReadTable(from_video), b = ReadTable(from_csv);
+  for (const char* col : {"throw", "t11_ms", "x_hit", "z_hit", "t_hit_ms", "vy11", "az11"}) {
+    ASSERT_EQ(a.at(col).size(), b.at(col).size()) << col;
+    for (size_t i = 0; i < a.at(col).size(); ++i) EXPECT_NEAR(a.at(col)[i], b.at(col)[i], 1e-6) << col << " row " << i;
+  }
+  const std::string never = s + "/never.csv";
+  r = Spinstrike(VideoArgs(dir + "/left.avi", dir + "/right.avi", dir + "/frames.csv") + " --detections-out " +
+                 dir + "/stereo.yml/x.csv --out " + never);
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("stereo.yml"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(never));
+  // Only video has a detector to report on.
+  EXPECT_EQ(Spinstrike("extract-dataset --detections " + det + " --stereo " + dir + "/stereo.yml --detections-out " +
+                       s + "/x.csv --out " + never).code,
+            2);
+}
+
 // Writes frames [0, count) of a video as PNG files (fast compression) into a new folder.
 void VideoToFolder(const std::string& video_path, const std::string& folder, int count) {
   fs::remove_all(folder);

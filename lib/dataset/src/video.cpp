@@ -156,10 +156,26 @@ Result<DetectionProvider> OpenStereoVideo(const StereoVideoOptions& o) {
     f->lv = dl.found ? dl.v_px : kNaN;
     f->ru = dr.found ? dr.u_px : kNaN;
     f->rv = dr.found ? dr.v_px : kNaN;
+    f->lr = dl.found ? dl.radius_px : kNaN;
+    f->rr = dr.found ? dr.radius_px : kNaN;
     f->where = "video frame " + std::to_string(index);
     if (state->progress) state->progress(index + 1);
     return true;
   });
+}
+
+Result<DetectionsTee> TeeDetections(DetectionProvider in, const std::string& path) {
+  auto w = CsvWriter::Open(path, {"frame", "t_ms", "lu", "lv", "lr", "ru", "rv", "rr"}, 12);
+  if (!w) return w.error();
+  auto out = std::make_shared<CsvWriter>(std::move(*w));
+  DetectionsTee tee;
+  tee.provider = [in = std::move(in), out](DetectionFrame* f) -> Result<bool> {
+    auto more = in(f);
+    if (more && *more) out->Row({f->frame, f->t_ms, f->lu, f->lv, f->lr, f->ru, f->rv, f->rr});
+    return more;
+  };
+  tee.commit = [out] { return out->Commit(); };
+  return tee;
 }
 
 }  // namespace spinstrike

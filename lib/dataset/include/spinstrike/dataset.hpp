@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
@@ -90,10 +91,22 @@ struct DetectionFrame {
   long long frame = 0;
   double t_ms = 0;
   double lu = 0, lv = 0, ru = 0, rv = 0;
+  double lr = std::numeric_limits<double>::quiet_NaN(), rr = std::numeric_limits<double>::quiet_NaN();  // radii, px
   std::string where;  // "file:line" or "video frame N", for messages
 };
 // Supplies frames in order: true and a frame, false at the end, or an Error.
 using DetectionProvider = std::function<Result<bool>(DetectionFrame*)>;
+
+// Passes a provider through and writes every frame it supplies as a detections CSV
+// (frame,t_ms,lu,lv,lr,ru,rv,rr: raw pixels and radii, empty where a camera saw no ball;
+// t_ms the frame's sample time, mid-exposure for video, so `extract-dataset --detections` on
+// the file gives the same samples; extract-dataset --detections-out). The file appears only
+// on commit() (after a successful extraction); otherwise nothing is written.
+struct DetectionsTee {
+  DetectionProvider provider;
+  std::function<Status()> commit;
+};
+Result<DetectionsTee> TeeDetections(DetectionProvider in, const std::string& path);
 
 // Triangulates a stream of detections (any provider: the detections CSV below, or a video
 // detector). Detections outside the calibrated image are an Error (wrong stereo.yml).
