@@ -161,7 +161,7 @@ TEST(StrikeLearning, ExplorationStaysWithinItsBudgetAndShrinksAsTheCentreGrowsSu
   ASSERT_TRUE(many.ok()) << many.error().message;
   for (const StrikeLearningSummary* s : {&*few, &*many}) {
     for (const ClassLearning* L : {&s->top, &s->back}) {
-      EXPECT_LE(L->explore_cost, opt.explore_budget + 0.02);
+      EXPECT_LE(L->explore_cost, opt.explore_budget + 1e-9);
       EXPECT_LE(L->explore_share, opt.explore_share_max + 1e-9);
     }
   }

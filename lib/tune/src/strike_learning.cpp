@@ -201,10 +201,11 @@ Result<OutcomeModel> FitOutcomeModel(const std::vector<const StrikeOutcome*>& al
   return m;
 }
 
-// The practice offsets of one class: +-d on a share of the cycle, evenly spread.
+// The practice offsets of one class: +-d on a share of the cycle (rounded down, so the cost
+// bound holds), evenly spread.
 std::vector<double> PracticeCycle(double d, double share, int cycle) {
   std::vector<double> out(static_cast<size_t>(cycle), 0.0);
-  const int m = static_cast<int>(std::lround(share * cycle));
+  const int m = static_cast<int>(std::floor(share * cycle + 1e-9));
   for (int j = 0; j < m; ++j)
     out[static_cast<size_t>(std::min(cycle - 1, static_cast<int>((j + 0.5) * cycle / m)))] = j % 2 == 0 ? d : -d;
   return out;
