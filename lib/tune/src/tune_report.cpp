@@ -199,8 +199,15 @@ Status WriteStrikeLearningReport(const std::string& dir, const StrikeLearningSum
     lo.x = hi.x = {z_lo, z_hi};
     lo.y = {-L.model.half_width_deg, -L.model.half_width_deg};
     hi.y = {L.model.half_width_deg, L.model.half_width_deg};
-    for (report::Series* p : {&ok, &net, &lng, &tuned, &lo, &hi})
+    for (report::Series* p : {&tuned, &ok, &net, &lng, &lo, &hi})  // the verdicts drawn over the sets
       if (!p->x.empty()) v.series.push_back(*p);
+    // Headroom above the points for the legend.
+    double y_lo = -L.model.half_width_deg, y_hi = L.model.half_width_deg;
+    for (const report::Series& p : v.series)
+      for (double y : p.y)
+        if (std::isfinite(y)) y_lo = std::min(y_lo, y), y_hi = std::max(y_hi, y);
+    v.y_min = y_lo - 0.05 * (y_hi - y_lo);
+    v.y_max = y_hi + 0.5 * (y_hi - y_lo);
     figs.push_back({"verdicts_" + n + ".png", n + " verdicts", v});
     figs.push_back({"membership_" + n + "_spin.png", n + " spin sets",
                     MembershipPlot(n + " spin sets", "|a_z/v_y| (1/s)", sum.start.For(c).spin_per_s,
