@@ -73,6 +73,19 @@ Status WriteReport(const std::string& dir, const std::vector<Fig>& figs, report:
   return doc.Write(JoinPath(dir, "tune-fuzzy.md"));
 }
 
+// One class's sets before and after: its spin and tilt membership functions and its control
+// surface (both tune-fuzzy reports).
+void AddClassSetFigures(SpinClass c, const FuzzyParams& start, const FuzzyParams& tuned, const TiltController& before,
+                        const TiltController& after, std::vector<Fig>* figs) {
+  const std::string n = c == SpinClass::kTop ? "topspin" : "backspin";
+  figs->push_back({"membership_" + n + "_spin.png", n + " spin sets",
+                   MembershipPlot(n + " spin sets", "|a_z/v_y| (1/s)", start.For(c).spin_per_s, tuned.For(c).spin_per_s)});
+  figs->push_back({"membership_" + n + "_tilt.png", n + " tilt sets",
+                   MembershipPlot(n + " tilt sets", "tilt (deg)", start.For(c).tilt_deg, tuned.For(c).tilt_deg)});
+  figs->push_back({"surface_" + n + ".png", n + " control surface",
+                   SurfacePlot(n + " control surface (points: before, lines: after)", c, before, after)});
+}
+
 }  // namespace
 
 Status WriteTuneReport(const std::string& dir, const TuneSummary& sum, const std::vector<TuningSample>& samples,
@@ -99,13 +112,7 @@ Status WriteTuneReport(const std::string& dir, const TuneSummary& sum, const std
                   MembershipPlot("z_hp sets (shared)", "z_hp (cm)", sum.start.z_hp_cm, sum.tuned.z_hp_cm)});
   for (SpinClass c : {SpinClass::kTop, SpinClass::kBack}) {
     const std::string n = c == SpinClass::kTop ? "topspin" : "backspin";
-    figs.push_back({"membership_" + n + "_spin.png", n + " spin sets",
-                    MembershipPlot(n + " spin sets", "|a_z/v_y| (1/s)", sum.start.For(c).spin_per_s,
-                                   sum.tuned.For(c).spin_per_s)});
-    figs.push_back({"membership_" + n + "_tilt.png", n + " tilt sets",
-                    MembershipPlot(n + " tilt sets", "tilt (deg)", sum.start.For(c).tilt_deg, sum.tuned.For(c).tilt_deg)});
-    figs.push_back({"surface_" + n + ".png", n + " control surface",
-                    SurfacePlot(n + " control surface (points: before, lines: after)", c, *before, *after)});
+    AddClassSetFigures(c, sum.start, sum.tuned, *before, *after, &figs);
     const auto& eb = c == SpinClass::kTop ? sum.err_before_top : sum.err_before_back;
     const auto& ea = c == SpinClass::kTop ? sum.err_after_top : sum.err_after_back;
     if (!eb.empty()) {
@@ -209,13 +216,7 @@ Status WriteStrikeLearningReport(const std::string& dir, const StrikeLearningSum
     v.y_min = y_lo - 0.05 * (y_hi - y_lo);
     v.y_max = y_hi + 0.5 * (y_hi - y_lo);
     figs.push_back({"verdicts_" + n + ".png", n + " verdicts", v});
-    figs.push_back({"membership_" + n + "_spin.png", n + " spin sets",
-                    MembershipPlot(n + " spin sets", "|a_z/v_y| (1/s)", sum.start.For(c).spin_per_s,
-                                   sum.tuned.For(c).spin_per_s)});
-    figs.push_back({"membership_" + n + "_tilt.png", n + " tilt sets",
-                    MembershipPlot(n + " tilt sets", "tilt (deg)", sum.start.For(c).tilt_deg, sum.tuned.For(c).tilt_deg)});
-    figs.push_back({"surface_" + n + ".png", n + " control surface",
-                    SurfacePlot(n + " control surface (points: before, lines: after)", c, *before, *after)});
+    AddClassSetFigures(c, sum.start, sum.tuned, *before, *after, &figs);
   }
   return WriteReport(dir, figs, doc);
 }
