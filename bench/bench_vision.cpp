@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -97,6 +98,23 @@ const Throw& RenderedThrow() {
 
 const Throw& Frames(int which) { return which == 0 ? TheThrow() : RenderedThrow(); }
 
+// The detector config of a benchmark: the defaults (second argument 0) or, with 1, the
+// background model the extraction uses (the median of the throw's own frames, as
+// extract-dataset learns it from the footage; colour box unchanged).
+DetectorOptions Config(int background) {
+  DetectorOptions c;
+  if (background) c.background_model = BackgroundModel::kMedian;
+  return c;
+}
+void UseBackground(const Throw& th, int background, BallDetector& detector) {
+  if (!background) return;
+  std::vector<cv::Mat> sample;
+  for (size_t i = 0; i < th.frames.size() && sample.size() < 25; i += 2) sample.push_back(th.frames[i]);
+  static std::map<const Throw*, Background> cache;
+  if (!cache.count(&th)) cache[&th] = MedianBackground(sample).value();
+  detector.SetBackground(cache[&th]);
+}
+
 // The straightforward pipeline; the hue box is the detector's (no wrap in the defaults).
 struct Baseline {
   cv::Mat hsv, mask;
@@ -136,7 +154,8 @@ BENCHMARK(BM_OpenCvBaseline)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_OursTracked(benchmark::State& state) {
   const Throw& th = Frames(static_cast<int>(state.range(0)));
-  BallTracker tracker;
+  BallTracker tracker(Config(static_cast<int>(state.range(1))));
+  UseBackground(th, static_cast<int>(state.range(1)), tracker.detector());
   for (auto _ : state) {
     tracker.Reset();  // each pass starts untracked: frame 1 is a full-frame search
     for (size_t i = 0; i < th.frames.size(); ++i) benchmark::DoNotOptimize(tracker.Track(th.frames[i], th.t_ms[i]));
@@ -144,17 +163,18 @@ void BM_OursTracked(benchmark::State& state) {
   state.counters["per_frame"] = benchmark::Counter(static_cast<double>(th.frames.size()),
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_OursTracked)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_OursTracked)->Args({0, 0})->Args({1, 0})->Args({0, 1})->Args({1, 1})->Unit(benchmark::kMicrosecond);
 
 void BM_OursFullFrame(benchmark::State& state) {
   const Throw& th = Frames(static_cast<int>(state.range(0)));
-  BallDetector detector;
+  BallDetector detector(Config(static_cast<int>(state.range(1))));
+  UseBackground(th, static_cast<int>(state.range(1)), detector);
   for (auto _ : state)
     for (const cv::Mat& f : th.frames) benchmark::DoNotOptimize(detector.DetectFullFrame(f));
   state.counters["per_frame"] = benchmark::Counter(static_cast<double>(th.frames.size()),
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_OursFullFrame)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OursFullFrame)->Args({0, 0})->Args({1, 0})->Args({0, 1})->Args({1, 1})->Unit(benchmark::kMillisecond);
 
 // The window search alone, predicted from the truth of the two previous frames.
 void BM_OursWindowOnly(benchmark::State& state) {
@@ -204,11 +224,17 @@ void PrintAccuracy(int which) {
     std::printf("  %-34s found %2d/%zu  centre error mean %.3f px  radius error mean %.3f px\n",
                 "OpenCV baseline (enclosing circle)", found, n, err / found, rad / found);
   }
-  for (CentreMethod m : {CentreMethod::kSoftMoments, CentreMethod::kMaskMoments, CentreMethod::kEnclosingCircle}) {
+  for (int variant = 0; variant < 4; ++variant) {
+    // soft moments, mask moments, enclosing circle; soft moments with the background model
+    const CentreMethod m = variant == 1 ? CentreMethod::kMaskMoments
+                           : variant == 2 ? CentreMethod::kEnclosingCircle
+                                          : CentreMethod::kSoftMoments;
+    const int background = variant == 3;
     for (int tracked = 1; tracked >= 0; --tracked) {
-      DetectorOptions c;
+      DetectorOptions c = Config(background);
       c.centre_method = m;
       BallTracker tracker(c);
+      UseBackground(th, background, tracker.detector());
       double err = 0, err_max = 0, rad = 0, diff = 0;
       int found = 0, windowed = 0, both = 0;
       for (size_t i = 0; i < n; ++i) {
@@ -226,7 +252,8 @@ void PrintAccuracy(int which) {
         }
       }
       char name[64];
-      std::snprintf(name, sizeof name, "ours %s, %s", ToString(m), tracked ? "tracked" : "full frame");
+      std::snprintf(name, sizeof name, "ours %s%s, %s", ToString(m), background ? "+bg" : "",
+                    tracked ? "tracked" : "full frame");
       std::printf("  %-34s found %2d/%zu  centre error mean %.3f max %.3f px  radius error mean %.3f px  "
                   "|ours - baseline| %.3f px  window hits %d\n",
                   name, found, n, err / found, err_max, rad / found, diff / std::max(both, 1), windowed);

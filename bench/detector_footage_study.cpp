@@ -116,11 +116,32 @@ int Run(int argc, char** argv) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> U(0, 1);
   std::normal_distribution<double> noise(0, 2);
-  BallDetector detector(options);
+  auto noisy_jpeg = [&](cv::Mat img) {
+    for (int y = 0; y < img.rows; ++y)
+      for (int x = 0; x < img.cols; ++x) {
+        cv::Vec3b& p = img.at<cv::Vec3b>(y, x);
+        const double n = noise(rng);
+        for (int c = 0; c < 3; ++c) p[c] = cv::saturate_cast<uchar>(p[c] + n);
+      }
+    return Jpeg(img, quality);
+  };
+  // With a background model: each camera's background learned as the extraction does, the
+  // median of frames of the footage (here ball-free frames with their own noise and JPEG).
+  std::vector<Background> learned;
+  if (options.background_model != BackgroundModel::kNone) {
+    for (const cv::Mat& bg : backgrounds) {
+      std::vector<cv::Mat> frames_bg;
+      for (int i = 0; i < options.background_frames; ++i) frames_bg.push_back(noisy_jpeg(bg.clone()));
+      learned.push_back(MedianBackground(frames_bg).value());
+    }
+  }
+  std::vector<BallDetector> detectors(backgrounds.size(), BallDetector(options));
+  for (size_t i = 0; i < learned.size(); ++i) detectors[i].SetBackground(learned[i]);
   std::map<std::string, Cell> cells;
   int false_detections = 0;
   for (int f = 0; f < frames; ++f) {
     const cv::Mat& bg = backgrounds[static_cast<size_t>(f) % backgrounds.size()];
+    BallDetector& detector = detectors[static_cast<size_t>(f) % backgrounds.size()];
     Ball b;
     b.r = 4 + 8 * U(rng);
     b.white = U(rng) < 0.5;
@@ -131,17 +152,24 @@ int Run(int argc, char** argv) {
     for (bool with_ball : {true, false}) {
       cv::Mat img = bg.clone();
       if (with_ball) DrawBall(img, b);
-      for (int y = 0; y < img.rows; ++y)
-        for (int x = 0; x < img.cols; ++x) {
-          cv::Vec3b& p = img.at<cv::Vec3b>(y, x);
-          const double n = noise(rng);
-          for (int c = 0; c < 3; ++c) p[c] = cv::saturate_cast<uchar>(p[c] + n);
-        }
-      const Detection d = detector.DetectFullFrame(Jpeg(img, quality));
+      const cv::Mat shot = noisy_jpeg(img);
+      const Detection d = detector.DetectFullFrame(shot);
+      if (std::getenv("FOOTAGE_DEBUG") && with_ball && !d.found) {
+        const int half = static_cast<int>(b.r + b.streak) + 8;
+        cv::Rect box(static_cast<int>(b.u) - half, static_cast<int>(b.v) - half, 2 * half, 2 * half);
+        box &= cv::Rect(0, 0, shot.cols, shot.rows);
+        cv::Mat crop;
+        cv::resize(shot(box), crop, {}, 4, 4, cv::INTER_NEAREST);
+        cv::imwrite("/tmp/miss_" + std::to_string(f) + ".png", crop);
+      }
       if (!with_ball) {
         false_detections += d.found;
         continue;
       }
+      if (std::getenv("FOOTAGE_DEBUG") && (!d.found || std::hypot(d.u_px - b.u, d.v_px - b.v) > 1.0))
+        std::fprintf(stderr, "frame %d bg %d %s r %.1f streak %.1f at (%.0f, %.0f): %s (%.1f, %.1f) r %.1f\n", f,
+                     f % 3, b.white ? "white" : "orange", b.r, b.streak, b.u, b.v, ToString(d.status), d.u_px - b.u,
+                     d.v_px - b.v, d.radius_px);
       const std::string key = std::string(b.white ? "white" : "orange") + (b.r < 6 ? " 4-6 px" : b.r < 9 ? " 6-9 px" : " 9-12 px");
       for (const std::string& k : {key, std::string(b.white ? "white" : "orange") + " all", std::string("all")}) {
         Cell& c = cells[k];

@@ -4,6 +4,7 @@
 #   import-rig        rig_import (params)
 #   stereo-calibrate  calib
 #   extract-dataset   dataset (vision, triangulation), tracks (free-running cameras)
+#   tune-detector     dataset (detector_tuning: vision, triangulation)
 #   fit-physics       fit
 #   fit-regressors    fit
 #   tune-fuzzy        tune, evaluate (the controller's inputs)

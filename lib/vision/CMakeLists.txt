@@ -1,4 +1,4 @@
-add_library(spinstrike_vision src/config.cpp src/detector.cpp src/tracker.cpp)
+add_library(spinstrike_vision src/background.cpp src/config.cpp src/detector.cpp src/tracker.cpp)
 add_library(spinstrike::vision ALIAS spinstrike_vision)
 target_include_directories(spinstrike_vision PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <map>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "../common/run_spinstrike.hpp"
@@ -346,6 +347,97 @@ TEST(VIDEO_SUITE, UndecodableImageExitsOneNamingTheImage) {
   std::ofstream(broken, std::ios::trunc) << "not a png\n";
   ExpectFailsNaming(Spinstrike(VideoArgs(s + "/broken_left", s + "/broken_right", dir + "/frames.csv") + " --out " + out),
                     out, broken, "not a decodable image");
+}
+
+// tune-detector on the rendered footage: no labels, a config with the background model whose
+// detections are as close to the renderer's truth as the hand-set defaults', and the same
+// dataset.
+TEST(VIDEO_SUITE, TuneDetectorLearnsAConfigThatFindsTheBallAsWellAsTheDefaults) {
+  const std::string dir = Rendered(), s = Scratch();
+  const std::string learned = s + "/tuned/detector.yml", report = s + "/tuned/report";
+  RunResult r = Spinstrike("tune-detector --left-video " + dir + "/left.avi --right-video " + dir +
+                           "/right.avi --timestamps " + dir + "/frames.csv --stereo " + dir + "/stereo.yml --out " +
+                           learned + " --report " + report + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("coloured ball"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(report + "/README.md"));
+  EXPECT_GT(fs::file_size(report + "/tune-detector.png"), 10000u);
+  auto config = LoadDetectorOptions(learned);
+  ASSERT_TRUE(config.ok()) << config.error().message;
+  EXPECT_EQ(config->background_model, BackgroundModel::kMedian);
+  // The orange ball's hue (~25 deg) is inside the learned box, the table's blue (~220) is not.
+  auto in_box = [&](double h) {
+    return config->hue_min_deg <= config->hue_max_deg ? h >= config->hue_min_deg && h <= config->hue_max_deg
+                                                      : h >= config->hue_min_deg || h <= config->hue_max_deg;
+  };
+  EXPECT_TRUE(in_box(25.0)) << config->hue_min_deg << ".." << config->hue_max_deg;
+  EXPECT_FALSE(in_box(220.0)) << config->hue_min_deg << ".." << config->hue_max_deg;
+
+  const std::string det = s + "/tuned/detections.csv", out = s + "/tuned/dataset.csv";
+  r = Spinstrike(VideoArgs(dir + "/left.avi", dir + "/right.avi", dir + "/frames.csv") + " --detector " + learned +
+                 " --detections-out " + det + " --out " + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  ExpectCloseToTruth(CompareWithTruth(out));
+  const Table truth = ReadTable(dir + "/render_truth.csv"), seen = ReadTable(det);
+  ASSERT_EQ(truth.at("frame").size(), seen.at("frame").size());
+  int visible = 0, found = 0, false_found = 0;
+  double err = 0;
+  for (size_t i = 0; i < truth.at("frame").size(); ++i)
+    for (const std::string c : {"l", "r"}) {
+      const double u = truth.at(c + "u")[i], v = truth.at(c + "v")[i], r_px = truth.at(c + "r")[i] + 1.0;
+      const bool has = std::isfinite(seen.at(c + "u")[i]);
+      if (!std::isfinite(u)) {
+        false_found += has;
+        continue;
+      }
+      if (u < r_px + 10 || v < r_px + 10 || u > 1269 - r_px || v > 1013 - r_px) continue;  // streak near the border
+      ++visible;
+      if (!has) continue;
+      ++found;
+      err += std::hypot(seen.at(c + "u")[i] - u, seen.at(c + "v")[i] - v);
+    }
+  std::printf("tuned config: found %d/%d, centre error mean %.3f px, %d false detections\n", found, visible,
+              err / std::max(found, 1), false_found);
+  EXPECT_GE(found, 0.99 * visible);
+  EXPECT_LE(err / std::max(found, 1), kCentreMeanPx);
+  EXPECT_EQ(false_found, 0);
+}
+
+TEST(VIDEO_SUITE, TuneDetectorWithoutABallOrForAnotherCameraExitsOneAndWritesNothing) {
+  const std::string dir = Rendered(), s = Scratch(), out = s + "/noball/detector.yml";
+  // Footage without a moving ball: the first (idle) frame over and over.
+  fs::create_directories(s + "/still_left");
+  fs::create_directories(s + "/still_right");
+  for (const std::string side : {"left", "right"}) {
+    cv::VideoCapture video(dir + "/" + side + ".avi");
+    cv::Mat image;
+    ASSERT_TRUE(video.read(image));
+    for (int i = 0; i < 30; ++i) {
+      char name[32];
+      std::snprintf(name, sizeof name, "/img_%06d.png", i);
+      ASSERT_TRUE(cv::imwrite(s + "/still_" + side + name, image, {cv::IMWRITE_PNG_COMPRESSION, 1}));
+    }
+  }
+  const std::string tail = " --stereo " + dir + "/stereo.yml --out " + out + " --quiet";
+  ExpectFailsNaming(Spinstrike("tune-detector --left-video " + s + "/still_left --right-video " + s + "/still_right" +
+                               tail),
+                    out, s + "/still_left", "moving, ball-sized blob");
+  // Half-size frames: not this calibration's camera.
+  fs::create_directories(s + "/half_left");
+  fs::create_directories(s + "/half_right");
+  for (const std::string side : {"left", "right"}) {
+    cv::Mat image = cv::imread(s + "/still_" + side + "/img_000000.png"), half;
+    cv::resize(image, half, {}, 0.5, 0.5);
+    ASSERT_TRUE(cv::imwrite(s + "/half_" + side + "/img_000000.png", half));
+  }
+  ExpectFailsNaming(Spinstrike("tune-detector --left-video " + s + "/half_left --right-video " + s + "/half_right" +
+                               tail),
+                    out, s + "/half_left", "image_width");
+  ExpectFailsNaming(Spinstrike("tune-detector --left-video " + s + "/missing.avi --right-video " + dir + "/right.avi" +
+                               tail),
+                    out, s + "/missing.avi", "cannot open");
+  const RunResult usage = Spinstrike("tune-detector --left-video " + dir + "/left.avi --out " + out);
+  EXPECT_EQ(usage.code, 2) << usage.err;
 }
 
 }  // namespace

@@ -28,7 +28,8 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 namespace spinstrike {
 namespace {
 
-TEST(BallTracker, AllocatesNothingPerFrameAfterWarmUp) {
+// Tracks a throw, loses it, finds a new one; counts the allocations of every Track call.
+void ExpectNoAllocationPerFrame(bool with_background) {
   const cv::Mat background = synthetic::TableBackground({1280, 1024}, 51);
   cv::RNG rng(52);
   std::vector<cv::Mat> frames;
@@ -47,9 +48,12 @@ TEST(BallTracker, AllocatesNothingPerFrameAfterWarmUp) {
   frames.push_back(frames.back());
   frames.push_back(frames.back());
   frames.push_back(frames[0]);  // a new throw
-  BallTracker tracker;
+  DetectorOptions config;
+  if (with_background) config.background_model = BackgroundModel::kMedian;
+  BallTracker tracker(config);
+  if (with_background) tracker.SetBackground(MedianBackground(frames).value());  // the ball moves: the scene
   // Warm-up: one full-frame search of this image size.
-  ASSERT_TRUE(tracker.detector().DetectFullFrame(frames[0]).found);
+  EXPECT_TRUE(tracker.detector().DetectFullFrame(frames[0]).found);
   g_allocations = 0;
   g_counting = true;
   int found = 0;
@@ -58,6 +62,9 @@ TEST(BallTracker, AllocatesNothingPerFrameAfterWarmUp) {
   EXPECT_EQ(g_allocations.load(), 0);
   EXPECT_EQ(found, 25);
 }
+
+TEST(BallTracker, AllocatesNothingPerFrameAfterWarmUp) { ExpectNoAllocationPerFrame(false); }
+TEST(BallTracker, AllocatesNothingPerFrameAfterWarmUpWithTheBackgroundModel) { ExpectNoAllocationPerFrame(true); }
 
 }  // namespace
 }  // namespace spinstrike

@@ -55,6 +55,39 @@ TEST(DetectorOptions, RoundTripsThroughSave) {
   EXPECT_FALSE(back->full_frame_fallback);
 }
 
+TEST(DetectorOptions, BackgroundKeysRoundTripAndBadOnesAreNamed) {
+  DetectorOptions c;
+  c.background_model = BackgroundModel::kMedian;
+  c.background_frames = 31;
+  c.background_span_frames = 900;
+  c.background_threshold = 13.5;
+  c.background_spread_factor = 1.5;
+  const std::string path = TempPath("background.yml");
+  ASSERT_TRUE(SaveDetectorConfig(path, c).ok());
+  auto back = LoadDetectorOptions(path);
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_EQ(back->background_model, BackgroundModel::kMedian);
+  EXPECT_EQ(back->background_frames, 31);
+  EXPECT_EQ(back->background_span_frames, 900);
+  EXPECT_EQ(back->background_threshold, 13.5);
+  EXPECT_EQ(back->background_spread_factor, 1.5);
+  EXPECT_EQ(LoadDetectorOptions(Write("nobg.yml", "hsv:\n  hue_min_deg: 0\n"))->background_model, BackgroundModel::kNone);
+
+  auto model = LoadDetectorOptions(Write("badmodel.yml", "background:\n  model: mog2\n"));
+  ASSERT_FALSE(model.ok());
+  EXPECT_NE(model.error().message.find("background.model"), std::string::npos) << model.error().message;
+  EXPECT_NE(model.error().message.find("badmodel.yml"), std::string::npos) << model.error().message;
+  auto frames = LoadDetectorOptions(Write("badframes.yml", "background:\n  frames: 0\n"));
+  ASSERT_FALSE(frames.ok());
+  EXPECT_NE(frames.error().message.find("background.frames"), std::string::npos) << frames.error().message;
+  auto nan = LoadDetectorOptions(Write("nan.yml", "background:\n  threshold: .nan\n"));
+  ASSERT_FALSE(nan.ok());
+  EXPECT_NE(nan.error().message.find("background.threshold"), std::string::npos) << nan.error().message;
+  auto key = LoadDetectorOptions(Write("badkey.yml", "background:\n  treshold: 10\n"));
+  ASSERT_FALSE(key.ok());
+  EXPECT_NE(key.error().message.find("treshold"), std::string::npos) << key.error().message;
+}
+
 TEST(DetectorOptions, UnknownKeyIsNamedWithItsFile) {
   const std::string path = Write("typo.yml", "hsv:\n  hue_mni_deg: 10\n");
   auto c = LoadDetectorOptions(path);

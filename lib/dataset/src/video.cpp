@@ -1,75 +1,17 @@
 // Stereo video input of extract-dataset: frame pairs -> ball detections.
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <limits>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "frame_reader.hpp"
 #include "spinstrike/dataset.hpp"
 
 namespace spinstrike {
 namespace {
 
-namespace fs = std::filesystem;
-
-// Frames of one camera: a video file or a sorted folder of images.
-class FrameReader {
- public:
-  static Result<std::shared_ptr<FrameReader>> Open(const std::string& path) {
-    auto r = std::make_shared<FrameReader>();
-    r->path_ = path;
-    std::error_code ec;
-    if (fs::is_directory(path, ec)) {
-      for (const auto& e : fs::directory_iterator(path, ec)) {
-        std::string ext = e.path().extension().string();
-        std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-        if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp" || ext == ".tif" || ext == ".tiff")
-          r->files_.push_back(e.path().string());
-      }
-      std::sort(r->files_.begin(), r->files_.end());
-      if (r->files_.empty()) return Error{path + ": folder holds no images (.png, .jpg, .bmp, .tif)"};
-      r->folder_ = true;
-      return r;
-    }
-    // OpenCV's backends log their own failures (GStreamer warnings, exceptions) on stderr;
-    // our one-line error says it, so they are silenced while opening.
-    const auto level = cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
-    const bool opened = r->capture_.open(path, cv::CAP_FFMPEG) || r->capture_.open(path);
-    cv::utils::logging::setLogLevel(level);
-    if (!opened) return Error{path + ": cannot open as a video (or image folder)"};
-    r->fps_ = r->capture_.get(cv::CAP_PROP_FPS);
-    return r;
-  }
-
-  // Next frame into `image`: true, false at the end, or an Error naming the image.
-  Result<bool> Next(cv::Mat& image) {
-    if (folder_) {
-      if (index_ >= files_.size()) return false;
-      const std::string& file = files_[index_++];
-      image = cv::imread(file, cv::IMREAD_COLOR);
-      if (image.empty()) return Error{file + ": not a decodable image"};
-      return true;
-    }
-    if (!capture_.read(image) || image.empty()) return false;
-    ++index_;
-    return true;
-  }
-
-  bool folder() const { return folder_; }
-  double fps() const { return fps_; }
-  long long frames_read() const { return static_cast<long long>(index_); }
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-  bool folder_ = false;
-  std::vector<std::string> files_;
-  size_t index_ = 0;
-  cv::VideoCapture capture_;
-  double fps_ = 0.0;
-};
+using dataset_detail::FootageBackground;
+using dataset_detail::FrameReader;
 
 struct VideoState {
   std::shared_ptr<FrameReader> left, right;
@@ -84,6 +26,37 @@ struct VideoState {
 
 }  // namespace
 
+namespace dataset_detail {
+
+Result<Background> FootageBackground(const std::string& path, const DetectorOptions& config,
+                                     std::vector<cv::Mat>* samples) {
+  auto reader = FrameReader::Open(path);
+  if (!reader) return reader.error();
+  const std::vector<long long> picks = BackgroundSampleFrames(config, (*reader)->FrameCount());
+  std::vector<cv::Mat> frames;
+  long long index = 0;
+  for (long long pick : picks) {
+    for (; index < pick; ++index)
+      if (!(*reader)->Skip()) break;
+    if (index < pick) break;  // the footage is shorter than its container said
+    cv::Mat image;
+    auto more = (*reader)->Next(image);
+    if (!more) return more.error();
+    if (!*more) break;
+    ++index;
+    if (!frames.empty() && image.size() != frames.front().size())
+      return Error{path + ": frame " + std::to_string(index - 1) + " differs in size from the first"};
+    frames.push_back(image);
+  }
+  if (frames.empty()) return Error{path + ": no frames to learn the background from"};
+  auto background = MedianBackground(frames);
+  if (!background) return Error{path + ": " + background.error().message};
+  if (samples) *samples = std::move(frames);
+  return background;
+}
+
+}  // namespace dataset_detail
+
 Result<DetectionProvider> OpenStereoVideo(const StereoVideoOptions& o) {
   if (Violations v = o.detector.Validate(); !v.empty()) return ViolationError("detector options", v);
   if (!(o.exposure_ms >= 0.0 && o.exposure_ms < 1000.0)) return Error{"--exposure-ms: expected 0..1000 ms"};
@@ -95,6 +68,14 @@ Result<DetectionProvider> OpenStereoVideo(const StereoVideoOptions& o) {
   state->left = *left;
   state->right = *right;
   state->half_exposure_ms = 0.5 * o.exposure_ms;
+  if (o.detector.background_model != BackgroundModel::kNone) {
+    auto left_background = FootageBackground(o.left, o.detector);
+    if (!left_background) return left_background.error();
+    auto right_background = FootageBackground(o.right, o.detector);
+    if (!right_background) return right_background.error();
+    state->left_tracker.SetBackground(*left_background);
+    state->right_tracker.SetBackground(*right_background);
+  }
   state->progress = o.progress;
   if (!o.timestamps.empty()) {
     auto stamps = CsvReader::Open(o.timestamps, {"frame", "t_ms"});

@@ -22,6 +22,20 @@ std::optional<CentreMethod> CentreMethodFromString(const std::string& text) {
   return std::nullopt;
 }
 
+const char* ToString(BackgroundModel m) {
+  switch (m) {
+    case BackgroundModel::kNone: return "none";
+    case BackgroundModel::kMedian: return "median";
+  }
+  return "?";
+}
+
+std::optional<BackgroundModel> BackgroundModelFromString(const std::string& text) {
+  for (BackgroundModel m : {BackgroundModel::kNone, BackgroundModel::kMedian})
+    if (text == ToString(m)) return m;
+  return std::nullopt;
+}
+
 const char* ToString(DetectStatus s) {
   switch (s) {
     case DetectStatus::kFound: return "found";
@@ -33,6 +47,7 @@ const char* ToString(DetectStatus s) {
     case DetectStatus::kEmptyImage: return "empty_image";
     case DetectStatus::kWrongImageType: return "wrong_image_type";
     case DetectStatus::kInvalidConfig: return "invalid_config";
+    case DetectStatus::kBackgroundMismatch: return "background_mismatch";
     case DetectStatus::kInternalError: return "internal_error";
   }
   return "?";
@@ -68,6 +83,10 @@ void CheckConfig(const DetectorOptions& c, NodeReader& r) {
   range(c.search_step_px, 0, 16, "search.step_px");
   range(c.max_candidates, 1, 64, "search.max_candidates");
   range(c.max_missed_frames, 0, 1000, "tracker.max_missed_frames");
+  range(c.background_frames, 1, 255, "background.frames");
+  range(c.background_span_frames, 1, 1000000, "background.span_frames");
+  range(c.background_threshold, 1, 255, "background.threshold");
+  range(c.background_spread_factor, 0, 20, "background.spread_factor");
 }
 
 }  // namespace
@@ -93,7 +112,7 @@ Result<DetectorOptions> LoadDetectorOptions(const std::string& path) {
   NodeReader r(path);
   DetectorOptions c;
   r.RejectUnknownKeys(root, "", {"format", "version", "description", "provenance", "hsv", "size", "shape",
-                                  "centre_method", "roi", "search", "tracker"});
+                                  "centre_method", "roi", "search", "tracker", "background"});
   const cv::FileNode hsv = root["hsv"];
   r.RejectUnknownKeys(hsv, "hsv", {"hue_min_deg", "hue_max_deg", "sat_min", "sat_max", "val_min", "val_max"});
   c.hue_min_deg = r.Number(hsv, "hue_min_deg", "hsv.hue_min_deg", c.hue_min_deg);
@@ -129,14 +148,28 @@ Result<DetectorOptions> LoadDetectorOptions(const std::string& path) {
   const cv::FileNode tracker = root["tracker"];
   r.RejectUnknownKeys(tracker, "tracker", {"max_missed_frames"});
   c.max_missed_frames = r.Integer(tracker, "max_missed_frames", "tracker.max_missed_frames", c.max_missed_frames);
+  const cv::FileNode background = root["background"];
+  r.RejectUnknownKeys(background, "background", {"model", "frames", "span_frames", "threshold", "spread_factor"});
+  const std::string model = r.Text(background, "model", "background.model", ToString(c.background_model));
+  if (auto m = BackgroundModelFromString(model)) {
+    c.background_model = *m;
+  } else {
+    r.Fail("background.model", "unknown model '" + model + "' (expected none or median)");
+  }
+  c.background_frames = r.Integer(background, "frames", "background.frames", c.background_frames);
+  c.background_span_frames = r.Integer(background, "span_frames", "background.span_frames", c.background_span_frames);
+  c.background_threshold = r.Number(background, "threshold", "background.threshold", c.background_threshold);
+  c.background_spread_factor =
+      r.Number(background, "spread_factor", "background.spread_factor", c.background_spread_factor);
   if (r.ok()) CheckConfig(c, r);  // ranges only once the types are right
   if (!r.ok()) return r.ToError();
   return c;
 }
 
-Status SaveDetectorConfig(const std::string& path, const DetectorOptions& c) {
+Status SaveDetectorConfig(const std::string& path, const DetectorOptions& c, const Provenance* provenance) {
   if (Violations v = c.Validate(); !v.empty()) return ViolationError(path, v);
-  return WriteParamFile(path, kDetectorFormat, kDetectorVersion, [&c](cv::FileStorage& fs) {
+  return WriteParamFile(path, kDetectorFormat, kDetectorVersion, [&c, provenance](cv::FileStorage& fs) {
+    if (provenance) WriteProvenance(fs, *provenance);
     fs << "hsv" << "{" << "hue_min_deg" << c.hue_min_deg << "hue_max_deg" << c.hue_max_deg << "sat_min" << c.sat_min
        << "sat_max" << c.sat_max << "val_min" << c.val_min << "val_max" << c.val_max << "}";
     fs << "size" << "{" << "min_radius_px" << c.min_radius_px << "max_radius_px" << c.max_radius_px << "}";
@@ -146,6 +179,9 @@ Status SaveDetectorConfig(const std::string& path, const DetectorOptions& c) {
        << c.roi_max_margin_px << "full_frame_fallback" << (c.full_frame_fallback ? 1 : 0) << "}";
     fs << "search" << "{" << "step_px" << c.search_step_px << "max_candidates" << c.max_candidates << "}";
     fs << "tracker" << "{" << "max_missed_frames" << c.max_missed_frames << "}";
+    fs << "background" << "{" << "model" << ToString(c.background_model) << "frames" << c.background_frames
+       << "span_frames" << c.background_span_frames << "threshold" << c.background_threshold << "spread_factor"
+       << c.background_spread_factor << "}";
   });
 }
 

@@ -135,6 +135,7 @@ DetectStatus BallDetector::CheckImage(const cv::Mat& bgr) const {
   if (!config_ok_) return DetectStatus::kInvalidConfig;
   if (bgr.empty() || bgr.dims != 2) return DetectStatus::kEmptyImage;
   if (bgr.type() != CV_8UC3) return DetectStatus::kWrongImageType;
+  if (use_background() && background_.size() != bgr.size()) return DetectStatus::kBackgroundMismatch;
   return DetectStatus::kFound;
 }
 
@@ -151,13 +152,43 @@ cv::Rect BallDetector::WindowAround(double u, double v, double half, const cv::S
   return {ix0, iy0, std::min(ix1 - ix0, max_window_), std::min(iy1 - iy0, max_window_)};
 }
 
-void BallDetector::ThresholdHsv(View& view) const {
-  const int n = view.width * view.height;
+void BallDetector::SetBackground(const Background& background) {
+  if (background.empty() || background.median.type() != CV_8UC3 || background.spread.type() != CV_8UC1 ||
+      background.spread.size() != background.median.size()) {
+    background_.release();
+    background_limit_.release();
+    return;
+  }
+  background.median.copyTo(background_);
+  // limit = threshold + spread_factor * spread, saturated to 8 bits.
+  background.spread.convertTo(background_limit_, CV_8U, config_.background_spread_factor,
+                              config_.background_threshold);
+}
+
+// The mask: in the HSV box and, with a background, unlike it (largest channel difference
+// above the pixel's limit). The view's pixel (x, y) is the frame's (rect.x + step x,
+// rect.y + step y).
+void BallDetector::ThresholdHsv(View& view, const cv::Mat& bgr) const {
   const std::uint8_t* p = view.hsv;
   const int smin = config_.sat_min, smax = config_.sat_max, vmin = config_.val_min, vmax = config_.val_max;
-  for (int i = 0; i < n; ++i, p += 3) {
-    const bool in = p[0] < 180 && hue_ok_[p[0]] && p[1] >= smin && p[1] <= smax && p[2] >= vmin && p[2] <= vmax;
-    view.mask[i] = in ? 1 : 0;
+  const bool subtract = use_background();
+  for (int y = 0; y < view.height; ++y) {
+    const int fy = view.rect.y + view.step * y;
+    const std::uint8_t* frame = bgr.ptr<std::uint8_t>(fy) + 3 * view.rect.x;
+    const std::uint8_t* back = subtract ? background_.ptr<std::uint8_t>(fy) + 3 * view.rect.x : nullptr;
+    const std::uint8_t* limit = subtract ? background_limit_.ptr<std::uint8_t>(fy) + view.rect.x : nullptr;
+    std::uint8_t* mask = view.mask + y * view.width;
+    for (int x = 0; x < view.width; ++x, p += 3) {
+      bool in = p[0] < 180 && hue_ok_[p[0]] && p[1] >= smin && p[1] <= smax && p[2] >= vmin && p[2] <= vmax;
+      if (in && subtract) {
+        const int o = view.step * x;
+        const std::uint8_t* f = frame + 3 * o;
+        const std::uint8_t* b = back + 3 * o;
+        const int d = std::max({std::abs(f[0] - b[0]), std::abs(f[1] - b[1]), std::abs(f[2] - b[2])});
+        in = d > limit[o];
+      }
+      mask[x] = in ? 1 : 0;
+    }
   }
 }
 
@@ -439,7 +470,13 @@ void BallDetector::SoftMoments(const cv::Mat& bgr, const View& view, const Blob&
         }
         const double ex = a * mask_fit.cos_a - b * mask_fit.sin_a - mx, ey = a * mask_fit.sin_a + b * mask_fit.cos_a - my;
         const std::uint8_t* p = pixel(x, y);
+        double known_bg[3];
         const double* local_bg = sector_bg[Sector(x - cx, y - cy)];
+        if (use_background()) {  // the pixel's own background, not the ring's
+          const std::uint8_t* back = background_.ptr<std::uint8_t>(y + view.rect.y) + 3 * (x + view.rect.x);
+          for (int c = 0; c < 3; ++c) known_bg[c] = back[c];
+          local_bg = known_bg;
+        }
         double diff[3], dir[3], t = 0.0, d2 = 0.0;
         for (int c = 0; c < 3; ++c) {
           dir[c] = mean[c] + gx[c] * ex + gy[c] * ey - local_bg[c];
@@ -452,7 +489,14 @@ void BallDetector::SoftMoments(const cv::Mat& bgr, const View& view, const Blob&
         double res2 = 0.0;
         for (int c = 0; c < 3; ++c) res2 += (diff[c] - t * dir[c]) * (diff[c] - t * dir[c]);
         if (res2 > 0.04 * d2 + 100.0 && view.labels[idx] != label) continue;  // 20 % of the step plus noise
-        const double wgt = std::clamp(t, 0.0, 1.0);
+        double wgt = std::clamp(t, 0.0, 1.0);
+        // With a known background, a blob pixel whose four neighbours are in the blob too is
+        // covered whatever its colour (the dark, unlit side of the ball unmixes as part-covered
+        // against a colour field fitted to the lit core).
+        if (use_background() && view.labels[idx] == label && x > 0 && y > 0 && x + 1 < w &&
+            y + 1 < view.height && view.labels[idx - 1] == label && view.labels[idx + 1] == label &&
+            view.labels[idx - w] == label && view.labels[idx + w] == label)
+          wgt = 1.0;
         weight_buf_[static_cast<size_t>(idx)] = wgt;
         m.Add(wgt, x - ru, y - rv);  // about the region centre, for precision
       }
@@ -487,7 +531,7 @@ Detection BallDetector::SearchWindow(const cv::Mat& bgr, cv::Rect window, bool g
   view.hsv = hsv_buf_.data();
   cv::Mat hsv(window.height, window.width, CV_8UC3, hsv_buf_.data());
   cv::cvtColor(bgr(window), hsv, cv::COLOR_BGR2HSV);
-  ThresholdHsv(view);
+  ThresholdHsv(view, bgr);
   LabelBlobs(view);
   Detection best = Fail(DetectStatus::kNoBlob);
   best.roi = window;
@@ -566,7 +610,7 @@ Detection BallDetector::DetectFullFrame(const cv::Mat& bgr) noexcept {
     view.hsv = hsv_buf_.data();
     cv::Mat hsv(sh, sw, CV_8UC3, hsv_buf_.data());
     cv::cvtColor(small_bgr_, hsv, cv::COLOR_BGR2HSV);
-    ThresholdHsv(view);
+    ThresholdHsv(view, bgr);
     LabelBlobs(view);
     // Candidates (largest first) are refined at full resolution, which reuses the buffers.
     std::array<Blob, kMaxBlobs> candidates;

@@ -24,6 +24,10 @@
 #include "spinstrike/base.hpp"
 
 namespace spinstrike {
+struct Provenance;  // spinstrike/io.hpp
+}
+
+namespace spinstrike {
 
 // ---------------------------------------------------------------------------------------
 // Configuration (a `spinstrike-detector` YAML file, configs/detector.yml)
@@ -37,6 +41,16 @@ enum class CentreMethod {
 };
 const char* ToString(CentreMethod m);  // "soft_moments", "mask_moments", "enclosing_circle"
 std::optional<CentreMethod> CentreMethodFromString(const std::string& text);
+
+// What the static scene looks like, so that only what changed can be the ball.
+enum class BackgroundModel {
+  kNone,    // colour alone (the paper's method): every pixel in the HSV box is a candidate
+  kMedian,  // per-pixel median of frames sampled from the footage itself: a candidate pixel
+            // must also differ from it (moving things only; clutter of the ball's colour,
+            // a white ball over anything but white)
+};
+const char* ToString(BackgroundModel m);  // "none", "median"
+std::optional<BackgroundModel> BackgroundModelFromString(const std::string& text);
 
 struct DetectorOptions {
   // HSV box. Hue in degrees [0, 360]; hue_min_deg > hue_max_deg wraps through 0 (reds).
@@ -66,6 +80,16 @@ struct DetectorOptions {
   int max_candidates = 6;
   // Tracker: the ball counts as lost after this many frames in a row without it.
   int max_missed_frames = 3;
+  // Background (kMedian): the median of background_frames frames spread evenly over the
+  // first background_span_frames of each camera's footage. A pixel differs from it when
+  // its largest channel difference exceeds background_threshold + background_spread_factor
+  // x the pixel's own spread over those frames (interquartile range, largest channel: a
+  // flickering light or a JPEG-noisy edge asks for more).
+  BackgroundModel background_model = BackgroundModel::kNone;
+  int background_frames = 25;
+  int background_span_frames = 600;
+  double background_threshold = 20.0;
+  double background_spread_factor = 2.0;
 
   // Every violated constraint, listed, naming the key ("size.min_radius_px: ...").
   Violations Validate() const;
@@ -80,7 +104,9 @@ inline constexpr int kDetectorVersion = 1;
 // out of range, min > max) is listed in one Error naming the file and the key. Missing
 // keys keep the defaults above.
 Result<DetectorOptions> LoadDetectorOptions(const std::string& path);
-Status SaveDetectorConfig(const std::string& path, const DetectorOptions& config);
+// With a provenance (tune-detector), it is written after the version.
+Status SaveDetectorConfig(const std::string& path, const DetectorOptions& config,
+                          const Provenance* provenance = nullptr);
 
 // ---------------------------------------------------------------------------------------
 // Detection
@@ -95,6 +121,7 @@ enum class DetectStatus {
   kEmptyImage,
   kWrongImageType,   // not 8-bit, 3-channel BGR
   kInvalidConfig,    // the detector was built from a config that fails Validate()
+  kBackgroundMismatch,  // the background image is not of the frame's size
   kInternalError,    // OpenCV threw (should not happen; reported, not thrown)
 };
 const char* ToString(DetectStatus s);
@@ -119,6 +146,22 @@ struct Detection {
   cv::Rect roi;                   // last window searched at full resolution
 };
 
+// A camera's static scene: the per-pixel median of sampled frames and, per pixel, the
+// largest channel's interquartile range over them (what the pixel does without a ball).
+struct Background {
+  cv::Mat median;  // CV_8UC3
+  cv::Mat spread;  // CV_8UC1
+  int frames = 0;  // how many frames it was computed from
+  bool empty() const { return median.empty(); }
+};
+// The Background of `frames` (same size, CV_8UC3, at least one). A ball that moves is in
+// any pixel in few of them, so the median is the scene without it. Offline (allocates).
+Result<Background> MedianBackground(const std::vector<cv::Mat>& frames);
+// Which frames of a footage of n_frames (n_frames <= 0: unknown) the config's background
+// is computed from: background_frames indices spread evenly over the first
+// background_span_frames (all of them when there are fewer).
+std::vector<long long> BackgroundSampleFrames(const DetectorOptions& config, long long n_frames);
+
 namespace vision_detail {
 struct StadiumFit;  // blob shape: a disc swept along a segment (detector.cpp)
 }
@@ -136,6 +179,13 @@ class BallDetector {
   Detection DetectInWindow(const cv::Mat& bgr, const ImagePrediction& prediction) noexcept;
   // Only the full-frame search (sampled pass + full-resolution refinement).
   Detection DetectFullFrame(const cv::Mat& bgr) noexcept;
+
+  // The static scene of this camera (see BackgroundModel), used by every later call when
+  // the config asks for a background: a Background of the frames' size (a frame of
+  // another size gives kBackgroundMismatch). Without one a kMedian config detects by
+  // colour alone. Not real-time: copies the images.
+  void SetBackground(const Background& background);
+  bool has_background() const { return !background_.empty(); }
 
   const DetectorOptions& config() const { return config_; }
 
@@ -158,8 +208,9 @@ class BallDetector {
   };
 
   Detection Fail(DetectStatus s) const;
+  bool use_background() const { return config_.background_model != BackgroundModel::kNone && !background_.empty(); }
   DetectStatus CheckImage(const cv::Mat& bgr) const;
-  void ThresholdHsv(View& view) const;
+  void ThresholdHsv(View& view, const cv::Mat& bgr) const;
   void LabelBlobs(const View& view);
   Detection SearchWindow(const cv::Mat& bgr, cv::Rect window, bool grow);
   bool Measure(const cv::Mat& bgr, const View& view, const Blob& blob, int label, Detection& out,
@@ -184,6 +235,8 @@ class BallDetector {
   mutable std::vector<std::uint32_t> weight_gen_;
   mutable std::uint32_t generation_ = 0;
   cv::Mat small_bgr_;               // the sampled frame
+  cv::Mat background_;              // CV_8UC3, empty without a background
+  cv::Mat background_limit_;        // CV_8UC1: per-pixel difference threshold (saturated)
   static constexpr int kMaxBlobs = 64;
 };
 
@@ -203,6 +256,7 @@ class BallTracker {
   bool tracking() const { return count_ > 0; }
   int missed_frames() const { return missed_; }
   BallDetector& detector() { return detector_; }
+  void SetBackground(const Background& background) { detector_.SetBackground(background); }
 
  private:
   struct Sample {
