@@ -83,7 +83,7 @@ void RegisterTuneDetector(CLI::App& app, Runner& runner) {
       const DetectorOptions& c = tuning->config;
       std::printf("tune-detector: %lld frame pairs, %d accepted ball pairs; %s ball, radius %.1f-%.1f px, "
                   "background threshold %.0f\nwrote: %s%s%s\n",
-                  tuning->frames, tuning->accepted() / 2, tuning->neutral_ball ? "white/grey" : "coloured",
+                  tuning->frames, tuning->accepted() / 2, tuning->mixed_balls ? "white and coloured" : tuning->neutral_ball ? "white/grey" : "coloured",
                   c.min_radius_px, c.max_radius_px, c.background_threshold, args->out.c_str(),
                   args->report.empty() ? "" : " ", args->report.c_str());
       return kExitOk;

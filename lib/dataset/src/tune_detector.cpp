@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -32,14 +33,20 @@ double Quantile(std::vector<double> values, double q) {
 double NoiseLevel(const std::vector<cv::Mat>& samples, const Background& bg, double spread_factor) {
   std::array<long long, 512> histogram{};
   long long n = 0;
+  const int cell = vision_detail::kGainCellPx;
+  std::vector<float> gains;
   for (const cv::Mat& f : samples) {
+    // Each frame against the background at its own light, as the detector compares them.
+    const int cols = (f.cols + cell - 1) / cell, rows = (f.rows + cell - 1) / cell;
+    gains.resize(static_cast<size_t>(cols * rows));
+    vision_detail::GainGrid(f, bg.median, cv::Rect(0, 0, f.cols, f.rows), cell, 4, gains.data(), cols, rows);
     for (int y = 0; y < f.rows; y += 2) {  // every other row and column: plenty of pixels
       const std::uint8_t* p = f.ptr<std::uint8_t>(y);
       const std::uint8_t* m = bg.median.ptr<std::uint8_t>(y);
       const std::uint8_t* s = bg.spread.ptr<std::uint8_t>(y);
       for (int x = 0; x < f.cols; x += 2) {
-        const int d = std::max({std::abs(p[3 * x] - m[3 * x]), std::abs(p[3 * x + 1] - m[3 * x + 1]),
-                                std::abs(p[3 * x + 2] - m[3 * x + 2])});
+        const float g = static_cast<float>(vision_detail::GainAt(gains.data(), cols, rows, cell, x, y));
+        const double d = vision_detail::BackgroundDifference(p + 3 * x, m + 3 * x, g);
         const int excess = std::clamp(static_cast<int>(std::lround(d - spread_factor * s[x])), -255, 256);
         ++histogram[static_cast<size_t>(excess + 255)];
         ++n;
@@ -99,11 +106,11 @@ DetectorOptions SearchConfig(const DetectorOptions& start, double threshold) {
   c.sat_max = 255;
   c.val_min = 0;
   c.val_max = 255;
-  c.min_radius_px = 1.5;
+  c.min_radius_px = 2.5;
   c.max_radius_px = 60;
   c.min_fill = 0.6;
   c.max_elongation = 8;
-  c.search_step_px = 1;
+  c.search_step_px = 0;  // from min_radius_px
   c.max_candidates = 8;
   c.background_model = BackgroundModel::kMedian;
   c.background_threshold = threshold;
@@ -151,15 +158,17 @@ Result<DetectorTuning> TuneDetector(const DetectorTuningOptions& o, const Stereo
     threshold = std::max(threshold, t.threshold_noise[c]);
     t.background[c] = std::move(*bg);
   }
-  // Clear the noise by a margin; never so low that sensor noise alone makes blobs.
-  threshold = std::clamp(threshold + 4.0, 8.0, 80.0);
+  // Clear the noise by a margin (twice its 99.9th percentile, plus 4: JPEG's errors come in
+  // blocks, not single pixels); never so low that sensor noise alone makes blobs.
+  threshold = std::clamp(2.0 * threshold + 4.0, 10.0, 80.0);
 
   const DetectorOptions search = SearchConfig(o.start, threshold);
   std::array<BallDetector, 2> detectors = {BallDetector(search), BallDetector(search)};
   for (int c = 0; c < 2; ++c) detectors[static_cast<size_t>(c)].SetBackground(t.background[c]);
   const long long total = o.max_frames > 0 ? o.max_frames : readers[0]->FrameCount();
-  // Per camera, the candidate index of each frame (-1: none), for the motion test.
-  std::array<std::vector<int>, 2> by_frame;
+  // Per camera and frame, the indices of its candidates in t.candidates; per frame, the pair.
+  std::array<std::vector<std::vector<int>>, 2> by_frame;
+  std::vector<std::pair<int, int>> pairs_of_frame;
   std::array<cv::Mat, 2> image;
   for (long long frame = 0; o.max_frames <= 0 || frame < o.max_frames; ++frame) {
     std::array<bool, 2> more{};
@@ -173,56 +182,65 @@ Result<DetectorTuning> TuneDetector(const DetectorTuningOptions& o, const Stereo
                    " frames, the other camera's footage has more (the two differ in length)"};
     if (!more[0]) break;
     ++t.frames;
-    std::array<Detection, 2> d;
     for (int c = 0; c < 2; ++c) {
       const cv::Mat& img = image[static_cast<size_t>(c)];
       if (img.size() != t.background[c].median.size())
         return Error{paths[static_cast<size_t>(c)] + ": frame " + std::to_string(frame) + " differs in size from the first"};
-      d[static_cast<size_t>(c)] = detectors[static_cast<size_t>(c)].DetectFullFrame(img);
-      by_frame[static_cast<size_t>(c)].push_back(-1);
-      if (!d[static_cast<size_t>(c)].found) continue;
-      TuningCandidate cand;
-      cand.camera = c;
-      cand.frame = frame;
-      cand.u_px = d[static_cast<size_t>(c)].u_px;
-      cand.v_px = d[static_cast<size_t>(c)].v_px;
-      cand.radius_px = d[static_cast<size_t>(c)].radius_px;
-      cand.streak_px = d[static_cast<size_t>(c)].streak_px;
-      cand.fill = d[static_cast<size_t>(c)].score;
-      CoreColour(img, d[static_cast<size_t>(c)], cand);
-      by_frame[static_cast<size_t>(c)].back() = static_cast<int>(t.candidates.size());
-      t.candidates.push_back(cand);
-    }
-    const int il = by_frame[0].back(), ir = by_frame[1].back();
-    if (il >= 0 && ir >= 0) {
-      TuningCandidate& l = t.candidates[static_cast<size_t>(il)];
-      TuningCandidate& r = t.candidates[static_cast<size_t>(ir)];
-      const StereoPoint p = triangulator->Triangulate(l.u_px, l.v_px, r.u_px, r.v_px);
-      l.epipolar = r.epipolar = p.ok();
-    }
-    if (o.progress) o.progress(frame + 1, total);
-  }
-  // Moving: the same camera's candidate in the frame before or after, 0.5-200 px away (a
-  // static blob — a lamp that flickers, a ghost of something moved — stays put).
-  for (int c = 0; c < 2; ++c) {
-    const std::vector<int>& idx = by_frame[static_cast<size_t>(c)];
-    for (size_t f = 0; f < idx.size(); ++f) {
-      if (idx[f] < 0) continue;
-      TuningCandidate& cand = t.candidates[static_cast<size_t>(idx[f])];
-      for (long long g : {static_cast<long long>(f) - 1, static_cast<long long>(f) + 1}) {
-        if (g < 0 || g >= static_cast<long long>(idx.size()) || idx[static_cast<size_t>(g)] < 0) continue;
-        const TuningCandidate& other = t.candidates[static_cast<size_t>(idx[static_cast<size_t>(g)])];
-        const double step = std::hypot(other.u_px - cand.u_px, other.v_px - cand.v_px);
-        if (step >= 0.5 && step <= 200.0) cand.moving = true;
+      std::vector<int>& mine = by_frame[static_cast<size_t>(c)].emplace_back();
+      for (const Detection& d : detectors[static_cast<size_t>(c)].DetectCandidates(img)) {
+        TuningCandidate cand;
+        cand.camera = c;
+        cand.frame = frame;
+        cand.u_px = d.u_px;
+        cand.v_px = d.v_px;
+        cand.radius_px = d.radius_px;
+        cand.streak_px = d.streak_px;
+        cand.fill = d.score;
+        CoreColour(img, d, cand);
+        mine.push_back(static_cast<int>(t.candidates.size()));
+        t.candidates.push_back(cand);
       }
     }
+    // The frame's pair: the left and right candidates closest to one epipolar line.
+    std::pair<int, int> best{-1, -1};
+    double best_px = std::numeric_limits<double>::infinity();
+    for (int il : by_frame[0].back())
+      for (int ir : by_frame[1].back()) {
+        const TuningCandidate& l = t.candidates[static_cast<size_t>(il)];
+        const TuningCandidate& r = t.candidates[static_cast<size_t>(ir)];
+        const StereoPoint p = triangulator->Triangulate(l.u_px, l.v_px, r.u_px, r.v_px);
+        if (p.ok() && std::abs(p.epipolar_px) < best_px) {
+          best_px = std::abs(p.epipolar_px);
+          best = {il, ir};
+        }
+      }
+    pairs_of_frame.push_back(best);
+    if (o.progress) o.progress(frame + 1, total);
   }
-  // A pair counts when both of its candidates move.
-  for (size_t f = 0; f < by_frame[0].size(); ++f) {
-      const int il = by_frame[0][f], ir = by_frame[1][f];
-      if (il < 0 || ir < 0) continue;
-      const bool both = t.candidates[static_cast<size_t>(il)].moving && t.candidates[static_cast<size_t>(ir)].moving;
-      if (!both) t.candidates[static_cast<size_t>(il)].moving = t.candidates[static_cast<size_t>(ir)].moving = false;
+  // Moving: a candidate of the same camera in the frame before or after lies 0.5-200 px away
+  // (a static blob — a lamp that flickers, a ghost of something moved — stays put).
+  for (int c = 0; c < 2; ++c) {
+    const auto& frames = by_frame[static_cast<size_t>(c)];
+    for (size_t f = 0; f < frames.size(); ++f)
+      for (int i : frames[f]) {
+        TuningCandidate& cand = t.candidates[static_cast<size_t>(i)];
+        for (long long g : {static_cast<long long>(f) - 1, static_cast<long long>(f) + 1}) {
+          if (g < 0 || g >= static_cast<long long>(frames.size())) continue;
+          for (int j : frames[static_cast<size_t>(g)]) {
+            const TuningCandidate& other = t.candidates[static_cast<size_t>(j)];
+            const double step = std::hypot(other.u_px - cand.u_px, other.v_px - cand.v_px);
+            if (step >= 0.5 && step <= 200.0) cand.moving = true;
+          }
+        }
+      }
+  }
+  // Accepted: the frame's epipolar pair, both moving.
+  for (const auto& [il, ir] : pairs_of_frame) {
+    if (il < 0) continue;
+    TuningCandidate& l = t.candidates[static_cast<size_t>(il)];
+    TuningCandidate& r = t.candidates[static_cast<size_t>(ir)];
+    l.epipolar = r.epipolar = true;
+    if (!(l.moving && r.moving)) l.moving = r.moving = false;
   }
   const int pairs = t.accepted() / 2;
   if (pairs < o.min_balls)
@@ -252,11 +270,18 @@ Result<DetectorTuning> TuneDetector(const DetectorTuningOptions& o, const Stereo
   out.search_step_px = 0;  // from the learned min_radius_px
   // Colour: a white or grey ball (low saturation) has no hue to learn; gates are wide,
   // because the background does the rejecting and the ball's unlit side is darker.
-  const double sat_median = Quantile(sat, 0.5);
-  t.neutral_ball = sat_median < 60.0;
+  const double neutral_share =
+      static_cast<double>(std::count_if(sat.begin(), sat.end(), [](double x) { return x < 60.0; })) / sat.size();
+  t.neutral_ball = neutral_share >= 0.5;
+  t.mixed_balls = neutral_share >= 0.15 && neutral_share <= 0.85;
   out.val_min = static_cast<int>(std::clamp(Quantile(val, 0.02) - 60.0, 0.0, 255.0));
   out.val_max = 255;
-  if (t.neutral_ball) {
+  if (t.mixed_balls) {  // white and coloured balls both in use: any colour
+    out.hue_min_deg = 0;
+    out.hue_max_deg = 360;
+    out.sat_min = 0;
+    out.sat_max = 255;
+  } else if (t.neutral_ball) {
     out.hue_min_deg = 0;
     out.hue_max_deg = 360;
     out.sat_min = 0;
@@ -350,8 +375,10 @@ Status WriteDetectorTuningReport(const std::string& dir, const DetectorTuning& t
             {"background frames", std::to_string(t.background[0].frames), std::to_string(t.background[1].frames)}});
   md.Paragraph("Accepted balls, 2nd / 50th / 98th percentile: radius " + q3(radius, 1) + " px; hue " + q3(hue, 0) +
                " deg; saturation " + q3(sat, 0) + "; value " + q3(val, 0) + ". " +
-               (t.neutral_ball ? "A white or grey ball (median saturation < 60): no hue box."
-                               : "A coloured ball: hue box from the 1st-99th percentile, 15 deg margins."));
+               (t.mixed_balls    ? "White and coloured balls (15-85 % of the candidates have saturation < 60): "
+                                   "any colour, the background does the rejecting."
+                : t.neutral_ball ? "A white or grey ball (saturation < 60): no hue box."
+                                 : "A coloured ball: hue box from the 1st-99th percentile, 15 deg margins."));
   md.Image("tune-detector.png", "backgrounds with the candidates");
   md.Paragraph("Both cameras' learned backgrounds (median of the sampled frames), half size. Green circles: the "
                "accepted ball candidates; red crosses: candidates rejected (not on an epipolar line with the other "

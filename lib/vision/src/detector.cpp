@@ -172,20 +172,35 @@ void BallDetector::ThresholdHsv(View& view, const cv::Mat& bgr) const {
   const std::uint8_t* p = view.hsv;
   const int smin = config_.sat_min, smax = config_.sat_max, vmin = config_.val_min, vmax = config_.val_max;
   const bool subtract = use_background();
+  // This frame's light against the background's: one gain for a window, a grid of cells
+  // (nearest cell) for the sampled full frame; candidates are then refined in windows with
+  // their own gain.
+  const int cell = vision_detail::kGainCellPx;
+  const int grid_cols = (bgr.cols + cell - 1) / cell, grid_rows = (bgr.rows + cell - 1) / cell;
+  const bool sampled = view.step > 1;
+  if (subtract) {
+    if (sampled) {
+      vision_detail::GainGrid(bgr, background_, view.rect, cell, 4, gain_grid_.data(), grid_cols, grid_rows);
+    } else {
+      vision_detail::GainGrid(bgr, background_, view.rect, std::max(view.rect.width, view.rect.height), 1,
+                              &window_gain_, 1, 1);
+    }
+  }
   for (int y = 0; y < view.height; ++y) {
     const int fy = view.rect.y + view.step * y;
     const std::uint8_t* frame = bgr.ptr<std::uint8_t>(fy) + 3 * view.rect.x;
     const std::uint8_t* back = subtract ? background_.ptr<std::uint8_t>(fy) + 3 * view.rect.x : nullptr;
     const std::uint8_t* limit = subtract ? background_limit_.ptr<std::uint8_t>(fy) + view.rect.x : nullptr;
     std::uint8_t* mask = view.mask + y * view.width;
+    const float* gain_row = sampled ? gain_grid_.data() + (fy / cell) * grid_cols : nullptr;
     for (int x = 0; x < view.width; ++x, p += 3) {
       bool in = p[0] < 180 && hue_ok_[p[0]] && p[1] >= smin && p[1] <= smax && p[2] >= vmin && p[2] <= vmax;
       if (in && subtract) {
         const int o = view.step * x;
         const std::uint8_t* f = frame + 3 * o;
         const std::uint8_t* b = back + 3 * o;
-        const int d = std::max({std::abs(f[0] - b[0]), std::abs(f[1] - b[1]), std::abs(f[2] - b[2])});
-        in = d > limit[o];
+        const float g = sampled ? gain_row[(view.rect.x + o) / cell] : window_gain_;
+        in = vision_detail::BackgroundDifference(f, b, g) > limit[o];
       }
       mask[x] = in ? 1 : 0;
     }
@@ -474,7 +489,7 @@ void BallDetector::SoftMoments(const cv::Mat& bgr, const View& view, const Blob&
         const double* local_bg = sector_bg[Sector(x - cx, y - cy)];
         if (use_background()) {  // the pixel's own background, not the ring's
           const std::uint8_t* back = background_.ptr<std::uint8_t>(y + view.rect.y) + 3 * (x + view.rect.x);
-          for (int c = 0; c < 3; ++c) known_bg[c] = back[c];
+          for (int c = 0; c < 3; ++c) known_bg[c] = window_gain_ * back[c];
           local_bg = known_bg;
         }
         double diff[3], dir[3], t = 0.0, d2 = 0.0;
@@ -520,6 +535,14 @@ void BallDetector::SoftMoments(const cv::Mat& bgr, const View& view, const Blob&
   fit = region;
 }
 
+// Of two accepted blobs: colour alone, the rounder (the paper's HSV blobs include the
+// ball-coloured clutter, rarely as round); with a background, the larger (what moves and
+// is ball-shaped; sensor noise makes only small specks, which are round too).
+bool BallDetector::Better(const Detection& a, const Detection& b) const {
+  if (use_background()) return a.radius_px * (a.radius_px + a.streak_px) > b.radius_px * (b.radius_px + b.streak_px);
+  return a.score > b.score;
+}
+
 Detection BallDetector::SearchWindow(const cv::Mat& bgr, cv::Rect window, bool grow) {
   if (window.area() <= 0) return Fail(DetectStatus::kNoBlob);
   View view;
@@ -550,7 +573,7 @@ Detection BallDetector::SearchWindow(const cv::Mat& bgr, cv::Rect window, bool g
     DetectStatus why = DetectStatus::kNoBlob;
     const int label = view.labels[pixels_[static_cast<size_t>(b.begin)]];
     if (Measure(bgr, view, b, label, d, why)) {
-      if (!best.found || d.score > best.score) best = d;
+      if (!best.found || Better(d, best)) best = d;
     } else if (why_rejected == DetectStatus::kNoBlob) {
       why_rejected = why;  // of the largest rejected blob
     }
@@ -582,12 +605,23 @@ Detection BallDetector::DetectInWindow(const cv::Mat& bgr, const ImagePrediction
   }
 }
 
-Detection BallDetector::DetectFullFrame(const cv::Mat& bgr) noexcept {
+Detection BallDetector::DetectFullFrame(const cv::Mat& bgr) noexcept { return FullFrame(bgr, nullptr); }
+
+std::vector<Detection> BallDetector::DetectCandidates(const cv::Mat& bgr) {
+  std::vector<Detection> all;
+  all.reserve(static_cast<size_t>(config_.max_candidates));
+  FullFrame(bgr, &all);
+  return all;
+}
+
+Detection BallDetector::FullFrame(const cv::Mat& bgr, std::vector<Detection>* all) noexcept {
   try {
     if (DetectStatus s = CheckImage(bgr); s != DetectStatus::kFound) return Fail(s);
     const int step = config_.SearchStep();
     const int sw = (bgr.cols + step - 1) / step, sh = (bgr.rows + step - 1) / step;
     small_bgr_.create(sh, sw, CV_8UC3);
+    const int cell = vision_detail::kGainCellPx;
+    gain_grid_.resize(static_cast<size_t>(((bgr.cols + cell - 1) / cell) * ((bgr.rows + cell - 1) / cell)));
     EnsureCapacity(static_cast<size_t>(sw) * static_cast<size_t>(sh));
     // Sample the frame (no averaging: a sampled pixel keeps the ball's pure colour).
     for (int y = 0; y < sh; ++y) {
@@ -633,7 +667,11 @@ Detection BallDetector::DetectFullFrame(const cv::Mat& bgr) noexcept {
         d = SearchWindow(bgr, WindowAround(u, v, half, bgr.size()), true);
       }
       if (d.found) {
-        if (!best.found || d.score > best.score) best = d;
+        if (all) {
+          all->push_back(d);
+          all->back().full_frame = true;
+        }
+        if (!best.found || Better(d, best)) best = d;
       } else if (why_rejected == DetectStatus::kNoBlob) {
         why_rejected = d.status;
       }

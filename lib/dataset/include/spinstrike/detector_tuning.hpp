@@ -48,6 +48,7 @@ struct DetectorTuning {
   Background background[2];           // per camera
   double threshold_noise[2] = {0, 0};  // 99.9th percentile of the ball-free differences
   bool neutral_ball = false;          // white / grey: hue not learned
+  bool mixed_balls = false;           // white and coloured balls: any colour
   int accepted() const;
 };
 

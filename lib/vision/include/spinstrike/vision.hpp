@@ -14,6 +14,7 @@
 // run concurrently on different threads.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <opencv2/core.hpp>
@@ -164,7 +165,41 @@ std::vector<long long> BackgroundSampleFrames(const DetectorOptions& config, lon
 
 namespace vision_detail {
 struct StadiumFit;  // blob shape: a disc swept along a segment (detector.cpp)
+
+// The light may change from frame to frame (auto exposure, clouds, mains flicker at short
+// exposures): a frame is compared with its background times a gain, smooth over the image.
+// GainGrid: per cell of cell_px (cols x rows cells from rect's corner), the median ratio of
+// the frame's brightness (sum of channels) to the background's over every stride-th pixel
+// (dark and clipped pixels skipped; the ball is a small share of a cell); 1 where a cell has
+// too few usable pixels, clamped to [1/2, 2]. Real-time safe.
+inline constexpr int kGainCellPx = 64;
+void GainGrid(const cv::Mat& frame, const cv::Mat& background, cv::Rect rect, int cell_px, int stride, float* out,
+              int cols, int rows) noexcept;
+// Bilinear between the cells' centres (full-frame grid from the image origin).
+inline double GainAt(const float* grid, int cols, int rows, int cell_px, double x, double y) noexcept {
+  const double gx = std::clamp((x + 0.5) / cell_px - 0.5, 0.0, cols - 1.0);
+  const double gy = std::clamp((y + 0.5) / cell_px - 0.5, 0.0, rows - 1.0);
+  const int x0 = std::min(static_cast<int>(gx), cols - 1), y0 = std::min(static_cast<int>(gy), rows - 1);
+  const int x1 = std::min(x0 + 1, cols - 1), y1 = std::min(y0 + 1, rows - 1);
+  const double fx = gx - x0, fy = gy - y0;
+  return (1 - fy) * ((1 - fx) * grid[y0 * cols + x0] + fx * grid[y0 * cols + x1]) +
+         fy * ((1 - fx) * grid[y1 * cols + x0] + fx * grid[y1 * cols + x1]);
 }
+// How far a pixel is from its background at gain g: the largest channel difference. Near
+// the sensor's top the comparison is one-sided: a clipped background channel (>= 250) says
+// only that the scene was at least that bright (a frame value between g x 250 and 255 is no
+// difference), and an expected value g x b above 250 is clipped in the frame.
+inline float BackgroundDifference(const std::uint8_t* f, const std::uint8_t* b, float g) noexcept {
+  float d = 0.0f;
+  for (int c = 0; c < 3; ++c) {
+    const float expected = g * (b[c] >= 250 ? 250.0f : b[c]);
+    const float lo = std::min(expected, 250.0f), hi = b[c] >= 250 ? 255.0f : expected;
+    d = std::max(d, f[c] > hi ? f[c] - hi : lo - f[c]);
+  }
+  return d;
+}
+
+}  // namespace vision_detail
 
 // The detector. Guards its reusable buffers; see the threading note at the top.
 class BallDetector {
@@ -179,6 +214,10 @@ class BallDetector {
   Detection DetectInWindow(const cv::Mat& bgr, const ImagePrediction& prediction) noexcept;
   // Only the full-frame search (sampled pass + full-resolution refinement).
   Detection DetectFullFrame(const cv::Mat& bgr) noexcept;
+  // Every blob the full-frame search accepts (at most search.max_candidates), not only the
+  // best: for tune-detector, which tells the ball by its motion and the other camera.
+  // Offline (allocates the result; a bad image gives none).
+  std::vector<Detection> DetectCandidates(const cv::Mat& bgr);
 
   // The static scene of this camera (see BackgroundModel), used by every later call when
   // the config asks for a background: a Background of the frames' size (a frame of
@@ -208,6 +247,8 @@ class BallDetector {
   };
 
   Detection Fail(DetectStatus s) const;
+  bool Better(const Detection& a, const Detection& b) const;
+  Detection FullFrame(const cv::Mat& bgr, std::vector<Detection>* all) noexcept;
   bool use_background() const { return config_.background_model != BackgroundModel::kNone && !background_.empty(); }
   DetectStatus CheckImage(const cv::Mat& bgr) const;
   void ThresholdHsv(View& view, const cv::Mat& bgr) const;
@@ -237,6 +278,8 @@ class BallDetector {
   cv::Mat small_bgr_;               // the sampled frame
   cv::Mat background_;              // CV_8UC3, empty without a background
   cv::Mat background_limit_;        // CV_8UC1: per-pixel difference threshold (saturated)
+  mutable std::vector<float> gain_grid_;  // full-frame search: this frame's gain per cell
+  mutable float window_gain_ = 1.0f;  // the last window's gain (ThresholdHsv -> SoftMoments)
   static constexpr int kMaxBlobs = 64;
 };
 
