@@ -4,7 +4,7 @@
 //
 //   build/bench/footage_score --truth DIR/truth.csv --detections det.csv
 //                             [--truth-dataset a.csv --dataset b.csv] [--title TEXT]
-//                             [--video DIR [--detector detector.yml]]
+//                             [--video DIR [--detector detector.yml]] [--summary FILE]
 //
 // --video DIR first writes det.csv itself: the detections of extract-dataset's own video
 // path (OpenStereoVideo of spinstrike/dataset.hpp on DIR/left, DIR/right, DIR/timestamps.csv,
@@ -27,10 +27,19 @@
 // says how many throws each kept, how many both kept, and for those the spin class agreement
 // and the median |difference| of the labels x_hit, z_hit (cm) and t11_ms. --dataset none:
 // extract-dataset kept no throw from the video.
+// --summary FILE appends one tab-separated line for the run to FILE (no header; for scripts
+// that tabulate several runs, e.g. scripts/detector-footage.sh --compare), fields:
+//   title (--title; tabs and newlines become spaces), images with the ball fully visible, found,
+//   within 1 px, median error (px; empty: none found), false detections, ball-free images,
+//   throws kept from the video, throws kept by the truth (both empty without --truth-dataset),
+//   the centre errors of the found images (px, %.3f, comma-separated, in truth frame order;
+//   empty: none found) so that a median over several runs can be taken.
+// The line is written only when the run succeeds.
 // Exit 2 on bad arguments, 1 on an unreadable or malformed file (one line naming it).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <iostream>
 #include <map>
 #include <set>
@@ -201,10 +210,10 @@ Status DetectFootage(const std::string& dir, const std::string& detector_path, c
 
 const char* kUsage =
     "usage: footage_score --truth DIR/truth.csv --detections det.csv [--truth-dataset a.csv --dataset b.csv] [--title TEXT]"
-    " [--video DIR [--detector detector.yml]]";
+    " [--video DIR [--detector detector.yml]] [--summary FILE]";
 
 int Run(int argc, char** argv) {
-  std::string truth_path, det_path, truth_ds, video_ds, title, video_dir, detector_path;
+  std::string truth_path, det_path, truth_ds, video_ds, title, video_dir, detector_path, summary_path;
   for (int i = 1; i < argc; ++i) {
     const std::string f = argv[i];
     if (i + 1 >= argc) {
@@ -219,6 +228,7 @@ int Run(int argc, char** argv) {
     else if (f == "--title") title = v;
     else if (f == "--video") video_dir = v;
     else if (f == "--detector") detector_path = v;
+    else if (f == "--summary") summary_path = v;
     else {
       std::cerr << "footage_score: unknown argument '" << f << "' (" << kUsage << ")\n";
       return 2;
@@ -319,7 +329,37 @@ int Run(int argc, char** argv) {
                               "not detected).").c_str()
                            : "");
 
-  if (truth_ds.empty()) return 0;
+  // --summary: one tab-separated line (see the header); kept_* < 0 = not applicable.
+  auto write_summary = [&](long kept_video, long kept_truth) -> int {
+    if (summary_path.empty()) return 0;
+    std::string t = title;
+    for (char& ch : t)
+      if (ch == '\t' || ch == '\n' || ch == '\r') ch = ' ';
+    std::string line = t + "\t" + std::to_string(all.images) + "\t" + std::to_string(all.found) + "\t" +
+                       std::to_string(all.within_1px) + "\t" +
+                       (all.err.empty() ? std::string() : Num(Quantile(all.err, 0.5), "%.4f")) + "\t" +
+                       std::to_string(false_det) + "\t" + std::to_string(ball_free) + "\t" +
+                       (kept_video < 0 ? std::string() : std::to_string(kept_video)) + "\t" +
+                       (kept_truth < 0 ? std::string() : std::to_string(kept_truth)) + "\t";
+    for (size_t k = 0; k < all.err.size(); ++k) {
+      if (k) line += ",";
+      line += Num(all.err[k], "%.3f");
+    }
+    line += "\n";
+    std::FILE* out = std::fopen(summary_path.c_str(), "a");
+    if (!out) {
+      std::cerr << "footage_score: " << summary_path << ": cannot open for appending\n";
+      return 1;
+    }
+    const bool ok = std::fputs(line.c_str(), out) >= 0;
+    if (std::fclose(out) != 0 || !ok) {
+      std::cerr << "footage_score: " << summary_path << ": write failed\n";
+      return 1;
+    }
+    return 0;
+  };
+
+  if (truth_ds.empty()) return write_summary(-1, -1);
   auto a = ReadDatasetRows(truth_ds);
   if (!a) {
     std::cerr << "footage_score: " << a.error().message << "\n";
@@ -371,7 +411,8 @@ int Run(int argc, char** argv) {
               both ? Pct(spin_same, both).c_str() : "-", Num(Quantile(dx, 0.5)).c_str(), Num(Quantile(dz, 0.5)).c_str(),
               Num(Quantile(dt, 0.5), "%.1f").c_str());
   if (a_extra) std::printf("\n(%d truth-dataset rows fall in no footage throw or repeat one.)\n", a_extra);
-  return 0;
+  std::fflush(stdout);
+  return write_summary(static_cast<long>(kb.size()), static_cast<long>(ka.size()));
 }
 
 }  // namespace

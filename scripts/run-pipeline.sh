@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main command: installs what is missing, builds, and runs the whole pipeline on
 # simulated data with the built-in defaults:
-#   simulate -> stereo-calibrate -> extract-dataset -> fit-physics -> fit-regressors
+#   simulate -> stereo-calibrate -> extract-dataset (-> tune-detector, and the detector on held-out
+#   footage: reports/detector/) -> fit-physics -> fit-regressors
 #   -> tune-fuzzy -> evaluate-dataset -> closed-loop strikes
 # and on the bundled real launcher flights (data/real/lfg-launcher, reports/real-flights/):
 #   fit-physics -> extract-dataset at 60 fps -> fit-regressors with those constants -> evaluate-dataset
@@ -39,6 +40,21 @@ step "extract-dataset: the rendered stereo video (detector + triangulation with 
 "$BIN" extract-dataset --left-video "$OUT/sim/left.avi" --right-video "$OUT/sim/right.avi" \
   --timestamps "$OUT/sim/frames.csv" --exposure-ms 4 --detector configs/detector.yml \
   --stereo "$OUT/params/stereo.yml" --out "$OUT/video-dataset.csv" --quiet
+
+step "tune-detector: the detector's config learned from that video itself (no labels); extract-dataset again with it"
+mkdir -p "$REP/detector"
+"$BIN" tune-detector --left-video "$OUT/sim/left.avi" --right-video "$OUT/sim/right.avi" --timestamps "$OUT/sim/frames.csv" \
+  --stereo "$OUT/params/stereo.yml" --out "$OUT/detector-tuned.yml" --report "$REP/detector/tune" --quiet
+"$BIN" extract-dataset --left-video "$OUT/sim/left.avi" --right-video "$OUT/sim/right.avi" \
+  --timestamps "$OUT/sim/frames.csv" --exposure-ms 4 --detector "$OUT/detector-tuned.yml" \
+  --stereo "$OUT/params/stereo.yml" --out "$OUT/video-dataset-tuned.csv" --quiet
+
+DETECTOR_SEEDS="${SPINSTRIKE_DETECTOR_SEEDS:-101 102 103}"
+DETECTOR_THROWS="${SPINSTRIKE_DETECTOR_THROWS:-6}"
+step "detector on footage it was not made for: held-out footage (seeds $DETECTOR_SEEDS; real flights on the real camera frames, renders with other balls), built-in settings against tune-detector"
+scripts/detector-footage.sh --build "${SPINSTRIKE_BUILD_DIR:-build}" --out "$OUT/detector-footage" --set held-out \
+  --seeds "$DETECTOR_SEEDS" --throws "$DETECTOR_THROWS" --compare
+cp "$OUT/detector-footage/README.md" "$REP/detector/footage.md"
 
 step "extract-dataset: the whole detections log with the same calibration"
 "$BIN" extract-dataset --detections "$OUT/sim/detections.csv" --stereo "$OUT/params/stereo.yml" \

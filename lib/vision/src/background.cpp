@@ -10,9 +10,9 @@
 namespace spinstrike {
 namespace vision_detail {
 
-// Ratios are binned in log space over [1/2, 2]: 128 bins of 1.1 %.
-constexpr int kGainBins = 128;
-constexpr double kLogGainRange = 0.6931471805599453;  // ln 2
+// Ratios are binned over [1/2, 2]: 192 bins of 0.0078 (the median of the ratios, no log).
+constexpr int kGainBins = 192;
+constexpr double kGainLo = 0.5, kGainHi = 2.0, kBinsPerUnit = kGainBins / (kGainHi - kGainLo);
 
 void GainGrid(const cv::Mat& frame, const cv::Mat& background, cv::Rect rect, int cell_px, int stride,
               float* out, int cols, int rows) noexcept {
@@ -30,8 +30,7 @@ void GainGrid(const cv::Mat& frame, const cv::Mat& background, cv::Rect rect, in
           if (bs < 60 || fs == 0) continue;  // dark: the ratio is noise
           // Clipped (a lamp, a screen): the ratio says nothing about the light.
           if (std::max({f[3 * x], f[3 * x + 1], f[3 * x + 2], b[3 * x], b[3 * x + 1], b[3 * x + 2]}) >= 250) continue;
-          const double t = std::log(static_cast<double>(fs) / bs) / kLogGainRange;  // -1 .. 1 for 1/2 .. 2
-          const int bin = static_cast<int>((t + 1.0) * 0.5 * kGainBins);
+          const int bin = static_cast<int>((static_cast<float>(fs) / static_cast<float>(bs) - kGainLo) * kBinsPerUnit);
           if (bin < 0 || bin >= kGainBins) continue;
           ++histogram[static_cast<size_t>(bin)];
           ++n;
@@ -44,8 +43,7 @@ void GainGrid(const cv::Mat& frame, const cv::Mat& background, cv::Rect rect, in
           below += histogram[static_cast<size_t>(bin++)];
         // Interpolated inside the median's bin.
         const double within = (n / 2.0 - below) / std::max(histogram[static_cast<size_t>(bin)], 1);
-        const double t = (bin + within) / (0.5 * kGainBins) - 1.0;
-        gain = static_cast<float>(std::exp(t * kLogGainRange));
+        gain = static_cast<float>(kGainLo + (bin + within) / kBinsPerUnit);
       }
       out[cy * cols + cx] = gain;
     }

@@ -180,9 +180,9 @@ void BallDetector::ThresholdHsv(View& view, const cv::Mat& bgr) const {
   const bool sampled = view.step > 1;
   if (subtract) {
     if (sampled) {
-      vision_detail::GainGrid(bgr, background_, view.rect, cell, 4, gain_grid_.data(), grid_cols, grid_rows);
+      vision_detail::GainGrid(bgr, background_, view.rect, cell, 8, gain_grid_.data(), grid_cols, grid_rows);
     } else {
-      vision_detail::GainGrid(bgr, background_, view.rect, std::max(view.rect.width, view.rect.height), 1,
+      vision_detail::GainGrid(bgr, background_, view.rect, std::max(view.rect.width, view.rect.height), 2,
                               &window_gain_, 1, 1);
     }
   }
