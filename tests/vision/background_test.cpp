@@ -150,6 +150,43 @@ TEST(BackgroundDetector, ColourClutterOfTheBallsOwnColourIsNotTheBall) {
   }
 }
 
+// The light changes after the background was learned (auto exposure, a cloud): frames 25 %
+// brighter on one side and 15 % darker on the other still show the ball and nothing else.
+TEST(BackgroundDetector, FollowsALightChangeAcrossTheImage) {
+  const cv::Mat scene = ClutteredScene();
+  std::vector<Ball> truth;
+  const std::vector<cv::Mat> frames = MovingBallFrames(scene, {20, 110, 240}, &truth);
+  DetectorOptions c;
+  c.hue_max_deg = 360;
+  c.sat_min = 0;
+  c.val_min = 0;
+  c.background_model = BackgroundModel::kMedian;
+  c.background_threshold = 12;
+  BallDetector detector(c);
+  detector.SetBackground(MedianBackground(frames).value());
+  auto relit = [](const cv::Mat& f) {
+    cv::Mat out = f.clone();
+    for (int y = 0; y < out.rows; ++y)
+      for (int x = 0; x < out.cols; ++x) {
+        const double g = 1.25 - 0.4 * x / out.cols;  // smooth, 1.25 .. 0.85
+        cv::Vec3b& p = out.at<cv::Vec3b>(y, x);
+        for (int k = 0; k < 3; ++k) p[k] = cv::saturate_cast<uchar>(g * p[k]);
+      }
+    return out;
+  };
+  cv::RNG rng(4);
+  const cv::Mat empty = relit(synthetic::Frame(scene, {}, 2.0, rng));
+  EXPECT_FALSE(detector.DetectFullFrame(empty).found);
+  int found = 0;
+  for (size_t i = 1; i + 1 < frames.size(); ++i) {
+    const Detection d = detector.DetectFullFrame(relit(frames[i]));
+    if (!d.found) continue;
+    ++found;
+    EXPECT_LE(std::hypot(d.u_px - truth[i].u_px, d.v_px - truth[i].v_px), 0.3) << i;
+  }
+  EXPECT_EQ(found, static_cast<int>(frames.size()) - 2);
+}
+
 TEST(BackgroundDetector, TrackerUsesTheBackgroundAndAFrameOfAnotherSizeIsReported) {
   const cv::Mat scene = ClutteredScene();
   std::vector<Ball> truth;
