@@ -5,6 +5,7 @@
 //   build/bench/footage_score --truth DIR/truth.csv --detections det.csv
 //                             [--truth-dataset a.csv --dataset b.csv] [--title TEXT]
 //                             [--video DIR [--detector detector.yml]] [--summary FILE]
+//                             [--min-contrast N]
 //
 // --video DIR first writes det.csv itself: the detections of extract-dataset's own video
 // path (OpenStereoVideo of spinstrike/dataset.hpp on DIR/left, DIR/right, DIR/timestamps.csv,
@@ -20,6 +21,12 @@
 //  - an image whose truth has no ball (empty u) counts a false detection when anything was
 //    detected;
 //  - an image with the ball partly outside the frame is not scored (counted).
+// With truth.csv's l_contrast / r_contrast (footage_testset: grey levels the ball stands out
+// from the image without it; absent in old footage, then all of this is left out): the rows
+// "all, contrast >= N" per ball colour and overall give the same figures restricted to the
+// visible images whose contrast is >= N (--min-contrast, default 20), and a line says how many
+// visible images have a lower contrast (e.g. a white ball lit from behind over the dark table:
+// undetectable by any method) and how many of those were found anyway.
 // A truth frame missing from det.csv (the extraction stopped early) counts as not detected.
 // With --truth-dataset (extract-dataset --detections DIR/truth-detections.csv) and --dataset
 // (extract-dataset on the video): each dataset row is assigned to the footage throw whose
@@ -32,6 +39,9 @@
 //   title (--title; tabs and newlines become spaces), images with the ball fully visible, found,
 //   within 1 px, median error (px; empty: none found), false detections, ball-free images,
 //   throws kept from the video, throws kept by the truth (both empty without --truth-dataset),
+//   images with the ball fully visible and contrast >= --min-contrast, found, within 1 px (all
+//   three empty when truth.csv has no contrast column; before the errors so that the errors
+//   stay the last field, as scripts read them),
 //   the centre errors of the found images (px, %.3f, comma-separated, in truth frame order;
 //   empty: none found) so that a median over several runs can be taken.
 // The line is written only when the run succeeds.
@@ -39,6 +49,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <iostream>
 #include <map>
@@ -56,7 +67,7 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 struct CamTruth {
-  double u = kNaN, v = kNaN, r = kNaN;
+  double u = kNaN, v = kNaN, r = kNaN, contrast = kNaN;
   bool visible = false;
 };
 struct TruthFrame {
@@ -70,9 +81,12 @@ struct DetFrame {
 };
 
 // Reads numbers of the named columns of every row; text columns via `texts`.
-Result<std::map<long long, TruthFrame>> ReadTruth(const std::string& path) {
+// *has_contrast: truth.csv has l_contrast and r_contrast (footage_testset's newer footage).
+Result<std::map<long long, TruthFrame>> ReadTruth(const std::string& path, bool* has_contrast) {
   auto r = CsvReader::Open(path, {"frame", "t_ms", "throw", "ball", "lu", "lv", "lr", "l_visible", "ru", "rv", "rr", "r_visible"});
   if (!r) return r.error();
+  *has_contrast = r->Has("l_contrast") && r->Has("r_contrast");
+  const int ccol[2] = {r->Column("l_contrast"), r->Column("r_contrast")};
   std::map<long long, TruthFrame> out;
   const char* cols[2][4] = {{"lu", "lv", "lr", "l_visible"}, {"ru", "rv", "rr", "r_visible"}};
   while (true) {
@@ -96,7 +110,12 @@ Result<std::map<long long, TruthFrame>> ReadTruth(const std::string& path) {
         if (!n) return n.error();
         x[k] = *n;
       }
-      f.cam[c] = {x[0], x[1], x[2], x[3] == 1.0};
+      f.cam[c] = {x[0], x[1], x[2], kNaN, x[3] == 1.0};
+      if (*has_contrast) {
+        auto n = r->Number(ccol[c]);
+        if (!n) return n.error();
+        f.cam[c].contrast = *n;
+      }
     }
     out[static_cast<long long>(*frame)] = f;
   }
@@ -210,10 +229,11 @@ Status DetectFootage(const std::string& dir, const std::string& detector_path, c
 
 const char* kUsage =
     "usage: footage_score --truth DIR/truth.csv --detections det.csv [--truth-dataset a.csv --dataset b.csv] [--title TEXT]"
-    " [--video DIR [--detector detector.yml]] [--summary FILE]";
+    " [--video DIR [--detector detector.yml]] [--summary FILE] [--min-contrast N (20)]";
 
 int Run(int argc, char** argv) {
   std::string truth_path, det_path, truth_ds, video_ds, title, video_dir, detector_path, summary_path;
+  double min_contrast = 20;
   for (int i = 1; i < argc; ++i) {
     const std::string f = argv[i];
     if (i + 1 >= argc) {
@@ -229,6 +249,14 @@ int Run(int argc, char** argv) {
     else if (f == "--video") video_dir = v;
     else if (f == "--detector") detector_path = v;
     else if (f == "--summary") summary_path = v;
+    else if (f == "--min-contrast") {
+      char* end = nullptr;
+      min_contrast = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end != '\0' || !std::isfinite(min_contrast) || min_contrast < 0) {
+        std::cerr << "footage_score: --min-contrast: expected a number >= 0 (grey levels), got '" << v << "'\n";
+        return 2;
+      }
+    }
     else {
       std::cerr << "footage_score: unknown argument '" << f << "' (" << kUsage << ")\n";
       return 2;
@@ -251,7 +279,8 @@ int Run(int argc, char** argv) {
       std::cerr << "footage_score: " << st.error().message << "\n";
       return 1;
     }
-  auto truth = ReadTruth(truth_path);
+  bool has_contrast = false;
+  auto truth = ReadTruth(truth_path, &has_contrast);
   if (!truth) {
     std::cerr << "footage_score: " << truth.error().message << "\n";
     return 1;
@@ -273,6 +302,11 @@ int Run(int argc, char** argv) {
   std::map<std::pair<std::string, std::string>, Cell> cells;
   std::set<std::string> balls;
   Cell all;
+  // Contrast: per colour and all, the visible images with contrast >= min_contrast; and the
+  // visible ones below it (found of them).
+  std::map<std::string, Cell> contrast_cells;
+  Cell contrast_all;
+  int low_contrast = 0, low_found = 0;
   int ball_free = 0, false_det = 0, partial = 0, missing_rows = 0;
   for (const auto& [frame, t] : *truth) {
     const auto d = dets->find(frame);
@@ -290,7 +324,17 @@ int Run(int argc, char** argv) {
         continue;
       }
       balls.insert(t.ball);
-      for (Cell* cell : {&cells[{t.ball, bin(ct.r)}], &cells[{t.ball, "all"}], &all}) {
+      std::vector<Cell*> into = {&cells[{t.ball, bin(ct.r)}], &cells[{t.ball, "all"}], &all};
+      if (has_contrast) {
+        if (ct.contrast >= min_contrast) {
+          into.push_back(&contrast_cells[t.ball]);
+          into.push_back(&contrast_all);
+        } else {
+          ++low_contrast;
+          low_found += detected;
+        }
+      }
+      for (Cell* cell : into) {
         ++cell->images;
         if (!detected) continue;
         ++cell->found;
@@ -322,12 +366,26 @@ int Run(int argc, char** argv) {
     }
   }
   row("all", "all", all);
+  const std::string contrast_label = "all, contrast >= " + Num(min_contrast, "%g");
+  if (has_contrast) {
+    for (const std::string& b : order) {
+      const auto it = contrast_cells.find(b);
+      row(b, contrast_label, it != contrast_cells.end() ? it->second : Cell{});
+    }
+    row("all", contrast_label, contrast_all);
+  }
   std::printf("\nFalse detections: %s of %d ball-free images. Not scored: %d images with the ball partly outside the "
               "frame.%s\n",
               Pct(false_det, ball_free).c_str(), ball_free, partial,
               missing_rows ? (" " + std::to_string(missing_rows) + " truth frames have no detections row (counted as "
                               "not detected).").c_str()
                            : "");
+  if (has_contrast)
+    std::printf("\nLow contrast: %s of the %d images with the ball fully visible have a contrast < %s grey levels "
+                "(truth.csv's l_contrast / r_contrast: the ball hardly differs from the image without it, e.g. a white "
+                "ball lit from behind over the dark table)%s.\n",
+                Pct(low_contrast, all.images).c_str(), all.images, Num(min_contrast, "%g").c_str(),
+                low_contrast ? ("; " + Pct(low_found, low_contrast) + " of those were found").c_str() : "");
 
   // --summary: one tab-separated line (see the header); kept_* < 0 = not applicable.
   auto write_summary = [&](long kept_video, long kept_truth) -> int {
@@ -341,6 +399,8 @@ int Run(int argc, char** argv) {
                        std::to_string(false_det) + "\t" + std::to_string(ball_free) + "\t" +
                        (kept_video < 0 ? std::string() : std::to_string(kept_video)) + "\t" +
                        (kept_truth < 0 ? std::string() : std::to_string(kept_truth)) + "\t";
+    for (int n : {contrast_all.images, contrast_all.found, contrast_all.within_1px})
+      line += (has_contrast ? std::to_string(n) : std::string()) + "\t";
     for (size_t k = 0; k < all.err.size(); ++k) {
       if (k) line += ",";
       line += Num(all.err[k], "%.3f");

@@ -42,14 +42,26 @@
 //                         mid-exposure centre is then compared with the truth at mid-exposure
 //   stereo.yml            the stereo calibration (SaveStereoCalibration, table frame, cm)
 //   truth.csv             frame,t_ms,throw,ball,lu,lv,lr,l_visible,ru,rv,rr,r_visible, then
-//                         exposure_ms,l_streak_px,r_streak_px,x_cm,y_cm,z_cm: the ball's true
+//                         exposure_ms,l_streak_px,r_streak_px,x_cm,y_cm,z_cm,l_contrast,
+//                         r_contrast: the ball's true
 //                         centre at mid-exposure and radius in raw (distorted) pixels; empty
 //                         u/v/r when that camera has no ball (ball-free frame, behind the
 //                         camera, the disc wholly outside the image, or beyond the lens
 //                         model's fold-back radius); visible = 1 when the disc at the start,
 //                         middle and end of the exposure lies wholly inside the image with
 //                         1 px to spare (the disc and its blur streak); throw 0 and ball
-//                         empty on ball-free frames
+//                         empty on ball-free frames;
+//                         contrast = how much the ball stands out in that camera's image
+//                         (grey levels, 0.01; empty where u is): the mean, over the pixels
+//                         the swept ball covers for >= 50 % of the exposure (where a long
+//                         streak leaves none, those covered for >= half the largest
+//                         coverage), of the largest channel's |image - the same image without
+//                         the ball|, both clipped to 0..255, before noise, Bayer and JPEG
+//                         (real: the composite against the throw's background; render:
+//                         RenderBallNoiseFree against the renderer's background(), the
+//                         coverage from the projected discs). A white ball lit from behind
+//                         over the dark table gives a few grey levels: such images cannot be
+//                         detected (footage_score reports them apart, --min-contrast)
 //   truth-detections.csv  the detections CSV (frame,t_ms,lu,lv,lr,ru,rv,rr) of the visible
 //                         truth centres: extract-dataset --detections on it gives the dataset
 //                         a perfect detector would give
@@ -249,6 +261,7 @@ struct Camera {
 
 struct CamTruth {
   double u = kNaN, v = kNaN, r = kNaN, streak_px = kNaN;
+  double contrast = kNaN;  // BallContrast, grey levels (set by the frame's drawing)
   bool visible = false;
   bool present() const { return std::isfinite(u); }
 };
@@ -372,7 +385,8 @@ class FootageWriter {
     w.stamps_.emplace(std::move(*t));
     auto tr = CsvWriter::Open(JoinPath(args.out, "truth.csv"),
                               {"frame", "t_ms", "throw", "ball", "lu", "lv", "lr", "l_visible", "ru", "rv", "rr",
-                               "r_visible", "exposure_ms", "l_streak_px", "r_streak_px", "x_cm", "y_cm", "z_cm"},
+                               "r_visible", "exposure_ms", "l_streak_px", "r_streak_px", "x_cm", "y_cm", "z_cm",
+                               "l_contrast", "r_contrast"},
                               12);
     if (!tr) return tr.error();
     w.truth_.emplace(std::move(*tr));
@@ -402,9 +416,10 @@ class FootageWriter {
     stamps_->Row({frame, f.t_mid_ms});
     const CamTruth& l = f.cam[0];
     const CamTruth& r = f.cam[1];
+    auto contrast = [](const CamTruth& t) { return t.present() ? std::round(100.0 * t.contrast) / 100.0 : kNaN; };
     truth_->Row({frame, f.t_mid_ms, f.throw_id, f.ball, l.u, l.v, l.r, l.present() ? (l.visible ? 1 : 0) : 0, r.u, r.v,
                  r.r, r.present() ? (r.visible ? 1 : 0) : 0, f.exposure_ms, l.streak_px, r.streak_px, f.p_mid.x(),
-                 f.p_mid.y(), f.p_mid.z()});
+                 f.p_mid.y(), f.p_mid.z(), contrast(l), contrast(r)});
     auto vis = [](const CamTruth& t, double x) { return t.visible ? x : kNaN; };
     dets_->Row({frame, f.t_mid_ms, vis(l, l.u), vis(l, l.v), vis(l, l.r), vis(r, r.u), vis(r, r.v), vis(r, r.r)});
     ++frames_;
@@ -466,7 +481,9 @@ Status WriteThrowsAndReadme(const Args& args, const std::vector<ThrowRecord>& th
      << ".\n"
      << "- `timestamps.csv` t_ms is at mid-exposure: run extract-dataset without `--exposure-ms`.\n"
      << "- `truth.csv`: true mid-exposure centre and radius (raw pixels) per camera; visible = the disc over the "
-        "whole exposure inside the image with 1 px to spare; empty where the camera has no ball.\n"
+        "whole exposure inside the image with 1 px to spare; empty where the camera has no ball; contrast = the "
+        "mean largest-channel difference (grey levels, before noise and JPEG) the ball makes over the pixels it covers "
+        "for >= half the exposure (a white ball lit from behind over the dark table: a few grey levels).\n"
      << "- `truth-detections.csv`: the visible truth as a detections CSV (`extract-dataset --detections`).\n"
      << "- `throws.csv`: each throw's source and drawn settings.\n";
   if (args.kind == "real")
@@ -814,6 +831,55 @@ void DrawBall(cv::Mat& img, const std::vector<Disc>& sweep, int samples, const c
     }
 }
 
+// truth.csv's contrast of the ball in one image: the mean, over the pixels the swept ball
+// (`sweep`, each disc 1/samples of the exposure, as DrawBall) covers for >= 50 % of the
+// exposure (4 x 4 supersampled; where a long streak leaves no such pixel, those covered for
+// >= half the largest coverage), of the largest channel's |with - without| (CV_32FC3, both
+// clipped to 0..255). NaN when the sweep covers no pixel of the image.
+double BallContrast(const cv::Mat& with, const cv::Mat& without, const std::vector<Disc>& sweep, int samples) {
+  if (sweep.empty() || samples <= 0) return kNaN;
+  double u0 = 1e9, v0 = 1e9, u1 = -1e9, v1 = -1e9;
+  for (const Disc& d : sweep) {
+    u0 = std::min(u0, d.u - d.r);
+    v0 = std::min(v0, d.v - d.r);
+    u1 = std::max(u1, d.u + d.r);
+    v1 = std::max(v1, d.v + d.r);
+  }
+  const int x0 = std::max(0, static_cast<int>(std::floor(u0)) - 1), x1 = std::min(with.cols - 1, static_cast<int>(std::ceil(u1)) + 1);
+  const int y0 = std::max(0, static_cast<int>(std::floor(v0)) - 1), y1 = std::min(with.rows - 1, static_cast<int>(std::ceil(v1)) + 1);
+  constexpr int ss = 4;
+  const double n = static_cast<double>(ss * ss * samples);
+  std::vector<std::pair<double, double>> px;  // coverage, largest channel difference
+  double most = 0;
+  for (int y = y0; y <= y1; ++y)
+    for (int x = x0; x <= x1; ++x) {
+      int cover = 0;
+      for (const Disc& d : sweep)
+        for (int i = 0; i < ss; ++i)
+          for (int j = 0; j < ss; ++j) {
+            const double dx = (x + (i + 0.5) / ss - 0.5 - d.u) / d.r, dy = (y + (j + 0.5) / ss - 0.5 - d.v) / d.r;
+            cover += dx * dx + dy * dy <= 1;
+          }
+      if (cover == 0) continue;
+      const cv::Vec3f a = with.at<cv::Vec3f>(y, x), b = without.at<cv::Vec3f>(y, x);
+      double diff = 0;
+      for (int c = 0; c < 3; ++c)
+        diff = std::max(diff, std::fabs(std::clamp(static_cast<double>(a[c]), 0.0, 255.0) -
+                                        std::clamp(static_cast<double>(b[c]), 0.0, 255.0)));
+      px.emplace_back(cover / n, diff);
+      most = std::max(most, cover / n);
+    }
+  const double least = most >= 0.5 ? 0.5 : 0.5 * most;
+  double sum = 0;
+  int count = 0;
+  for (const auto& [cover, diff] : px)
+    if (cover >= least) {
+      sum += diff;
+      ++count;
+    }
+  return count ? sum / count : kNaN;
+}
+
 // One throw of the real footage: its flight, look, sampling phase and idle frames before it.
 struct RealThrow {
   const Flight* flight = nullptr;
@@ -987,6 +1053,7 @@ int RunReal(const Args& args) {
         }
         const Eigen::Vector3d light_cam = cam.pin.R_cam_from_world * t.look.light_world;
         DrawBall(img[c], sweep, n, t.look.bgr, t.look.ambient, light_cam);
+        row.cam[c].contrast = BallContrast(img[c], t.background[c], sweep, n);
       }
     }
     for (int c = 0; c < 2; ++c) sensor.Apply(img[c], t.look.noise_sd, args.bayer, NoiseSeed(args.seed, frame, c), out[c]);
@@ -1136,6 +1203,7 @@ class RenderedFootage {
       if (!mid.empty()) m = mid[0];
       if (c == 0 && m) row.p_mid = *m;
       row.cam[c] = TruthOf(cams_[c], m, ends, radius_cm / kBallRadiusCm);
+      if (row.cam[c].present()) row.cam[c].contrast = Contrast(cr, ft.ball, t, e, n, radius_cm);
     }
     if (args_.bayer)
       for (auto& im : img) {
@@ -1146,6 +1214,24 @@ class RenderedFootage {
         im = Demosaic(m8);
       }
     return writer_->Write(img[0], img[1], row);
+  }
+
+  // truth.csv's contrast (BallContrast): the noise-free frame against the renderer's
+  // background, the coverage from the discs as RenderBallNoiseFree projects them.
+  static double Contrast(const CameraRenderer& cr, const SimulatedThrow* ball, double t, double e, int n,
+                         double radius_cm) {
+    const auto samples = ExposureSamples(ball, t, e, n);
+    const PinholeCamera& pin = cr.camera();
+    std::vector<Disc> sweep;
+    for (const Eigen::Vector3d& p : samples) {
+      const Eigen::Vector3d pc = pin.ToCamera(p);
+      if (!(pc.z() > radius_cm + 1.0) || std::hypot(pc.x(), pc.y()) > 1.5 * pc.z()) continue;
+      const Eigen::Vector2d uv = pin.ProjectCamera(pc);
+      const double r = pin.ApparentRadiusPx(p, radius_cm);
+      if (uv.allFinite() && std::isfinite(r) && r > 0) sweep.push_back({uv.x(), uv.y(), r});
+    }
+    if (sweep.empty()) return kNaN;
+    return BallContrast(cr.RenderBallNoiseFree(samples, n, radius_cm), cr.background(), sweep, n);
   }
 
   const Args& args_;

@@ -289,22 +289,27 @@ group_medians() {
 # --compare: the summary table from SUMMARY's lines (see compare_run), one row per run, then an
 # "all footage" row per detector group (sums over footage; median from group_medians in file $1).
 summary_table() {
-  echo "| footage | detector | images with the ball fully visible | found | within 1 px | median error (px) | false detections | throws kept (video / truth) |"
-  echo "|---|---|---|---|---|---|---|---|"
+  echo "| footage | detector | images with the ball fully visible | found | within 1 px | within 1 px, contrast >= 20 | median error (px) | false detections | throws kept (video / truth) |"
+  echo "|---|---|---|---|---|---|---|---|---|"
   awk -F'\t' -v before="before ($BASE_SHORT)" '
     function pct(n, of) { return of > 0 ? sprintf("%d (%.1f %%)", n, 100 * n / of) : "-" }
     function kept(v, t) { return (v == "" && t == "") ? "-" : ((v == "" ? "-" : v) " / " (t == "" ? "-" : t)) }
+    # footage_score fields 10-12 (here $13-$15: visible, found, within 1 px with contrast >= 20;
+    # empty for footage without contrast truth, absent from older footage_score lines).
+    function contrast(w, of) { return of > 0 ? sprintf("%d of %d (%.1f %%)", w, of, 100 * w / of) : "-" }
     NR == FNR { median[$1] = $2; next }
     {
       g = $2
       if (!(g in runs)) { order[++ngroups] = g; runs[g] = 0; failed[g] = 0; nk[g] = 0 }
       runs[g]++
       if (g == "after" && $3 != "after tune-detector") untuned++
-      if ($4 == "FAILED") { failed[g]++; printf "| %s | %s | footage_score failed | - | - | - | - | - |\n", $1, $3; next }
+      if ($4 == "FAILED") { failed[g]++; printf "| %s | %s | footage_score failed | - | - | - | - | - | - |\n", $1, $3; next }
       vis[g] += $5; fnd[g] += $6; w1[g] += $7; fal[g] += $9; free[g] += $10
       if ($11 != "" && $12 != "") { kv[g] += $11; kt[g] += $12; nk[g]++ }
-      printf "| %s | %s | %d | %s | %s | %s | %s | %s |\n", $1, $3, $5, pct($6, $5), pct($7, $5),
-             ($8 == "" ? "-" : sprintf("%.2f", $8)), $9 " of " $10, kept($11, $12)
+      hc = NF >= 16 && $13 != ""
+      if (hc) { cv[g] += $13; cw[g] += $15 }
+      printf "| %s | %s | %d | %s | %s | %s | %s | %s | %s |\n", $1, $3, $5, pct($6, $5), pct($7, $5),
+             (hc ? contrast($15, $13) : "-"), ($8 == "" ? "-" : sprintf("%.2f", $8)), $9 " of " $10, kept($11, $12)
     }
     END {
       for (i = 1; i <= ngroups; i++) {
@@ -313,8 +318,9 @@ summary_table() {
         foot = "**all footage**" (failed[g] ? " (" ok " of " runs[g] " runs; the others failed)" : "")
         k = nk[g] ? (kv[g] " / " kt[g] (nk[g] < ok ? " (" nk[g] " of " ok " footage)" : "")) : "-"
         det = g == "before" ? before : "after tune-detector" (untuned ? " (" untuned " of " runs[g] " untuned: the before config)" : "")
-        printf "| %s | %s | %d | %s | %s | %s | %s | %s |\n", foot, det,
-               vis[g], pct(fnd[g], vis[g]), pct(w1[g], vis[g]), (g in median ? median[g] : "-"), fal[g] " of " free[g], k
+        printf "| %s | %s | %d | %s | %s | %s | %s | %s | %s |\n", foot, det,
+               vis[g], pct(fnd[g], vis[g]), pct(w1[g], vis[g]), contrast(cw[g], cv[g]), (g in median ? median[g] : "-"),
+               fal[g] " of " free[g], k
       }
     }' "$1" "$SUMMARY"
 }
@@ -342,7 +348,9 @@ summary_table() {
     echo "Per footage: first with $BASE_TEXT (\"before\"), then with the config \`spinstrike tune-detector\` learns on that"
     echo "footage (\"after\"). Found and within 1 px are of the images with the ball fully visible; the median error is"
     echo "over the found ones (\"all footage\": over all found images of that detector); false detections are of the"
-    echo "ball-free images. From footage_score's \`--summary\` lines in \`$SUMMARY\`."
+    echo "ball-free images; \"contrast >= 20\": only the visible images where the ball differs from the image without it"
+    echo "by >= 20 grey levels (truth.csv's contrast; the rest, e.g. a white ball lit from behind over the dark table,"
+    echo "no detector can find). From footage_score's \`--summary\` lines in \`$SUMMARY\`."
     echo
     group_medians > "$OUT/$SET/.medians.tsv"
     summary_table "$OUT/$SET/.medians.tsv"
