@@ -100,10 +100,17 @@ const Throw& Frames(int which) { return which == 0 ? TheThrow() : RenderedThrow(
 
 // The detector config of a benchmark: the defaults (second argument 0) or, with 1, the
 // background model the extraction uses (the median of the throw's own frames, as
-// extract-dataset learns it from the footage; colour box unchanged).
+// extract-dataset learns it from the footage; colour box unchanged); 2: the background and
+// any colour (what tune-detector writes for white and orange balls).
 DetectorOptions Config(int background) {
   DetectorOptions c;
   if (background) c.background_model = BackgroundModel::kMedian;
+  if (background == 2) {
+    c.hue_min_deg = 0;
+    c.hue_max_deg = 360;
+    c.sat_min = 0;
+    c.val_min = 0;
+  }
   return c;
 }
 void UseBackground(const Throw& th, int background, BallDetector& detector) {
@@ -163,7 +170,7 @@ void BM_OursTracked(benchmark::State& state) {
   state.counters["per_frame"] = benchmark::Counter(static_cast<double>(th.frames.size()),
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_OursTracked)->Args({0, 0})->Args({1, 0})->Args({0, 1})->Args({1, 1})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_OursTracked)->ArgsProduct({{0, 1}, {0, 1, 2}})->Unit(benchmark::kMicrosecond);
 
 void BM_OursFullFrame(benchmark::State& state) {
   const Throw& th = Frames(static_cast<int>(state.range(0)));
@@ -174,7 +181,7 @@ void BM_OursFullFrame(benchmark::State& state) {
   state.counters["per_frame"] = benchmark::Counter(static_cast<double>(th.frames.size()),
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_OursFullFrame)->Args({0, 0})->Args({1, 0})->Args({0, 1})->Args({1, 1})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OursFullFrame)->ArgsProduct({{0, 1}, {0, 1, 2}})->Unit(benchmark::kMillisecond);
 
 // The window search alone, predicted from the truth of the two previous frames.
 void BM_OursWindowOnly(benchmark::State& state) {
@@ -224,12 +231,12 @@ void PrintAccuracy(int which) {
     std::printf("  %-34s found %2d/%zu  centre error mean %.3f px  radius error mean %.3f px\n",
                 "OpenCV baseline (enclosing circle)", found, n, err / found, rad / found);
   }
-  for (int variant = 0; variant < 4; ++variant) {
+  for (int variant = 0; variant < 5; ++variant) {
     // soft moments, mask moments, enclosing circle; soft moments with the background model
     const CentreMethod m = variant == 1 ? CentreMethod::kMaskMoments
                            : variant == 2 ? CentreMethod::kEnclosingCircle
                                           : CentreMethod::kSoftMoments;
-    const int background = variant == 3;
+    const int background = variant == 3 ? 1 : variant == 4 ? 2 : 0;
     for (int tracked = 1; tracked >= 0; --tracked) {
       DetectorOptions c = Config(background);
       c.centre_method = m;
@@ -252,7 +259,7 @@ void PrintAccuracy(int which) {
         }
       }
       char name[64];
-      std::snprintf(name, sizeof name, "ours %s%s, %s", ToString(m), background ? "+bg" : "",
+      std::snprintf(name, sizeof name, "ours %s%s, %s", ToString(m), background == 2 ? "+bg any colour" : background ? "+bg" : "",
                     tracked ? "tracked" : "full frame");
       std::printf("  %-34s found %2d/%zu  centre error mean %.3f max %.3f px  radius error mean %.3f px  "
                   "|ours - baseline| %.3f px  window hits %d\n",

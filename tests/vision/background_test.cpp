@@ -93,6 +93,35 @@ TEST(BackgroundSampleFrames, SpreadsOverTheSpanAndKeepsShortFootageWhole) {
   EXPECT_EQ(BackgroundSampleFrames(c, 0).size(), 5u);  // length unknown: over the span
 }
 
+// The vectorised difference mask gives what the scalar rule gives, near the clipping point
+// and at every gain.
+TEST(BackgroundDifference, VectorisedRunEqualsTheScalarRule) {
+  cv::RNG rng(17);
+  const int n = 1000 + 7;  // a tail after the 16-pixel blocks
+  std::vector<std::uint8_t> f(3 * n), b(3 * n), limit(n), mask(n);
+  for (int g128 : {64, 100, 128, 150, 200, 256}) {
+    for (int i = 0; i < 3 * n; ++i) {
+      b[static_cast<size_t>(i)] = static_cast<std::uint8_t>(rng.uniform(0, 4) == 0 ? rng.uniform(240, 256) : rng.uniform(0, 256));
+      f[static_cast<size_t>(i)] = cv::saturate_cast<std::uint8_t>(b[static_cast<size_t>(i)] * g128 / 128.0 + rng.uniform(-40, 41));
+    }
+    for (int i = 0; i < n; ++i) limit[static_cast<size_t>(i)] = static_cast<std::uint8_t>(rng.uniform(1, 60));
+    vision_detail::DifferenceMaskRun(f.data(), b.data(), limit.data(), mask.data(), n, g128);
+    int set = 0;
+    for (int i = 0; i < n; ++i) {
+      const bool expected = vision_detail::BackgroundDifference(&f[3 * static_cast<size_t>(i)], &b[3 * static_cast<size_t>(i)], g128) >
+                            limit[static_cast<size_t>(i)];
+      ASSERT_EQ(mask[static_cast<size_t>(i)], expected ? 1 : 0) << "gain " << g128 << " pixel " << i;
+      set += expected;
+    }
+    EXPECT_GT(set, n / 10);  // both outcomes occur
+    EXPECT_LT(set, n - n / 10);
+  }
+  // Clipped background: any frame value from g x 250 to 255 is no difference.
+  const std::uint8_t bright[3] = {255, 255, 255}, frame[3] = {240, 252, 255};
+  EXPECT_LE(vision_detail::BackgroundDifference(frame, bright, 123), 0);
+  EXPECT_GT(vision_detail::BackgroundDifference(frame, bright, 128), 0);  // 240 < 250 at gain 1
+}
+
 TEST(BackgroundDetector, FindsAWhiteBallThatColourAloneCannotAndIgnoresStaticClutter) {
   const cv::Mat scene = ClutteredScene();
   std::vector<Ball> truth;

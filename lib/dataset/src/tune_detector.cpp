@@ -45,7 +45,7 @@ double NoiseLevel(const std::vector<cv::Mat>& samples, const Background& bg, dou
       const std::uint8_t* m = bg.median.ptr<std::uint8_t>(y);
       const std::uint8_t* s = bg.spread.ptr<std::uint8_t>(y);
       for (int x = 0; x < f.cols; x += 2) {
-        const float g = static_cast<float>(vision_detail::GainAt(gains.data(), cols, rows, cell, x, y));
+        const int g = vision_detail::GainToFixed(vision_detail::GainAt(gains.data(), cols, rows, cell, x, y));
         const double d = vision_detail::BackgroundDifference(p + 3 * x, m + 3 * x, g);
         const int excess = std::clamp(static_cast<int>(std::lround(d - spread_factor * s[x])), -255, 256);
         ++histogram[static_cast<size_t>(excess + 255)];

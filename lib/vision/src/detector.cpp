@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "spinstrike/vision.hpp"
@@ -84,6 +85,37 @@ struct WeightedMoments {
   }
 };
 
+}  // namespace
+
+void vision_detail::DifferenceMaskRun(const std::uint8_t* f, const std::uint8_t* b, const std::uint8_t* limit,
+                                      std::uint8_t* mask, int n, int g128) noexcept {
+  int i = 0;
+#if CV_SIMD128
+  const cv::v_uint16x8 vg = cv::v_setall_u16(static_cast<ushort>(g128)), round = cv::v_setall_u16(64);
+  const cv::v_uint8x16 v250 = cv::v_setall_u8(250), v255 = cv::v_setall_u8(255), one = cv::v_setall_u8(1);
+  for (; i + 16 <= n; i += 16) {
+    cv::v_uint8x16 fc[3], bc[3];
+    cv::v_load_deinterleave(f + 3 * i, fc[0], fc[1], fc[2]);
+    cv::v_load_deinterleave(b + 3 * i, bc[0], bc[1], bc[2]);
+    cv::v_uint8x16 d = cv::v_setzero_u8();
+    for (int c = 0; c < 3; ++c) {
+      cv::v_uint16x8 low, high;
+      cv::v_expand(cv::v_min(bc[c], v250), low, high);
+      low = cv::v_shr<7>(low * vg + round);  // <= 250 x 256 + 64: no overflow
+      high = cv::v_shr<7>(high * vg + round);
+      const cv::v_uint8x16 expected = cv::v_pack(low, high);  // saturates at 255
+      const cv::v_uint8x16 lo = cv::v_min(expected, v250);
+      const cv::v_uint8x16 hi = cv::v_select(bc[c] >= v250, v255, expected);
+      d = cv::v_max(d, cv::v_max(fc[c] - hi, lo - fc[c]));  // saturating: 0 inside [lo, hi]
+    }
+    cv::v_store(mask + i, (d > cv::v_load(limit + i)) & one);
+  }
+#endif
+  for (; i < n; ++i) mask[i] = vision_detail::BackgroundDifference(f + 3 * i, b + 3 * i, g128) > limit[i];
+}
+
+namespace {
+
 // Distance of (x, y) from the segment of half length h along (ca, sa) through (cx, cy).
 inline double SegmentDistance(double x, double y, double cx, double cy, const StadiumFit& f) {
   const double dx = x - cx, dy = y - cy;
@@ -103,6 +135,10 @@ BallDetector::BallDetector(const DetectorOptions& config) : config_(config) {
                                           ? deg >= config_.hue_min_deg && deg <= config_.hue_max_deg
                                           : deg >= config_.hue_min_deg || deg <= config_.hue_max_deg;
   }
+  // A box that holds every colour (what tune-detector writes for white and orange balls):
+  // with a background the HSV conversion is skipped.
+  any_colour_ = std::all_of(hue_ok_.begin(), hue_ok_.end(), [](bool b) { return b; }) && config_.sat_min == 0 &&
+                config_.sat_max == 255 && config_.val_min == 0 && config_.val_max == 255;
   if (!config_ok_) return;
   // The largest window: a tracked one around the largest ball with the largest margin, or
   // a full-frame refinement around the longest accepted streak.
@@ -157,12 +193,24 @@ void BallDetector::SetBackground(const Background& background) {
       background.spread.size() != background.median.size()) {
     background_.release();
     background_limit_.release();
+    background_small_.release();
+    limit_small_.release();
     return;
   }
   background.median.copyTo(background_);
   // limit = threshold + spread_factor * spread, saturated to 8 bits.
   background.spread.convertTo(background_limit_, CV_8U, config_.background_spread_factor,
                               config_.background_threshold);
+  // Sampled as the full-frame search samples the frame (every SearchStep() pixels).
+  const int step = config_.SearchStep();
+  const int sw = (background_.cols + step - 1) / step, sh = (background_.rows + step - 1) / step;
+  background_small_.create(sh, sw, CV_8UC3);
+  limit_small_.create(sh, sw, CV_8UC1);
+  for (int y = 0; y < sh; ++y)
+    for (int x = 0; x < sw; ++x) {
+      background_small_.at<cv::Vec3b>(y, x) = background_.at<cv::Vec3b>(y * step, x * step);
+      limit_small_.at<std::uint8_t>(y, x) = background_limit_.at<std::uint8_t>(y * step, x * step);
+    }
 }
 
 // The mask: in the HSV box and, with a background, unlike it (largest channel difference
@@ -172,19 +220,55 @@ void BallDetector::ThresholdHsv(View& view, const cv::Mat& bgr) const {
   const std::uint8_t* p = view.hsv;
   const int smin = config_.sat_min, smax = config_.sat_max, vmin = config_.val_min, vmax = config_.val_max;
   const bool subtract = use_background();
+  const bool skip_colour = subtract && any_colour_;  // the HSV buffer was not filled
   // This frame's light against the background's: one gain for a window, a grid of cells
   // (nearest cell) for the sampled full frame; candidates are then refined in windows with
   // their own gain.
   const int cell = vision_detail::kGainCellPx;
   const int grid_cols = (bgr.cols + cell - 1) / cell, grid_rows = (bgr.rows + cell - 1) / cell;
   const bool sampled = view.step > 1;
+  int window_gain_fixed = 128;
   if (subtract) {
     if (sampled) {
       vision_detail::GainGrid(bgr, background_, view.rect, cell, 8, gain_grid_.data(), grid_cols, grid_rows);
+      for (size_t i = 0; i < gain_grid_.size(); ++i) gain_fixed_[i] = vision_detail::GainToFixed(gain_grid_[i]);
     } else {
       vision_detail::GainGrid(bgr, background_, view.rect, std::max(view.rect.width, view.rect.height), 2,
                               &window_gain_, 1, 1);
+      window_gain_fixed = vision_detail::GainToFixed(window_gain_);
     }
+  }
+  if (skip_colour) {
+    // Any colour: the mask is the difference alone, over contiguous rows (the sampled frame
+    // against the background sampled alike), in runs of one gain: a loop the compiler
+    // vectorises, since it visits every pixel of a full-frame search.
+    for (int y = 0; y < view.height; ++y) {
+      const int fy = view.rect.y + view.step * y;
+      const bool small = sampled && background_small_.rows == view.height && background_small_.cols == view.width;
+      const std::uint8_t* frame = small ? small_bgr_.ptr<std::uint8_t>(y) : bgr.ptr<std::uint8_t>(fy) + 3 * view.rect.x;
+      const std::uint8_t* back =
+          small ? background_small_.ptr<std::uint8_t>(y) : background_.ptr<std::uint8_t>(fy) + 3 * view.rect.x;
+      const std::uint8_t* limit =
+          small ? limit_small_.ptr<std::uint8_t>(y) : background_limit_.ptr<std::uint8_t>(fy) + view.rect.x;
+      std::uint8_t* mask = view.mask + y * view.width;
+      if (sampled && !small) {  // no sampled background (another step): pixel by pixel
+        for (int x = 0; x < view.width; ++x) {
+          const int o = view.step * x;
+          const int g128 = gain_fixed_[static_cast<size_t>((fy / cell) * grid_cols + (view.rect.x + o) / cell)];
+          mask[x] = vision_detail::BackgroundDifference(frame + 3 * o, back + 3 * o, g128) > limit[o];
+        }
+        continue;
+      }
+      for (int x = 0; x < view.width;) {
+        const int fx = view.rect.x + view.step * x;
+        const int end = sampled ? std::min(view.width, ((fx / cell + 1) * cell - view.rect.x + view.step - 1) / view.step)
+                                : view.width;
+        const int g128 = sampled ? gain_fixed_[static_cast<size_t>((fy / cell) * grid_cols + fx / cell)] : window_gain_fixed;
+        vision_detail::DifferenceMaskRun(frame + 3 * x, back + 3 * x, limit + x, mask + x, end - x, g128);
+        x = end;
+      }
+    }
+    return;
   }
   for (int y = 0; y < view.height; ++y) {
     const int fy = view.rect.y + view.step * y;
@@ -192,15 +276,16 @@ void BallDetector::ThresholdHsv(View& view, const cv::Mat& bgr) const {
     const std::uint8_t* back = subtract ? background_.ptr<std::uint8_t>(fy) + 3 * view.rect.x : nullptr;
     const std::uint8_t* limit = subtract ? background_limit_.ptr<std::uint8_t>(fy) + view.rect.x : nullptr;
     std::uint8_t* mask = view.mask + y * view.width;
-    const float* gain_row = sampled ? gain_grid_.data() + (fy / cell) * grid_cols : nullptr;
     for (int x = 0; x < view.width; ++x, p += 3) {
-      bool in = p[0] < 180 && hue_ok_[p[0]] && p[1] >= smin && p[1] <= smax && p[2] >= vmin && p[2] <= vmax;
+      bool in = skip_colour ||
+                (p[0] < 180 && hue_ok_[p[0]] && p[1] >= smin && p[1] <= smax && p[2] >= vmin && p[2] <= vmax);
       if (in && subtract) {
         const int o = view.step * x;
         const std::uint8_t* f = frame + 3 * o;
         const std::uint8_t* b = back + 3 * o;
-        const float g = sampled ? gain_row[(view.rect.x + o) / cell] : window_gain_;
-        in = vision_detail::BackgroundDifference(f, b, g) > limit[o];
+        const int g128 = sampled ? gain_fixed_[static_cast<size_t>((fy / cell) * grid_cols + (view.rect.x + o) / cell)]
+                                 : window_gain_fixed;
+        in = vision_detail::BackgroundDifference(f, b, g128) > limit[o];
       }
       mask[x] = in ? 1 : 0;
     }
@@ -553,7 +638,7 @@ Detection BallDetector::SearchWindow(const cv::Mat& bgr, cv::Rect window, bool g
   view.labels = label_buf_.data();
   view.hsv = hsv_buf_.data();
   cv::Mat hsv(window.height, window.width, CV_8UC3, hsv_buf_.data());
-  cv::cvtColor(bgr(window), hsv, cv::COLOR_BGR2HSV);
+  if (!(any_colour_ && use_background())) cv::cvtColor(bgr(window), hsv, cv::COLOR_BGR2HSV);
   ThresholdHsv(view, bgr);
   LabelBlobs(view);
   Detection best = Fail(DetectStatus::kNoBlob);
@@ -622,6 +707,7 @@ Detection BallDetector::FullFrame(const cv::Mat& bgr, std::vector<Detection>* al
     small_bgr_.create(sh, sw, CV_8UC3);
     const int cell = vision_detail::kGainCellPx;
     gain_grid_.resize(static_cast<size_t>(((bgr.cols + cell - 1) / cell) * ((bgr.rows + cell - 1) / cell)));
+    gain_fixed_.resize(gain_grid_.size());
     EnsureCapacity(static_cast<size_t>(sw) * static_cast<size_t>(sh));
     // Sample the frame (no averaging: a sampled pixel keeps the ball's pure colour).
     for (int y = 0; y < sh; ++y) {
@@ -643,7 +729,7 @@ Detection BallDetector::FullFrame(const cv::Mat& bgr, std::vector<Detection>* al
     view.labels = label_buf_.data();
     view.hsv = hsv_buf_.data();
     cv::Mat hsv(sh, sw, CV_8UC3, hsv_buf_.data());
-    cv::cvtColor(small_bgr_, hsv, cv::COLOR_BGR2HSV);
+    if (!(any_colour_ && use_background())) cv::cvtColor(small_bgr_, hsv, cv::COLOR_BGR2HSV);
     ThresholdHsv(view, bgr);
     LabelBlobs(view);
     // Candidates (largest first) are refined at full resolution, which reuses the buffers.

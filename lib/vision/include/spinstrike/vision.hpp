@@ -185,20 +185,29 @@ inline double GainAt(const float* grid, int cols, int rows, int cell_px, double 
   return (1 - fy) * ((1 - fx) * grid[y0 * cols + x0] + fx * grid[y0 * cols + x1]) +
          fy * ((1 - fx) * grid[y1 * cols + x0] + fx * grid[y1 * cols + x1]);
 }
-// How far a pixel is from its background at gain g: the largest channel difference. Near
-// the sensor's top the comparison is one-sided: a clipped background channel (>= 250) says
-// only that the scene was at least that bright (a frame value between g x 250 and 255 is no
+// How far a pixel is from its background at gain g (in 1/128: g128 = 128 g): the largest
+// channel difference, in integers (it runs on every pixel of a full-frame search). Near the
+// sensor's top the comparison is one-sided: a clipped background channel (>= 250) says only
+// that the scene was at least that bright (a frame value between g x 250 and 255 is no
 // difference), and an expected value g x b above 250 is clipped in the frame.
-inline float BackgroundDifference(const std::uint8_t* f, const std::uint8_t* b, float g) noexcept {
-  float d = 0.0f;
+inline int BackgroundDifference(const std::uint8_t* f, const std::uint8_t* b, int g128) noexcept {
+  // Branch-free (min / max): with sensor noise a branch on the sign mispredicts half the time.
+  int d = 0;
   for (int c = 0; c < 3; ++c) {
-    const float expected = g * (b[c] >= 250 ? 250.0f : b[c]);
-    const float lo = std::min(expected, 250.0f), hi = b[c] >= 250 ? 255.0f : expected;
-    d = std::max(d, f[c] > hi ? f[c] - hi : lo - f[c]);
+    const int bc = b[c], fc = f[c];
+    const int expected = (g128 * std::min(bc, 250) + 64) >> 7;
+    const int lo = std::min(expected, 250), hi = bc >= 250 ? 255 : expected;
+    d = std::max(d, std::max(fc - hi, lo - fc));  // distance outside [lo, hi]
   }
   return d;
 }
-
+// mask[i] = 1 where pixel i of a run of n contiguous BGR pixels differs from its background
+// at gain g128 by more than limit[i] (BackgroundDifference, 16 pixels at a time with
+// OpenCV's universal intrinsics where the build has them; the same results). Real-time safe.
+void DifferenceMaskRun(const std::uint8_t* f, const std::uint8_t* b, const std::uint8_t* limit, std::uint8_t* mask,
+                       int n, int g128) noexcept;
+// A gain (1/2 .. 2) in 1/128, as BackgroundDifference takes it.
+inline int GainToFixed(double g) noexcept { return std::clamp(static_cast<int>(g * 128.0 + 0.5), 64, 256); }
 }  // namespace vision_detail
 
 // The detector. Guards its reusable buffers; see the threading note at the top.
@@ -265,6 +274,7 @@ class BallDetector {
   DetectorOptions config_;
   bool config_ok_ = true;
   std::array<bool, 180> hue_ok_{};  // OpenCV hue (0..179, degrees / 2) inside the box
+  bool any_colour_ = false;         // the box holds every colour
   int max_window_ = 0;              // longest side of a full-resolution window
   std::vector<std::uint8_t> hsv_buf_, mask_buf_;  // window or sampled-frame buffers
   std::vector<int> label_buf_;
@@ -278,6 +288,8 @@ class BallDetector {
   cv::Mat small_bgr_;               // the sampled frame
   cv::Mat background_;              // CV_8UC3, empty without a background
   cv::Mat background_limit_;        // CV_8UC1: per-pixel difference threshold (saturated)
+  cv::Mat background_small_, limit_small_;  // both sampled every SearchStep() pixels
+  mutable std::vector<int> gain_fixed_;   // the same in 1/256
   mutable std::vector<float> gain_grid_;  // full-frame search: this frame's gain per cell
   mutable float window_gain_ = 1.0f;  // the last window's gain (ThresholdHsv -> SoftMoments)
   static constexpr int kMaxBlobs = 64;
