@@ -127,13 +127,14 @@ INSTANTIATE_TEST_SUITE_P(tune_fuzzy, BadInput, ::testing::ValuesIn(RowsOf("tune-
 INSTANTIATE_TEST_SUITE_P(evaluate_dataset, BadInput, ::testing::ValuesIn(RowsOf("evaluate-dataset")), RowName);
 INSTANTIATE_TEST_SUITE_P(export_fuzzy, BadInput, ::testing::ValuesIn(RowsOf("export-fuzzy")), RowName);
 INSTANTIATE_TEST_SUITE_P(replay, BadInput, ::testing::ValuesIn(RowsOf("replay")), RowName);
+INSTANTIATE_TEST_SUITE_P(tune_detector, BadInput, ::testing::ValuesIn(RowsOf("tune-detector")), RowName);
 
 // Every command has a table, names are unique, and the counts are printed for the docs.
 TEST(BadInputTables, EveryCommandHasItsCasesAndNamesAreUnique) {
   const std::vector<std::string> commands = {"simulate",       "import-rig",       "stereo-calibrate",
                                              "extract-dataset", "fit-physics",      "fit-regressors",
                                              "tune-fuzzy",      "evaluate-dataset", "export-fuzzy",
-                                             "replay"};
+                                             "replay",         "tune-detector"};
   size_t total = 0;
   for (const auto& cmd : commands) {
     const auto rows = RowsOf(cmd);

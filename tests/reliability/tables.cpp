@@ -475,6 +475,41 @@ Table EvaluateDataset() {
   return t;
 }
 
+Table TuneDetector() {
+  Table t{"tune-detector", "{C}/detector.yml", false, {}};
+  auto& r = t.cases;
+  const std::string video = "tune-detector --out {OUT} --left-video {C}/l.avi --right-video {C}/l.avi ";
+  const std::string stereo = "--stereo {F}/sim/stereo.yml ";
+  const Make not_video = Text("not a video");
+  auto det = [](const std::string& extra) { return [extra] { return Src("configs/detector.yml") + extra; }; };
+  r.push_back({"stereo_missing", video + "--stereo {C}/none.yml", {{"l.avi", not_video}}, {"{C}/none.yml"}});
+  r.push_back({"stereo_other_format", video + "--stereo {S}/configs/robot.yml", {{"l.avi", not_video}},
+               {"{S}/configs/robot.yml", "format"}});
+  r.push_back({"stereo_truncated", video + "--stereo {C}/s.yml",
+               {{"l.avi", not_video}, {"s.yml", [] { return TruncateYaml(Fx("sim/stereo.yml")); }}}, {"{C}/s.yml"}});
+  r.push_back({"detector_unknown_key", video + stereo + "--detector {C}/d.yml",
+               {{"l.avi", not_video}, {"d.yml", det("no_such_key_typo: 3\n")}}, {"{C}/d.yml", "no_such_key_typo"}});
+  r.push_back({"detector_other_version", video + stereo + "--detector {C}/d.yml",
+               {{"l.avi", not_video}, {"d.yml", [] { return SetYaml(Src("configs/detector.yml"), "version", "99"); }}},
+               {"{C}/d.yml", "version"}});
+  r.push_back({"detector_unknown_background_model", video + stereo + "--detector {C}/d.yml",
+               {{"l.avi", not_video}, {"d.yml", det("background:\n  model: mog2\n")}}, {"{C}/d.yml", "background.model"}});
+  r.push_back({"detector_nan_threshold", video + stereo + "--detector {C}/d.yml",
+               {{"l.avi", not_video}, {"d.yml", det("background:\n  threshold: .nan\n")}},
+               {"{C}/d.yml", "background.threshold"}});
+  r.push_back({"timestamps_without_t_ms", video + stereo + "--timestamps {C}/ts.csv",
+               {{"l.avi", not_video}, {"ts.csv", Text("frame,time\n0,0\n1,16.7\n")}}, {"{C}/ts.csv", "t_ms"}});
+  r.push_back({"video_not_video", video + stereo, {{"l.avi", not_video}}, {"{C}/l.avi", "cannot open"}});
+  r.push_back({"folder_without_images", "tune-detector --out {OUT} --left-video {C}/d --right-video {C}/d " + stereo,
+               {{"d/readme.txt", Text("no frames here")}}, {"{C}/d", "no images"}});
+  r.push_back({"image_not_decodable", "tune-detector --out {OUT} --left-video {C}/d --right-video {C}/d " + stereo,
+               {{"d/img_000000.png", Text("not a png")}}, {"{C}/d/img_000000.png", "not a decodable image"}});
+  r.push_back({"stereo_not_given", "tune-detector --out {OUT} --left-video {C}/l.avi --right-video {C}/l.avi",
+               {{"l.avi", not_video}}, {"--stereo"}, 2});
+  r.push_back({"min_balls_zero", video + stereo + "--min-balls 0", {{"l.avi", not_video}}, {"--min-balls"}, 2});
+  return t;
+}
+
 Table ExportFuzzy() {
   Table t{"export-fuzzy", "{C}/fll", true, {}};
   auto& r = t.cases;
@@ -582,7 +617,7 @@ Table ImportRig() {
 
 std::vector<Table> AllTables() {
   return {Simulate(), ImportRig(), StereoCalibrate(), ExtractDataset(), FitPhysics(), FitRegressors(),
-          TuneFuzzy(), EvaluateDataset(), ExportFuzzy(), Replay()};
+          TuneFuzzy(), EvaluateDataset(), ExportFuzzy(), Replay(), TuneDetector()};
 }
 
 }  // namespace spinstrike::reliability
