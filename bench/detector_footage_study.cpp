@@ -152,24 +152,11 @@ int Run(int argc, char** argv) {
     for (bool with_ball : {true, false}) {
       cv::Mat img = bg.clone();
       if (with_ball) DrawBall(img, b);
-      const cv::Mat shot = noisy_jpeg(img);
-      const Detection d = detector.DetectFullFrame(shot);
-      if (std::getenv("FOOTAGE_DEBUG") && with_ball && !d.found) {
-        const int half = static_cast<int>(b.r + b.streak) + 8;
-        cv::Rect box(static_cast<int>(b.u) - half, static_cast<int>(b.v) - half, 2 * half, 2 * half);
-        box &= cv::Rect(0, 0, shot.cols, shot.rows);
-        cv::Mat crop;
-        cv::resize(shot(box), crop, {}, 4, 4, cv::INTER_NEAREST);
-        cv::imwrite("/tmp/miss_" + std::to_string(f) + ".png", crop);
-      }
+      const Detection d = detector.DetectFullFrame(noisy_jpeg(img));
       if (!with_ball) {
         false_detections += d.found;
         continue;
       }
-      if (std::getenv("FOOTAGE_DEBUG") && (!d.found || std::hypot(d.u_px - b.u, d.v_px - b.v) > 1.0))
-        std::fprintf(stderr, "frame %d bg %d %s r %.1f streak %.1f at (%.0f, %.0f): %s (%.1f, %.1f) r %.1f\n", f,
-                     f % 3, b.white ? "white" : "orange", b.r, b.streak, b.u, b.v, ToString(d.status), d.u_px - b.u,
-                     d.v_px - b.v, d.radius_px);
       const std::string key = std::string(b.white ? "white" : "orange") + (b.r < 6 ? " 4-6 px" : b.r < 9 ? " 6-9 px" : " 9-12 px");
       for (const std::string& k : {key, std::string(b.white ? "white" : "orange") + " all", std::string("all")}) {
         Cell& c = cells[k];

@@ -792,13 +792,9 @@ struct Disc {
   double u, v, r;
 };
 
-// Composites a Lambert-shaded ball swept over `sweep` (equal shares of the exposure; a
-// sample outside the flight is simply absent) onto img (CV_32FC3, 0..255), 4 x 4
-// supersampled. The light (camera frame, unit, toward the light) shades the sphere's
-// visible hemisphere, whose normal at disc offset (dx, dy) is (dx, dy, -sqrt(1 - d2)).
-void DrawBall(cv::Mat& img, const std::vector<Disc>& sweep, int samples, const cv::Vec3d& bgr, double ambient,
-              const Eigen::Vector3d& light_cam) {
-  if (sweep.empty()) return;
+// The pixels a swept ball can touch: the discs' bounding box plus one pixel, inside the image
+// (inclusive bounds; empty when x0 > x1 or y0 > y1).
+void SweepBox(const std::vector<Disc>& sweep, cv::Size image, int& x0, int& y0, int& x1, int& y1) {
   double u0 = 1e9, v0 = 1e9, u1 = -1e9, v1 = -1e9;
   for (const Disc& d : sweep) {
     u0 = std::min(u0, d.u - d.r);
@@ -806,8 +802,21 @@ void DrawBall(cv::Mat& img, const std::vector<Disc>& sweep, int samples, const c
     u1 = std::max(u1, d.u + d.r);
     v1 = std::max(v1, d.v + d.r);
   }
-  const int x0 = std::max(0, static_cast<int>(std::floor(u0)) - 1), x1 = std::min(img.cols - 1, static_cast<int>(std::ceil(u1)) + 1);
-  const int y0 = std::max(0, static_cast<int>(std::floor(v0)) - 1), y1 = std::min(img.rows - 1, static_cast<int>(std::ceil(v1)) + 1);
+  x0 = std::max(0, static_cast<int>(std::floor(u0)) - 1);
+  x1 = std::min(image.width - 1, static_cast<int>(std::ceil(u1)) + 1);
+  y0 = std::max(0, static_cast<int>(std::floor(v0)) - 1);
+  y1 = std::min(image.height - 1, static_cast<int>(std::ceil(v1)) + 1);
+}
+
+// Composites a Lambert-shaded ball swept over `sweep` (equal shares of the exposure; a
+// sample outside the flight is simply absent) onto img (CV_32FC3, 0..255), 4 x 4
+// supersampled. The light (camera frame, unit, toward the light) shades the sphere's
+// visible hemisphere, whose normal at disc offset (dx, dy) is (dx, dy, -sqrt(1 - d2)).
+void DrawBall(cv::Mat& img, const std::vector<Disc>& sweep, int samples, const cv::Vec3d& bgr, double ambient,
+              const Eigen::Vector3d& light_cam) {
+  if (sweep.empty()) return;
+  int x0, y0, x1, y1;
+  SweepBox(sweep, img.size(), x0, y0, x1, y1);
   constexpr int ss = 4;
   const double n = static_cast<double>(ss * ss * samples);
   for (int y = y0; y <= y1; ++y)
@@ -838,15 +847,8 @@ void DrawBall(cv::Mat& img, const std::vector<Disc>& sweep, int samples, const c
 // clipped to 0..255). NaN when the sweep covers no pixel of the image.
 double BallContrast(const cv::Mat& with, const cv::Mat& without, const std::vector<Disc>& sweep, int samples) {
   if (sweep.empty() || samples <= 0) return kNaN;
-  double u0 = 1e9, v0 = 1e9, u1 = -1e9, v1 = -1e9;
-  for (const Disc& d : sweep) {
-    u0 = std::min(u0, d.u - d.r);
-    v0 = std::min(v0, d.v - d.r);
-    u1 = std::max(u1, d.u + d.r);
-    v1 = std::max(v1, d.v + d.r);
-  }
-  const int x0 = std::max(0, static_cast<int>(std::floor(u0)) - 1), x1 = std::min(with.cols - 1, static_cast<int>(std::ceil(u1)) + 1);
-  const int y0 = std::max(0, static_cast<int>(std::floor(v0)) - 1), y1 = std::min(with.rows - 1, static_cast<int>(std::ceil(v1)) + 1);
+  int x0, y0, x1, y1;
+  SweepBox(sweep, with.size(), x0, y0, x1, y1);
   constexpr int ss = 4;
   const double n = static_cast<double>(ss * ss * samples);
   std::vector<std::pair<double, double>> px;  // coverage, largest channel difference

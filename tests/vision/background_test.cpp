@@ -59,6 +59,18 @@ bool OverWhite(const cv::Mat& scene, const Ball& b) {
   return false;
 }
 
+// Any colour, only what differs from the background (threshold 12): what tune-detector
+// writes for white or mixed balls.
+DetectorOptions AnyColourWithBackground() {
+  DetectorOptions c;
+  c.hue_max_deg = 360;
+  c.sat_min = 0;
+  c.val_min = 0;
+  c.background_model = BackgroundModel::kMedian;
+  c.background_threshold = 12;
+  return c;
+}
+
 TEST(MedianBackground, IsTheSceneWithoutTheMovingBall) {
   const cv::Mat scene = ClutteredScene();
   auto bg = MedianBackground(MovingBallFrames(scene, {20, 110, 240}));
@@ -129,13 +141,9 @@ TEST(BackgroundDetector, FindsAWhiteBallThatColourAloneCannotAndIgnoresStaticClu
   auto bg = MedianBackground(frames);
   ASSERT_TRUE(bg.ok());
   // Colour alone (any colour): the clutter and the white table lines compete with the ball.
-  DetectorOptions any_colour;
-  any_colour.hue_max_deg = 360;
-  any_colour.sat_min = 0;
-  any_colour.val_min = 0;
-  DetectorOptions with_bg = any_colour;
-  with_bg.background_model = BackgroundModel::kMedian;
-  with_bg.background_threshold = 12;
+  const DetectorOptions with_bg = AnyColourWithBackground();
+  DetectorOptions any_colour = with_bg;
+  any_colour.background_model = BackgroundModel::kNone;
   BallDetector colour_only(any_colour), subtracting(with_bg);
   subtracting.SetBackground(*bg);
   ASSERT_TRUE(subtracting.has_background());
@@ -185,12 +193,7 @@ TEST(BackgroundDetector, FollowsALightChangeAcrossTheImage) {
   const cv::Mat scene = ClutteredScene();
   std::vector<Ball> truth;
   const std::vector<cv::Mat> frames = MovingBallFrames(scene, {20, 110, 240}, &truth);
-  DetectorOptions c;
-  c.hue_max_deg = 360;
-  c.sat_min = 0;
-  c.val_min = 0;
-  c.background_model = BackgroundModel::kMedian;
-  c.background_threshold = 12;
+  const DetectorOptions c = AnyColourWithBackground();
   BallDetector detector(c);
   detector.SetBackground(MedianBackground(frames).value());
   auto relit = [](const cv::Mat& f) {
@@ -220,12 +223,7 @@ TEST(BackgroundDetector, TrackerUsesTheBackgroundAndAFrameOfAnotherSizeIsReporte
   const cv::Mat scene = ClutteredScene();
   std::vector<Ball> truth;
   const std::vector<cv::Mat> frames = MovingBallFrames(scene, {230, 232, 235}, &truth);
-  DetectorOptions c;
-  c.hue_max_deg = 360;
-  c.sat_min = 0;
-  c.val_min = 0;
-  c.background_model = BackgroundModel::kMedian;
-  c.background_threshold = 12;
+  const DetectorOptions c = AnyColourWithBackground();
   BallTracker tracker(c);
   tracker.SetBackground(MedianBackground(frames).value());
   int windowed = 0, clear = 0;
